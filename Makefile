@@ -1,0 +1,73 @@
+# algebraic_surfaces: `make demo` and `make test` set everything up by themselves.
+SHELL := /bin/bash
+.DEFAULT_GOAL := help
+
+PYENV_313 := $(shell pyenv prefix 3.13.0 2>/dev/null)
+PYENV_311 := $(shell pyenv prefix 3.11.7 2>/dev/null)
+PYTHON313 := $(if $(PYENV_313),$(PYENV_313)/bin/python3.13,$(shell command -v python3.13))
+PYTHON311 := $(if $(PYENV_311),$(PYENV_311)/bin/python3.11,$(shell command -v python3.11))
+VENV := .venv
+VENV42 := .venv-bpy42
+PY := $(VENV)/bin/python
+APT_PACKAGES := libegl1 libegl-mesa0 libgl1-mesa-dri mesa-vulkan-drivers
+VERSION := $(shell sed -n 's/^version = "\(.*\)"/\1/p' addon/blender_manifest.toml)
+
+.PHONY: help setup setup-bpy42 system-deps test test-fast test-bpy42 lint demo zip bench gallery clean
+
+help:
+	@echo "make demo    render the Dervish through headless Blender into out/dervish.png"
+	@echo "make test    set up, lint and run the whole test suite (bpy 5.3 and bpy 4.2)"
+	@echo "make bench   accuracy/time and compile-time benchmarks into bench/"
+	@echo "make zip     build dist/algebraic_surfaces-$(VERSION).zip"
+
+system-deps:
+	@missing=""; for p in $(APT_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+	if [ -n "$$missing" ]; then \
+	  if [ "$$(id -u)" = 0 ]; then \
+	    echo "installing$$missing"; apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null; \
+	  else echo "warning: missing Debian packages$$missing (run as root to install them)"; fi; \
+	fi
+
+$(VENV)/.stamp: requirements.txt
+	@test -n "$(PYTHON313)" || { echo "error: Python 3.13 not found (pyenv prefix 3.13.0, or python3.13 on PATH)"; exit 1; }
+	@test -x $(PY) || $(PYTHON313) -m venv $(VENV)
+	$(PY) -m pip install -q --disable-pip-version-check -r requirements.txt
+	@touch $@
+
+$(VENV42)/.stamp: requirements-bpy42.txt
+	@test -n "$(PYTHON311)" || { echo "error: Python 3.11 not found (pyenv prefix 3.11.7, or python3.11 on PATH)"; exit 1; }
+	@test -x $(VENV42)/bin/python || $(PYTHON311) -m venv $(VENV42)
+	$(VENV42)/bin/python -m pip install -q --disable-pip-version-check -r requirements-bpy42.txt
+	@touch $@
+
+setup: system-deps $(VENV)/.stamp
+setup-bpy42: system-deps $(VENV42)/.stamp
+
+lint: setup
+	$(VENV)/bin/ruff check addon blender_tests bench
+	$(VENV)/bin/ruff format --check addon blender_tests bench
+
+test-fast: setup
+	$(PY) -m pytest -q blender_tests
+
+test-bpy42: setup-bpy42 zip
+	ALGEBRAIC_SURFACES_ONLY_BLENDER=1 $(VENV42)/bin/python -m pytest -q blender_tests
+
+test: lint zip
+	$(PY) -m pytest -q blender_tests
+	$(MAKE) --no-print-directory test-bpy42
+
+demo: setup
+	$(PY) -m addon render --preset dervish --engine blender --out out/dervish.png --stats out/dervish.json
+
+zip: setup
+	$(PY) -m addon.build_zip dist/algebraic_surfaces-$(VERSION).zip
+
+bench: setup
+	$(PY) -m bench.run
+
+gallery: setup
+	$(PY) -m bench.gallery docs/gallery.png
+
+clean:
+	rm -rf dist out .pytest_cache

@@ -1,0 +1,278 @@
+"""Command line of shared/contract.md: render, shader, presets.
+
+Exit status 0 on success, 2 on bad input (one ``error:`` line on stderr), 1 on an internal
+failure.
+"""
+
+import argparse
+import json
+import math
+import statistics
+import sys
+from fractions import Fraction
+from pathlib import Path
+
+from .core import jsurf, presets
+from .core.camera import Camera
+from .core.parser import EquationError
+from .core.surface import Surface
+from .shadergen import generator
+
+
+class BadInput(Exception):
+    pass
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):
+        raise BadInput(message)
+
+
+def _vector(text):
+    try:
+        values = tuple(float(v) for v in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected X,Y,Z, got {text!r}") from None
+    if len(values) != 3 or not all(math.isfinite(v) for v in values):
+        raise argparse.ArgumentTypeError(f"expected three finite numbers X,Y,Z, got {text!r}")
+    return values
+
+
+def _size(text):
+    try:
+        w, h = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected WxH, got {text!r}") from None
+    if not (1 <= w <= 8192 and 1 <= h <= 8192):
+        raise argparse.ArgumentTypeError(f"size {text!r} out of range 1..8192")
+    return w, h
+
+
+def _param(text):
+    name, sep, value = text.partition("=")
+    if not sep or not name.strip():
+        raise argparse.ArgumentTypeError(f"expected NAME=VALUE, got {text!r}")
+    try:
+        number = Fraction(value.strip())
+    except (ValueError, ZeroDivisionError):
+        try:
+            number = float(value)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"parameter {name}: not a number: {value!r}") from None
+    if isinstance(number, float) and not math.isfinite(number):
+        raise argparse.ArgumentTypeError(f"parameter {name}: not finite")
+    return name.strip(), number
+
+
+def _positive(text):
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not (value > 0 and math.isfinite(value)):
+        raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}")
+    return value
+
+
+def _surface_args(p, with_volume=True):
+    src = p.add_mutually_exclusive_group(required=True)
+    src.add_argument("--preset")
+    src.add_argument("--equation")
+    if with_volume:
+        src.add_argument("--jsurf")
+    p.add_argument("--param", action="append", type=_param, default=[])
+    if with_volume:
+        p.add_argument("--radius", type=_positive)
+        p.add_argument("--clip", choices=("sphere", "box"))
+    p.add_argument("--root-finder", default=generator.DEFAULT_ROOT_FINDER)
+    p.add_argument("--effects")
+
+
+def build_parser():
+    parser = _Parser(prog="python -m addon", description="Ray-cast algebraic surfaces.")
+    verbs = parser.add_subparsers(dest="verb", required=True, parser_class=_Parser)
+    render = verbs.add_parser("render", help="render a surface to PNG (and depth, stats)")
+    _surface_args(render)
+    render.add_argument("--size", type=_size, default=(512, 512))
+    render.add_argument("--eye", type=_vector)
+    render.add_argument("--target", type=_vector)
+    render.add_argument("--up", type=_vector)
+    view = render.add_mutually_exclusive_group()
+    view.add_argument("--fov", type=_positive)
+    view.add_argument("--ortho", type=_positive)
+    render.add_argument("--engine", choices=("moderngl", "blender"), default="moderngl")
+    render.add_argument("--frames", type=int, default=1)
+    render.add_argument("--out", required=True)
+    render.add_argument("--depth")
+    render.add_argument("--stats")
+    shader = verbs.add_parser("shader", help="print the generated fragment shader")
+    _surface_args(shader, with_volume=False)
+    shader.add_argument("--target", choices=generator.TARGETS, default="moderngl")
+    listing = verbs.add_parser("presets", help="list the presets")
+    listing.add_argument("--json", action="store_true")
+    return parser
+
+
+def _normalise_argv(argv):
+    """`--equation -x^2+...` : argparse would take the value for an option; glue it."""
+    out, i = [], 0
+    takes_value = {"--equation", "--param", "--eye", "--target", "--up"}
+    while i < len(argv):
+        if argv[i] in takes_value and i + 1 < len(argv):
+            out.append(f"{argv[i]}={argv[i + 1]}")
+            i += 2
+        else:
+            out.append(argv[i])
+            i += 1
+    return out
+
+
+class Scene:
+    """What to render, resolved from the arguments."""
+
+    def __init__(self, args):
+        self.preset = None
+        self.jsurf = None
+        params = dict(args.param)
+        if args.preset:
+            try:
+                self.preset = presets.get(args.preset)
+            except KeyError as exc:
+                raise BadInput(exc.args[0]) from None
+            equation, values = self.preset.equation, self.preset.param_values()
+            radius, clip = self.preset.radius, self.preset.clip
+        elif getattr(args, "jsurf", None):
+            self.jsurf = _load_jsurf(args.jsurf)
+            equation, values = self.jsurf.equation, dict(self.jsurf.params)
+            radius, clip = self.jsurf.radius, "sphere"
+        else:
+            equation, values, radius, clip = args.equation, {}, 1.0, "sphere"
+        values.update(params)
+        radius = getattr(args, "radius", None) or radius
+        clip = getattr(args, "clip", None) or clip
+        self.surface = Surface(equation, values, radius, clip)
+        effects = generator.parse_effects(args.effects)
+        target = getattr(args, "target", "moderngl") if args.verb == "shader" else "moderngl"
+        if args.verb == "render" and args.engine == "blender":
+            target = "blender"
+        self.key = generator.make_key(self.surface.degree, args.root_finder, effects, target)
+
+    def camera(self, args):
+        w, h = args.size
+        r = self.surface.radius
+        if self.jsurf is not None and args.eye is None:
+            cam = jsurf.view_camera(self.jsurf, w, h)
+        else:
+            direction = self.preset.camera if (self.preset and args.eye is None) else (3, -2, 2)
+            norm = math.sqrt(sum(c * c for c in direction)) / math.sqrt(17.0)
+            eye = args.eye or tuple(c * r / norm for c in direction)
+            cam = Camera(eye, width=w, height=h)
+        if args.target:
+            cam.target = args.target
+        if args.up:
+            cam.up = args.up
+        if args.ortho:
+            cam.ortho_height = args.ortho
+        elif args.fov:
+            cam.fov, cam.ortho_height = args.fov, None
+        try:
+            cam.basis()
+        except ValueError as exc:
+            raise BadInput(f"camera: {exc}") from None
+        return cam
+
+
+def _load_jsurf(path):
+    try:
+        data = Path(path).read_bytes()
+    except OSError as exc:
+        raise BadInput(f"--jsurf {path}: {exc.strerror}") from None
+    try:
+        return jsurf.load(data)
+    except jsurf.JsurfError as exc:
+        raise BadInput(f"--jsurf {path}: {exc}") from None
+
+
+def cmd_render(args):
+    if args.frames < 1:
+        raise BadInput("--frames must be at least 1")
+    scene = Scene(args)
+    cam = scene.camera(args)
+    front = scene.preset.front_color if scene.preset else None
+    back = scene.preset.back_color if scene.preset else None
+    if scene.jsurf:
+        front, back = (*scene.jsurf.front_color, 1.0), (*scene.jsurf.back_color, 1.0)
+    if args.engine == "blender":
+        from .blender import headless
+
+        color, dist, times, compile_ms = headless.render(
+            scene.surface, cam, scene.key, args.frames, front, back
+        )
+    else:
+        from .render_moderngl import ModernglRenderer
+
+        renderer = ModernglRenderer()
+        color, dist, times = renderer.render(scene.surface, cam, scene.key, args.frames, front, back)
+        compile_ms = renderer.cache.compile_ms[scene.key]
+    _write_png(args.out, color)
+    if args.depth:
+        import numpy as np
+
+        Path(args.depth).parent.mkdir(parents=True, exist_ok=True)
+        np.save(args.depth, dist.astype(np.float32))
+    median = statistics.median(times)
+    stats = {
+        "degree": scene.surface.degree,
+        "frame_ms_median": median,
+        "frames": len(times),
+        "compile_ms": compile_ms,
+        "root_finder": scene.key.root_finder,
+        "effects": list(scene.key.effects),
+        "engine": args.engine,
+        "size": list(args.size),
+        "frame_ms": times,
+    }
+    if args.stats:
+        Path(args.stats).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.stats).write_text(json.dumps(stats, indent=2) + "\n")
+    print(
+        f"wrote {args.out} ({args.size[0]}x{args.size[1]}, degree {scene.surface.degree}, "
+        f"{args.engine}); frame {median:.1f} ms median of {len(times)}, compile {compile_ms:.0f} ms"
+    )
+    return 0
+
+
+def _write_png(path, rgba):
+    from .core.png import write_png
+
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    write_png(path, rgba)
+
+
+def cmd_shader(args):
+    scene = Scene(args)
+    sys.stdout.write(generator.fragment_source(scene.key))
+    return 0
+
+
+def cmd_presets(args):
+    items = presets.all_presets().values()
+    if args.json:
+        print(json.dumps([p.as_json() for p in items], indent=2))
+    else:
+        for p in items:
+            print(f"{p.name}\t{p.degree}\t{p.title}")
+    return 0
+
+
+def main(argv=None):
+    argv = _normalise_argv(list(sys.argv[1:] if argv is None else argv))
+    try:
+        args = build_parser().parse_args(argv)
+        return {"render": cmd_render, "shader": cmd_shader, "presets": cmd_presets}[args.verb](args)
+    except (BadInput, EquationError, generator.GenerationError) as exc:
+        where = "equation: " if isinstance(exc, EquationError) else ""
+        print(f"error: {where}{exc}", file=sys.stderr)
+        return 2
+    except SystemExit as exc:  # --help
+        return exc.code or 0

@@ -1,0 +1,330 @@
+"""Expansion of a parsed equation into monomial coefficients of x^i y^j z^k.
+
+Coefficients stay exact (int/Fraction) while every constant involved is rational and become
+float64 as soon as an irrational constant (sqrt, pi, a float parameter value, ...) enters.
+Before expanding, the degree is bounded and the cost of every product is estimated, so a
+pathological input is refused without doing the work.
+"""
+
+import math
+from fractions import Fraction
+
+import numpy as np
+
+from .parser import (
+    CONSTANTS,
+    FUNCTIONS,
+    MAX_DEGREE,
+    MAX_EXPONENT,
+    VARIABLES,
+    Binary,
+    Call,
+    EquationError,
+    Name,
+    Num,
+    Unary,
+    names_in,
+    parse,
+)
+
+# Rough count of coefficient multiplications we accept for one expansion (a few seconds).
+MAX_EXPANSION_COST = 3_000_000
+
+
+def _children(node):
+    if isinstance(node, Binary):
+        return (node.left, node.right)
+    if isinstance(node, (Unary, Call)):
+        return (node.arg,)
+    return ()
+
+
+def fold(tree, visit):
+    """Post-order fold without recursion (left-deep sums of thousands of terms are fine)."""
+    results = {}
+    stack = [(tree, False)]
+    while stack:
+        node, ready = stack.pop()
+        if ready:
+            results[id(node)] = visit(node, [results.pop(id(c)) for c in _children(node)])
+        else:
+            stack.append((node, True))
+            stack.extend((c, False) for c in reversed(_children(node)))
+    return results[id(tree)]
+
+
+def _n_monomials(degree):
+    return math.comb(degree + 3, 3)
+
+
+class Poly:
+    """Sparse trivariate polynomial {(i, j, k): coefficient}."""
+
+    __slots__ = ("terms",)
+
+    def __init__(self, terms=None):
+        self.terms = {m: c for m, c in (terms or {}).items() if c != 0}
+
+    @classmethod
+    def constant(cls, value):
+        return cls({(0, 0, 0): value})
+
+    @classmethod
+    def variable(cls, index):
+        exps = [0, 0, 0]
+        exps[index] = 1
+        return cls({tuple(exps): 1})
+
+    @property
+    def degree(self):
+        return max((sum(m) for m in self.terms), default=-1)
+
+    def __add__(self, other):
+        terms = dict(self.terms)
+        for m, c in other.terms.items():
+            terms[m] = terms.get(m, 0) + c
+        return Poly(terms)
+
+    def __neg__(self):
+        return Poly({m: -c for m, c in self.terms.items()})
+
+    def __sub__(self, other):
+        return self + (-other)
+
+    def scale(self, factor):
+        return Poly({m: c * factor for m, c in self.terms.items()})
+
+    def __mul__(self, other):
+        terms = {}
+        for (a, b, c), u in self.terms.items():
+            for (i, j, k), v in other.terms.items():
+                key = (a + i, b + j, c + k)
+                terms[key] = terms.get(key, 0) + u * v
+        return Poly(terms)
+
+    def __pow__(self, n):
+        result, base = Poly.constant(1), self
+        while n:
+            if n & 1:
+                result = result * base
+            n >>= 1
+            if n:
+                base = base * base
+        return result
+
+    def is_exact(self):
+        return all(isinstance(c, (int, Fraction)) for c in self.terms.values())
+
+    def to_array(self):
+        """Dense float64 array a[i, j, k] of shape (d+1,)*3 for total degree d."""
+        d = max(self.degree, 0)
+        arr = np.zeros((d + 1,) * 3)
+        for (i, j, k), c in self.terms.items():
+            arr[i, j, k] = float(c)
+        return arr
+
+
+def _is_constant(value):
+    return not isinstance(value, Poly)
+
+
+def _as_poly(value):
+    return value if isinstance(value, Poly) else Poly.constant(value)
+
+
+class _Checker:
+    """Degree bound and cost estimate of each node, before any expansion."""
+
+    def __init__(self, params):
+        self.params = params
+        self.cost = 0
+
+    def __call__(self, node, kids):
+        if isinstance(node, Num):
+            return 0
+        if isinstance(node, Name):
+            if node.name in VARIABLES:
+                return 1
+            if node.name in CONSTANTS:
+                return 0
+            if node.name not in self.params:
+                raise EquationError(f"unknown parameter {node.name!r}", node.col)
+            return 0
+        if isinstance(node, Call):
+            if kids[0] > 0:
+                raise EquationError(f"{node.func}() of an expression containing x, y or z", node.col)
+            return 0
+        if isinstance(node, Unary):
+            return kids[0]
+        left, right = kids
+        if node.op in "+-":
+            return max(left, right)
+        if node.op == "*":
+            self._charge(left, right, node.col)
+            return left + right
+        if node.op == "/":
+            if right > 0:
+                raise EquationError("division by an expression containing x, y or z", node.col)
+            return left
+        if right > 0:
+            raise EquationError("exponent containing x, y or z", node.col)
+        n = _constant_exponent(node.right, node.col)
+        degree = left * n
+        if degree > MAX_DEGREE:
+            raise EquationError(f"degree {degree} exceeds the maximum {MAX_DEGREE}", node.col)
+        # Binary powering: about log2(n) products of growing size.
+        for step in range(max(n.bit_length(), 1)):
+            part = min(left << step, degree)
+            self._add_cost(_n_monomials(part) ** 2, node.col)
+        return degree
+
+    def _charge(self, da, db, col):
+        if da + db > MAX_DEGREE:
+            raise EquationError(f"degree {da + db} exceeds the maximum {MAX_DEGREE}", col)
+        self._add_cost(_n_monomials(da) * _n_monomials(db), col)
+
+    def _add_cost(self, cost, col):
+        self.cost += cost
+        if self.cost > MAX_EXPANSION_COST:
+            raise EquationError("equation too complex to expand (too many large products)", col)
+
+
+def _constant_exponent(node, col):
+    value = fold(node, _ConstEval({}))
+    if isinstance(value, Poly):
+        raise EquationError("exponent containing x, y or z", col)
+    if isinstance(value, float):
+        if not math.isfinite(value) or abs(value - round(value)) > 1e-9:
+            raise EquationError(f"exponent {value:g} is not an integer", col)
+        value = int(round(value))
+    if isinstance(value, Fraction):
+        if value.denominator != 1:
+            raise EquationError(f"exponent {value} is not an integer", col)
+        value = int(value)
+    if value < 0:
+        raise EquationError(f"negative exponent {value}", col)
+    if value > MAX_EXPONENT:
+        raise EquationError(f"exponent {value} larger than {MAX_EXPONENT}", col)
+    return value
+
+
+class _ConstEval:
+    """Evaluates a node to a number, or to a Poly when it contains x, y or z."""
+
+    def __init__(self, params):
+        self.params = params
+
+    def __call__(self, node, kids):
+        if isinstance(node, Num):
+            return node.value
+        if isinstance(node, Name):
+            if node.name in VARIABLES:
+                return Poly.variable(VARIABLES.index(node.name))
+            if node.name in CONSTANTS:
+                return CONSTANTS[node.name]
+            if node.name not in self.params:
+                raise EquationError(f"unknown parameter {node.name!r}", node.col)
+            return self.params[node.name]
+        if isinstance(node, Call):
+            return _call(node, kids[0])
+        if isinstance(node, Unary):
+            return -kids[0] if node.op == "-" else kids[0]
+        return _binary(node, *kids)
+
+
+def _call(node, arg):
+    try:
+        value = FUNCTIONS[node.func](float(arg))
+    except (ValueError, OverflowError):
+        raise EquationError(f"{node.func}({float(arg):g}) is undefined", node.col) from None
+    if not math.isfinite(value):
+        raise EquationError(f"{node.func}({float(arg):g}) is not finite", node.col)
+    return value
+
+
+def _binary(node, left, right):
+    op = node.op
+    if op == "^":
+        n = _constant_exponent_value(right, node.col)
+        if _is_constant(left):
+            return _checked(left**n, node.col)
+        return left**n
+    if op == "/":
+        if right == 0:
+            raise EquationError("division by zero", node.col)
+        if _is_constant(left):
+            return _checked(left / right, node.col)
+        return left.scale(1 / right if isinstance(right, float) else Fraction(1) / right)
+    if _is_constant(left) and _is_constant(right):
+        result = left + right if op == "+" else left - right if op == "-" else left * right
+        return _checked(result, node.col)
+    if op == "*":
+        if _is_constant(left):
+            return right.scale(left)
+        if _is_constant(right):
+            return left.scale(right)
+        return left * right
+    left, right = _as_poly(left), _as_poly(right)
+    return left + right if op == "+" else left - right
+
+
+def _constant_exponent_value(value, col):
+    if isinstance(value, float):
+        value = int(round(value))
+    return int(value)
+
+
+def _checked(value, col):
+    if isinstance(value, float) and not math.isfinite(value):
+        raise EquationError("a constant overflows", col)
+    return value
+
+
+def _coerce_param(name, value):
+    if isinstance(value, bool) or not isinstance(value, (int, float, Fraction)):
+        raise EquationError(f"parameter {name!r} must be a number, not {value!r}")
+    if isinstance(value, float) and not math.isfinite(value):
+        raise EquationError(f"parameter {name!r} is not finite")
+    return value
+
+
+def expand(text_or_tree, params=None):
+    """Expand an equation to a Poly. ``params`` maps parameter names to numbers."""
+    tree = parse(text_or_tree) if isinstance(text_or_tree, str) else text_or_tree
+    params = {k: _coerce_param(k, v) for k, v in (params or {}).items()}
+    fold(tree, _Checker(params))
+    poly = _as_poly(fold(tree, _ConstEval(params)))
+    for c in poly.terms.values():
+        try:
+            finite = math.isfinite(float(c))
+        except OverflowError:
+            finite = False
+        if not finite:
+            raise EquationError("a coefficient is too large for float64")
+    if poly.degree < 0:
+        raise EquationError("equation is identically zero")
+    if poly.degree == 0:
+        raise EquationError("equation is a nonzero constant: it has no zero set")
+    return poly
+
+
+def parameters(text):
+    """Parameter names used by an equation, sorted."""
+    return sorted(names_in(parse(text)))
+
+
+def evaluate(poly_array, points):
+    """f at points (..., 3) from a dense monomial array, by Horner in z, y, x (float64)."""
+    points = np.asarray(points, dtype=float)
+    x, y, z = points[..., 0], points[..., 1], points[..., 2]
+    n = poly_array.shape[0]
+    result = np.zeros(points.shape[:-1])
+    for i in range(n - 1, -1, -1):
+        inner_y = np.zeros(points.shape[:-1])
+        for j in range(n - 1 - i, -1, -1):
+            inner_z = np.zeros(points.shape[:-1])
+            for k in range(n - 1 - i - j, -1, -1):
+                inner_z = inner_z * z + poly_array[i, j, k]
+            inner_y = inner_y * y + inner_z
+        result = result * x + inner_y
+    return result

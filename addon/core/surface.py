@@ -1,0 +1,60 @@
+"""A surface ready to draw: equation, parameters and view volume, expanded and converted."""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .bernstein import barycentric_matrix, enclosing_tetrahedron, monomial_to_bernstein
+from .parser import EquationError
+from .polynomial import expand
+
+CLIPS = ("sphere", "box")
+
+
+@dataclass
+class Surface:
+    equation: str
+    params: dict = field(default_factory=dict)
+    radius: float = 1.0
+    clip: str = "sphere"
+
+    def __post_init__(self):
+        self.clip = str(self.clip).lower()
+        if self.clip not in CLIPS:
+            raise EquationError(f"clip must be one of {', '.join(CLIPS)}, not {self.clip!r}")
+        if not (isinstance(self.radius, (int, float)) and 0 < self.radius < 1e30):
+            raise EquationError(f"radius must be a positive number, not {self.radius!r}")
+        self.poly = expand(self.equation, self.params)
+        self.degree = self.poly.degree
+        self.monomials = self.poly.to_array()
+
+    def normalized_monomials(self):
+        """Monomials of f(R q): the volume becomes the unit sphere or cube in q."""
+        d = self.degree
+        i, j, k = np.indices((d + 1,) * 3)
+        return self.monomials * float(self.radius) ** (i + j + k)
+
+    def bernstein(self):
+        """Bernstein coefficients over the enclosing tetrahedron in q = p / R, max |b| = 1.
+
+        Scaling f by a positive constant keeps its zero set and sign, and keeps float32 on the
+        GPU far from overflow whatever R and the coefficients are.
+        """
+        verts = enclosing_tetrahedron(1.0, self.clip)
+        b = monomial_to_bernstein(self.normalized_monomials(), verts, self.degree)
+        peak = np.max(np.abs(b))
+        return b / peak if peak > 0 else b
+
+    def barycentric_matrix(self):
+        """M (4, 4): beta = M @ (q, 1) in normalized coordinates q = p / R."""
+        return barycentric_matrix(enclosing_tetrahedron(1.0, self.clip))
+
+
+def packed_coefficients(b):
+    """Bernstein coefficients in the generator's order: a1, then a2, then a3 (a4 implied)."""
+    d = b.shape[0] - 1
+    return np.array([b[a1, a2, a3] for a1, a2, a3 in bernstein_indices(d)])
+
+
+def bernstein_indices(d):
+    return [(a1, a2, a3) for a1 in range(d + 1) for a2 in range(d + 1 - a1) for a3 in range(d + 1 - a1 - a2)]

@@ -1,0 +1,154 @@
+"""GLSL for the blossom of degree d (seed eq. 3 and Lemma 1), unrolled or as loops.
+
+All variants fill ``c[0..DEGREE]`` with the univariate Bernstein coefficients of f along the
+segment from barycentric point ``alpha`` (entry) to ``gamma`` (exit): c_k = B(f)(alpha^(d-k),
+gamma^k). Coefficients b_(a1,a2,a3) (a4 implied) are read from ``surf.coef`` in the packed order
+of :func:`addon.core.surface.bernstein_indices`.
+"""
+
+from ..core.surface import bernstein_indices
+
+COMPONENTS = "xyzw"
+
+
+def _name(prefix, a):
+    return f"{prefix}_{a[0]}_{a[1]}_{a[2]}"
+
+
+def _indices(m):
+    return bernstein_indices(m)
+
+
+def load_coefficients(d):
+    lines = [f"  /* Bernstein coefficients b_(a1,a2,a3) of degree {d}, a4 = {d} - a1 - a2 - a3 */"]
+    for i, a in enumerate(_indices(d)):
+        lines.append(f"  float {_name('b', a)} = surf.coef[{i // 4}].{COMPONENTS[i % 4]};")
+    return lines
+
+
+def casteljau_level(src, dst, m, beta):
+    """One level (degree m -> m-1): dst_a = beta . (src_a+e1, src_a+e2, src_a+e3, src_a)."""
+    lines = []
+    for a in _indices(m - 1):
+        a1, a2, a3 = a
+        args = ", ".join(_name(src, x) for x in ((a1 + 1, a2, a3), (a1, a2 + 1, a3), (a1, a2, a3 + 1), a))
+        lines.append(f"  float {_name(dst, a)} = dot({beta}, vec4({args}));")
+    return lines
+
+
+def shared_unrolled(d):
+    """The gamma steps are shared by all coefficients; each c_k finishes with d-k alpha steps."""
+    lines = load_coefficients(d)
+    gamma_prefix = "b"
+    for k in range(d + 1):
+        lines.append(f"  /* c[{k}] = B(f)(alpha^{d - k}, gamma^{k}) */")
+        prev = gamma_prefix
+        for step in range(d - k):
+            cur = f"g{k}a{step + 1}"
+            lines += casteljau_level(prev, cur, d - k - step, "alpha")
+            prev = cur
+        lines.append(f"  c[{k}] = {_name(prev, (0, 0, 0))};")
+        if k < d:
+            nxt = f"g{k + 1}"
+            lines.append(f"  /* gamma step {k + 1} */")
+            lines += casteljau_level(gamma_prefix, nxt, d - k, "gamma")
+            gamma_prefix = nxt
+    return lines
+
+
+def seed_unrolled(d):
+    """The seed's literal unrolling: every coefficient's blossom from scratch (eq. 3)."""
+    lines = load_coefficients(d)
+    for k in range(d + 1):
+        lines.append(f"  /* c[{k}] = B(f)(gamma^{k}, alpha^{d - k}), unrolled on its own */")
+        prev = "b"
+        for step in range(d):
+            beta = "gamma" if step < k else "alpha"
+            cur = f"k{k}s{step + 1}"
+            lines += casteljau_level(prev, cur, d - step, beta)
+            prev = cur
+        lines.append(f"  c[{k}] = {_name(prev, (0, 0, 0))};")
+    return lines
+
+
+def _loop_step(array, beta, degree_expr):
+    """In-place de Casteljau level on a packed degree-DEGREE array (lexicographic order keeps
+    every value read before it is overwritten)."""
+    return f"""    {{
+      int m = {degree_expr};
+      int plane_start = 0;
+      for (int a1 = 0; a1 < m; a1++) {{
+        int plane = (DEGREE - a1 + 1) * (DEGREE - a1 + 2) / 2;
+        int row_start = plane_start;
+        for (int a2 = 0; a2 < m - a1; a2++) {{
+          int row = DEGREE - a1 - a2 + 1;
+          for (int a3 = 0; a3 < m - a1 - a2; a3++) {{
+            int i = row_start + a3;
+            vec4 parents = vec4({array}[i + plane - a2], {array}[i + row], {array}[i + 1], {array}[i]);
+            {array}[i] = dot({beta}, parents);
+          }}
+          row_start += row;
+        }}
+        plane_start += plane;
+      }}
+    }}"""
+
+
+def _loop_load():
+    return [
+        "  float work[COEF_COUNT];",
+        "  for (int i = 0; i < COEF_COUNT; i++) {",
+        "    work[i] = surf.coef[i / 4][i % 4];",
+        "  }",
+    ]
+
+
+def shared_loops(d):
+    """Same arithmetic as shared_unrolled, as loops over a packed local array."""
+    return _loop_load() + [
+        "  float tmp[COEF_COUNT];",
+        "  for (int k = 0; k <= DEGREE; k++) {",
+        "    tmp = work;",
+        "    for (int level = DEGREE - k; level > 0; level--)",
+        _loop_step("tmp", "alpha", "level"),
+        "    c[k] = tmp[0];",
+        "    if (k < DEGREE)",
+        _loop_step("work", "gamma", "DEGREE - k"),
+        "  }",
+    ]
+
+
+def ray_coefficients(d, style):
+    body = {"shared": shared_unrolled, "seed": seed_unrolled, "loops": shared_loops}[style](d)
+    head = [
+        f"/* Blossom of degree {d} along the ray ({style}): c_k = B(f)(alpha^(d-k), gamma^k). */",
+        "void ray_coefficients(vec4 alpha, vec4 gamma, out float c[DEGREE + 1])",
+        "{",
+    ]
+    return "\n".join(head + body + ["}"])
+
+
+def gradient(d, unrolled):
+    """dF/dbeta_n at beta: d times the degree-1 de Casteljau coefficients (n = 1..4)."""
+    head = [
+        f"/* Barycentric gradient of the degree {d} form: d * B(f)(beta^(d-1), e_n). */",
+        "vec4 gradient_barycentric(vec4 beta)",
+        "{",
+    ]
+    if unrolled:
+        body = load_coefficients(d)
+        prev = "b"
+        for step in range(d - 1):
+            cur = f"h{step + 1}"
+            body += casteljau_level(prev, cur, d - step, "beta")
+            prev = cur
+        parts = ", ".join(_name(prev, a) for a in ((1, 0, 0), (0, 1, 0), (0, 0, 1), (0, 0, 0)))
+        body.append(f"  return float(DEGREE) * vec4({parts});")
+    else:
+        body = _loop_load() + [
+            "  for (int level = DEGREE; level > 1; level--)",
+            _loop_step("work", "beta", "level"),
+            "  int first_plane = (DEGREE + 1) * (DEGREE + 2) / 2;",
+            "  return float(DEGREE) * vec4(work[first_plane], work[DEGREE + 1], work[1], work[0]);",
+        ]
+    return "\n".join(head + body + ["}"])

@@ -1,0 +1,57 @@
+"""Packs the SurfaceData uniform block (shaders/surface_data.glsl, std140) with numpy."""
+
+import numpy as np
+
+from ..core.surface import packed_coefficients
+
+DEFAULT_FRONT = (0.95, 0.62, 0.18, 1.0)
+DEFAULT_BACK = (0.25, 0.45, 0.85, 1.0)
+
+
+def camera_lights(view_matrix):
+    """World directions towards a key and a fill light fixed to the camera."""
+    inv = np.linalg.inv(view_matrix)
+    right, up, back = inv[:3, 0], inv[:3, 1], inv[:3, 2]
+    key = -0.5 * right + 0.75 * up + 0.45 * back
+    fill = 0.8 * right - 0.25 * up + 0.3 * back
+    return key / np.linalg.norm(key), fill / np.linalg.norm(fill)
+
+
+def pack(
+    bernstein,
+    bary_from_q,
+    world_from_q,
+    view_matrix,
+    projection_matrix,
+    clip="sphere",
+    front=DEFAULT_FRONT,
+    back=DEFAULT_BACK,
+    output_distance=False,
+):
+    """float32 array of the block for one surface seen by one camera."""
+    world_from_q = np.asarray(world_from_q, float)
+    clip_from_q = projection_matrix @ view_matrix @ world_from_q
+    q_from_clip = np.linalg.inv(clip_from_q)
+    eye_world = np.linalg.inv(view_matrix)[:, 3]
+    eye_q = np.linalg.solve(world_from_q, eye_world)
+    key, fill = camera_lights(view_matrix)
+    mats = [clip_from_q, q_from_clip, world_from_q, np.asarray(bary_from_q, float)]
+    parts = [m.T.reshape(-1) for m in mats]  # std140 mat4: column-major
+    parts += [
+        np.array([*eye_q[:3] / eye_q[3], 1.0]),
+        np.asarray(front, float),
+        np.asarray(back, float),
+        np.array([*key, 0.55]),
+        np.array([*fill, 0.3]),
+        np.array([1.0 if clip == "box" else 0.0, 1.0 if output_distance else 0.0, 0.0, 0.0]),
+    ]
+    coef = packed_coefficients(bernstein)
+    coef = np.concatenate([coef, np.zeros((-len(coef)) % 4)])
+    parts.append(coef)
+    return np.concatenate(parts).astype(np.float32)
+
+
+def block_size(degree):
+    from .generator import coefficient_count
+
+    return 4 * (64 + 24 + 4 * ((coefficient_count(degree) + 3) // 4))

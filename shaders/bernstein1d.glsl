@@ -1,0 +1,43 @@
+/* Univariate Bernstein helpers on c[0..DEGREE] (DEGREE is defined by the generator). */
+
+int sign_changes(float c[DEGREE + 1])
+{
+  int count = 0;
+  float last = c[0];
+  for (int k = 1; k <= DEGREE; k++) {
+    if (c[k] != 0.0) {
+      if (last != 0.0 && (c[k] < 0.0) != (last < 0.0)) {
+        count++;
+      }
+      last = c[k];
+    }
+  }
+  return count;
+}
+
+/* de Casteljau at s: the value, and the two halves' control polygons. */
+float split_bernstein(float c[DEGREE + 1], float s, out float left[DEGREE + 1], out float right[DEGREE + 1])
+{
+  float w[DEGREE + 1] = c;
+  left[0] = w[0];
+  right[DEGREE] = w[DEGREE];
+  for (int level = 1; level <= DEGREE; level++) {
+    for (int k = 0; k <= DEGREE - level; k++) {
+      w[k] = mix(w[k], w[k + 1], s);
+    }
+    left[level] = w[0];
+    right[DEGREE - level] = w[DEGREE - level];
+  }
+  return w[0];
+}
+
+float eval_bernstein(float c[DEGREE + 1], float s)
+{
+  float w[DEGREE + 1] = c;
+  for (int level = 1; level <= DEGREE; level++) {
+    for (int k = 0; k <= DEGREE - level; k++) {
+      w[k] = mix(w[k], w[k + 1], s);
+    }
+  }
+  return w[0];
+}

@@ -24,6 +24,9 @@ class ModernglRenderer:
         source = generator.fragment_source(key)
         program = self.ctx.program(vertex_shader=self.vertex_source, fragment_shader=source)
         vao = self.ctx.vertex_array(program, [(self.quad, "2f", "position")])
+        # Drivers (llvmpipe too) finish compiling at the first draw: make that part of compiling.
+        self._draw(self._framebuffer(1, 1), vao)
+        self.ctx.finish()
         return program, vao
 
     def _framebuffer(self, width, height):

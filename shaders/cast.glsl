@@ -15,7 +15,7 @@ bool cast_surface(vec4 clip, out vec4 color, out float distance, out float frag_
     return false;
   }
   vec3 hit = ray.start + mix(t0, t1, s) * ray.dir;
-  vec3 grad_q = (gradient_barycentric(barycentric(hit)) * surf.bary_from_q).xyz;
+  vec3 grad_q = gradient_q(hit);
   mat3 world_from_q = mat3(surf.world_from_q);
   vec3 grad_world = transpose(inverse(world_from_q)) * grad_q;
   vec3 view_world = normalize(world_from_q * ray.dir);

@@ -6,16 +6,30 @@ struct Ray {
   float t_near; /* where the search may begin (near plane or 0) */
 };
 
+/* The ray through a fragment, from the projection's own parameters rather than by
+ * unprojecting near and far points: with near << far that loses float32 digits. */
 Ray fragment_ray(vec4 clip)
 {
   vec2 ndc = clip.xy / clip.w;
-  vec4 near_h = surf.q_from_clip * vec4(ndc, -1.0, 1.0);
-  vec4 far_h = surf.q_from_clip * vec4(ndc, 1.0, 1.0);
-  vec3 near_q = near_h.xyz / near_h.w;
-  vec3 far_q = far_h.xyz / far_h.w;
+  mat4 p = surf.projection;
+  bool perspective = p[3][3] == 0.0;
+  vec3 origin_view;
+  vec3 dir_view;
+  float near_z;
+  if (perspective) {
+    origin_view = vec3(0.0);
+    dir_view = vec3((ndc.x + p[2][0]) / p[0][0], (ndc.y + p[2][1]) / p[1][1], -1.0);
+    near_z = p[3][2] / (1.0 - p[2][2]);
+  }
+  else {
+    origin_view = vec3((ndc.x - p[3][0]) / p[0][0], (ndc.y - p[3][1]) / p[1][1], 0.0);
+    dir_view = vec3(0.0, 0.0, -1.0);
+    near_z = (-1.0 - p[3][2]) / p[2][2];
+  }
   Ray ray;
-  ray.dir = normalize(far_q - near_q);
-  ray.start = near_q - ray.dir * dot(near_q - surf.eye_q.xyz, ray.dir);
+  ray.start = (surf.q_from_view * vec4(origin_view, 1.0)).xyz;
+  ray.dir = normalize(mat3(surf.q_from_view) * dir_view);
+  vec3 near_q = (surf.q_from_view * vec4(origin_view + dir_view * (near_z / dir_view.z), 1.0)).xyz;
   ray.t_near = max(dot(near_q - ray.start, ray.dir), 0.0);
   return ray;
 }

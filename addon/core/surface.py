@@ -18,15 +18,22 @@ class Surface:
     radius: float = 1.0
     clip: str = "sphere"
 
+    monomials: np.ndarray = None  # given instead of expanding the equation (edited coefficients)
+
     def __post_init__(self):
         self.clip = str(self.clip).lower()
         if self.clip not in CLIPS:
             raise EquationError(f"clip must be one of {', '.join(CLIPS)}, not {self.clip!r}")
         if not (isinstance(self.radius, (int, float)) and 0 < self.radius < 1e30):
             raise EquationError(f"radius must be a positive number, not {self.radius!r}")
-        self.poly = expand(self.equation, self.params)
-        self.degree = self.poly.degree
-        self.monomials = self.poly.to_array()
+        if self.monomials is None:
+            self.monomials = expand(self.equation, self.params).to_array()
+        self.monomials = _trim(np.asarray(self.monomials, float))
+        self.degree = self.monomials.shape[0] - 1
+        if not np.all(np.isfinite(self.monomials)):
+            raise EquationError("coefficients must be finite")
+        if self.degree < 1:
+            raise EquationError("the polynomial is constant: it has no zero set")
 
     def normalized_monomials(self):
         """Monomials of f(R q): the volume becomes the unit sphere or cube in q."""
@@ -48,6 +55,18 @@ class Surface:
     def barycentric_matrix(self):
         """M (4, 4): beta = M @ (q, 1) in normalized coordinates q = p / R."""
         return barycentric_matrix(enclosing_tetrahedron(1.0, self.clip))
+
+
+def _trim(c):
+    """Drop trailing all-zero total degrees of a dense monomial array."""
+    i, j, k = np.indices(c.shape)
+    total = i + j + k
+    nonzero = total[c != 0]
+    d = int(nonzero.max()) if nonzero.size else 0
+    out = np.zeros((d + 1,) * 3)
+    n = min(d + 1, c.shape[0])
+    out[:n, :n, :n] = np.where(total[:n, :n, :n] <= d, c[:n, :n, :n], 0.0)
+    return out
 
 
 def packed_coefficients(b):

@@ -1,6 +1,6 @@
-"""GLSL for the blossom of degree d (seed eq. 3 and Lemma 1), unrolled or as loops.
+"""Unrolled GLSL for the blossom of degree d (seed eq. 3 and Lemma 1).
 
-All variants fill ``c[0..DEGREE]`` with the univariate Bernstein coefficients of f along the
+The loop-based alternative is shaders/blossom_horner.glsl. Both variants fill ``c[0..DEGREE]`` with the univariate Bernstein coefficients of f along the
 segment from barycentric point ``alpha`` (entry) to ``gamma`` (exit): c_k = B(f)(alpha^(d-k),
 gamma^k). Coefficients b_(a1,a2,a3) (a4 implied) are read from ``surf.coef`` in the packed order
 of :func:`addon.core.surface.bernstein_indices`.
@@ -71,84 +71,11 @@ def seed_unrolled(d):
     return lines
 
 
-def _loop_step(array, beta, degree_expr):
-    """In-place de Casteljau level on a packed degree-DEGREE array (lexicographic order keeps
-    every value read before it is overwritten)."""
-    return f"""    {{
-      int m = {degree_expr};
-      int plane_start = 0;
-      for (int a1 = 0; a1 < m; a1++) {{
-        int plane = (DEGREE - a1 + 1) * (DEGREE - a1 + 2) / 2;
-        int row_start = plane_start;
-        for (int a2 = 0; a2 < m - a1; a2++) {{
-          int row = DEGREE - a1 - a2 + 1;
-          for (int a3 = 0; a3 < m - a1 - a2; a3++) {{
-            int i = row_start + a3;
-            vec4 parents = vec4({array}[i + plane - a2], {array}[i + row], {array}[i + 1], {array}[i]);
-            {array}[i] = dot({beta}, parents);
-          }}
-          row_start += row;
-        }}
-        plane_start += plane;
-      }}
-    }}"""
-
-
-def _loop_load():
-    return [
-        "  float work[COEF_COUNT];",
-        "  for (int i = 0; i < COEF_COUNT; i++) {",
-        "    work[i] = surf.coef[i / 4][i % 4];",
-        "  }",
-    ]
-
-
-def shared_loops(d):
-    """Same arithmetic as shared_unrolled, as loops over a packed local array."""
-    return _loop_load() + [
-        "  float tmp[COEF_COUNT];",
-        "  for (int k = 0; k <= DEGREE; k++) {",
-        "    tmp = work;",
-        "    for (int level = DEGREE - k; level > 0; level--)",
-        _loop_step("tmp", "alpha", "level"),
-        "    c[k] = tmp[0];",
-        "    if (k < DEGREE)",
-        _loop_step("work", "gamma", "DEGREE - k"),
-        "  }",
-    ]
-
-
 def ray_coefficients(d, style):
-    body = {"shared": shared_unrolled, "seed": seed_unrolled, "loops": shared_loops}[style](d)
+    body = {"shared": shared_unrolled, "seed": seed_unrolled}[style](d)
     head = [
         f"/* Blossom of degree {d} along the ray ({style}): c_k = B(f)(alpha^(d-k), gamma^k). */",
         "void ray_coefficients(vec4 alpha, vec4 gamma, out float c[DEGREE + 1])",
         "{",
     ]
-    return "\n".join(head + body + ["}"])
-
-
-def gradient(d, unrolled):
-    """dF/dbeta_n at beta: d times the degree-1 de Casteljau coefficients (n = 1..4)."""
-    head = [
-        f"/* Barycentric gradient of the degree {d} form: d * B(f)(beta^(d-1), e_n). */",
-        "vec4 gradient_barycentric(vec4 beta)",
-        "{",
-    ]
-    if unrolled:
-        body = load_coefficients(d)
-        prev = "b"
-        for step in range(d - 1):
-            cur = f"h{step + 1}"
-            body += casteljau_level(prev, cur, d - step, "beta")
-            prev = cur
-        parts = ", ".join(_name(prev, a) for a in ((1, 0, 0), (0, 1, 0), (0, 0, 1), (0, 0, 0)))
-        body.append(f"  return float(DEGREE) * vec4({parts});")
-    else:
-        body = _loop_load() + [
-            "  for (int level = DEGREE; level > 1; level--)",
-            _loop_step("work", "beta", "level"),
-            "  int first_plane = (DEGREE + 1) * (DEGREE + 2) / 2;",
-            "  return float(DEGREE) * vec4(work[first_plane], work[DEGREE + 1], work[1], work[0]);",
-        ]
     return "\n".join(head + body + ["}"])

@@ -15,10 +15,9 @@ from . import blossom
 TARGETS = ("moderngl", "blender")
 EFFECTS = ("two_sided",)
 
-# Above this degree the blossom and gradient are loops: llvmpipe's compile time of unrolled
-# code grows like d^5 (see `make bench`, bench/compile_time.md).
-UNROLL_MAX_DEGREE = 8
+# The seed's literal unrolling grows like d^5 in code size (llvmpipe: ~10 s to compile at 12).
 SEED_MAX_DEGREE = 12
+BLOSSOMS = ("seed", "shared", "horner")
 
 
 class GenerationError(ValueError):
@@ -29,7 +28,7 @@ class GenerationError(ValueError):
 class RootFinder:
     name: str
     source: str
-    blossom: str  # "seed" (literal per coefficient) or "shared"
+    blossom: str  # one of BLOSSOMS
     settings: dict = field(default_factory=dict)
     max_degree: int = MAX_DEGREE
     summary: str = ""
@@ -47,10 +46,10 @@ ROOT_FINDERS = {
     "isolate": RootFinder(
         "isolate",
         "root_isolate.glsl",
-        "shared",
+        "horner",
         {"ISOLATE_MAX_LEVEL": 20, "ISOLATE_ITERATIONS": 40, "ISOLATE_TOLERANCE": 2e-7},
         MAX_DEGREE,
-        "subdivide until one sign change, then Illinois regula falsi; shared blossom",
+        "subdivide until one sign change, then Illinois regula falsi; Horner blossom",
     ),
 }
 DEFAULT_ROOT_FINDER = "isolate"
@@ -118,8 +117,7 @@ def _define(name, value):
 def fragment_source(key):
     finder = ROOT_FINDERS[key.root_finder]
     d = key.degree
-    unrolled = d <= UNROLL_MAX_DEGREE
-    style = finder.blossom if finder.blossom == "seed" else ("shared" if unrolled else "loops")
+    style = finder.blossom
     defines = [
         _define("DEGREE", d),
         _define("COEF_COUNT", coefficient_count(d)),
@@ -142,8 +140,9 @@ def fragment_source(key):
     parts += [
         read_shader("ray.glsl"),
         read_shader("bernstein1d.glsl"),
-        blossom.ray_coefficients(d, style),
-        blossom.gradient(d, unrolled),
+        read_shader("horner_common.glsl"),
+        read_shader("blossom_horner.glsl") if style == "horner" else blossom.ray_coefficients(d, style),
+        read_shader("gradient_horner.glsl"),
         read_shader(finder.source),
         read_shader("shading.glsl"),
         read_shader("cast.glsl"),

@@ -30,12 +30,14 @@ def pack(
 ):
     """float32 array of the block for one surface seen by one camera."""
     world_from_q = np.asarray(world_from_q, float)
+    degree = bernstein.shape[0] - 1
     clip_from_q = projection_matrix @ view_matrix @ world_from_q
-    q_from_clip = np.linalg.inv(clip_from_q)
+    q_from_view = np.linalg.inv(view_matrix @ world_from_q)
     eye_world = np.linalg.inv(view_matrix)[:, 3]
     eye_q = np.linalg.solve(world_from_q, eye_world)
     key, fill = camera_lights(view_matrix)
-    mats = [clip_from_q, q_from_clip, world_from_q, np.asarray(bary_from_q, float)]
+    mats = [clip_from_q, q_from_view, np.asarray(projection_matrix, float), world_from_q]
+    mats.append(np.asarray(bary_from_q, float))
     parts = [m.T.reshape(-1) for m in mats]  # std140 mat4: column-major
     parts += [
         np.array([*eye_q[:3] / eye_q[3], 1.0]),
@@ -43,7 +45,7 @@ def pack(
         np.asarray(back, float),
         np.array([*key, 0.55]),
         np.array([*fill, 0.3]),
-        np.array([1.0 if clip == "box" else 0.0, 1.0 if output_distance else 0.0, 0.0, 0.0]),
+        np.array([1.0 if clip == "box" else 0.0, 1.0 if output_distance else 0.0, degree, 0.0]),
     ]
     coef = packed_coefficients(bernstein)
     coef = np.concatenate([coef, np.zeros((-len(coef)) % 4)])
@@ -54,4 +56,4 @@ def pack(
 def block_size(degree):
     from .generator import coefficient_count
 
-    return 4 * (64 + 24 + 4 * ((coefficient_count(degree) + 3) // 4))
+    return 4 * (80 + 24 + 4 * ((coefficient_count(degree) + 3) // 4))

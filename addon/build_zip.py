@@ -1,0 +1,35 @@
+"""Builds the installable extension zip: the add-on package with shaders/ and presets/ inside.
+
+Usage: python -m addon.build_zip dist/algebraic_surfaces-VERSION.zip
+"""
+
+import sys
+import zipfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+EXCLUDED_PARTS = {"__pycache__", ".pytest_cache"}
+
+
+def files():
+    addon = ROOT / "addon"
+    for path in sorted(addon.rglob("*")):
+        if path.is_file() and not EXCLUDED_PARTS & set(path.parts) and path.suffix != ".pyc":
+            yield path, path.relative_to(addon)
+    for folder in ("shaders", "presets"):
+        for path in sorted((ROOT / folder).glob("*")):
+            if path.is_file():
+                yield path, Path(folder) / path.name
+
+
+def build(target):
+    target = Path(target)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    with zipfile.ZipFile(target, "w", zipfile.ZIP_DEFLATED) as zf:
+        for path, arcname in files():
+            zf.write(path, str(arcname))
+    return target
+
+
+if __name__ == "__main__":
+    print(f"wrote {build(sys.argv[1])}")

@@ -1,0 +1,77 @@
+"""The moderngl renderer's depth maps against the float64 reference (issue 3 thresholds):
+at least 99.5% of non-ambiguous pixels agree on hit/miss, median depth error <= 1e-5 R."""
+
+import numpy as np
+import pytest
+
+from addon.core import presets, reference
+from addon.core.camera import Camera
+from addon.shadergen import generator
+
+SIZE = 256
+
+
+def compare(renderer, surface, camera, root_finder=None):
+    key = generator.make_key(surface.degree, root_finder)
+    _, depth, _ = renderer.render(surface, camera, key)
+    ref = reference.render(surface.monomials, camera, surface.radius, surface.clip)
+    ok = ~ref.ambiguous
+    agree = np.mean((np.isfinite(depth) == ref.hit)[ok])
+    both = ok & np.isfinite(depth) & ref.hit
+    err = np.abs(depth[both] - ref.depth[both]) / surface.radius
+    return agree, float(np.median(err)) if err.size else 0.0, int(both.sum())
+
+
+def views(radius):
+    yield "perspective", Camera((3 * radius, -2 * radius, 2 * radius), width=SIZE, height=SIZE)
+    yield (
+        "orthographic",
+        Camera((3 * radius, -2 * radius, 2 * radius), ortho_height=2.2 * radius, width=SIZE, height=SIZE),
+    )
+    yield (
+        "inside",
+        Camera(
+            (0.3 * radius, -0.2 * radius, 0.25 * radius),
+            target=(radius, 0.1, 0),
+            fov=80,
+            width=SIZE,
+            height=SIZE,
+        ),
+    )
+
+
+# Float32 limits known today (single enclosing tetrahedron, see issue 5): the Bernstein
+# coefficients over it are 200-1200 times larger than f in the volume for these, and the
+# median depth error measured 1.4e-5 R (Dervish, box) and 2e-4 R (Barth sextic).
+KNOWN_GAPS = {("dervish", "box"), ("barth_sextic", "sphere"), ("barth_sextic", "box")}
+CASES = [
+    pytest.param(
+        name,
+        clip,
+        marks=[pytest.mark.xfail(strict=True, reason="float32 conditioning")]
+        if (name, clip) in KNOWN_GAPS
+        else [],
+    )
+    for name in ["sphere", "torus", "kummer", "dervish", "barth_sextic"]
+    for clip in ["sphere", "box"]
+]
+
+
+@pytest.mark.parametrize("name, clip", CASES)
+def test_default_finder_matches_reference_in_every_view(gl_renderer, name, clip):
+    preset = presets.get(name)
+    surface = preset.surface()
+    surface.clip = clip
+    for view, camera in views(surface.radius):
+        agree, median, count = compare(gl_renderer, surface, camera)
+        assert count > 500, (view, count)
+        assert agree >= 0.995, (view, agree)
+        assert median <= 1e-5, (view, median)
+
+
+@pytest.mark.parametrize("name", ["torus", "dervish"])
+def test_seed_finder_matches_reference(gl_renderer, name):
+    surface = presets.get(name).surface()
+    camera = Camera((3 * surface.radius, -2 * surface.radius, 2 * surface.radius), width=SIZE, height=SIZE)
+    agree, median, _ = compare(gl_renderer, surface, camera, "seed")
+    assert agree >= 0.995 and median <= 1e-5

@@ -1,6 +1,7 @@
 """Unrolled GLSL for the blossom of degree d (seed eq. 3 and Lemma 1).
 
-The loop-based alternative is shaders/blossom_horner.glsl. Both variants fill ``c[0..DEGREE]`` with the univariate Bernstein coefficients of f along the
+The loop-based alternative is shaders/blossom_horner.glsl. Both variants fill ``c[0..DEGREE]``
+with the univariate Bernstein coefficients of f along the
 segment from barycentric point ``alpha`` (entry) to ``gamma`` (exit): c_k = B(f)(alpha^(d-k),
 gamma^k). Coefficients b_(a1,a2,a3) (a4 implied) are read from ``surf.coef`` in the packed order
 of :func:`addon.core.surface.bernstein_indices`.

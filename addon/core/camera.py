@@ -77,8 +77,8 @@ class Camera:
         return p
 
     def clip_range(self, radius, clip="sphere"):
-        """near/far planes that keep the whole view volume (and a camera inside it) in view."""
-        reach = radius * (math.sqrt(3.0) if clip == "box" else 1.0)
+        """near/far planes that keep the volume's bounding cube (and a camera inside it) in view."""
+        reach = radius * math.sqrt(3.0)
         dist = float(np.linalg.norm(self.eye))
         far = dist + reach * 1.01 + 1e-6
         if self.ortho_height:

@@ -47,10 +47,15 @@ class Surface:
         Scaling f by a positive constant keeps its zero set and sign, and keeps float32 on the
         GPU far from overflow whatever R and the coefficients are.
         """
+        cached = getattr(self, "_bernstein", None)
+        if cached is not None and cached[0] == (self.clip, self.radius):
+            return cached[1]
         verts = enclosing_tetrahedron(1.0, self.clip)
         b = monomial_to_bernstein(self.normalized_monomials(), verts, self.degree)
         peak = np.max(np.abs(b))
-        return b / peak if peak > 0 else b
+        b = b / peak if peak > 0 else b
+        self._bernstein = ((self.clip, self.radius), b)
+        return b
 
     def barycentric_matrix(self):
         """M (4, 4): beta = M @ (q, 1) in normalized coordinates q = p / R."""

@@ -1,0 +1,1 @@
+"""The Blender layer: properties, operators, panel, drawing (imports bpy)."""

@@ -1,0 +1,175 @@
+"""Drawing surface objects with the generated shader: the viewport handler and headless use.
+
+GPU objects are created lazily, at the first draw, never at import or register time; even
+the ``gpu`` module is imported only when drawing (background Blender refuses it before a GPU
+context exists).
+"""
+
+import numpy as np
+
+from ..shadergen import generator, uniforms
+
+_CUBE_VERTS = [(x, y, z) for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)]
+
+
+def _outward(tri):
+    """Wind a triangle of the cube counter-clockwise seen from outside."""
+    a, b, c = (np.array(_CUBE_VERTS[i], float) for i in tri)
+    return tri if np.dot(np.cross(b - a, c - a), a + b + c) > 0 else (tri[0], tri[2], tri[1])
+
+
+_CUBE_TRIS = [
+    _outward(t)
+    for t in [(0, 1, 3), (0, 3, 2), (4, 6, 7), (4, 7, 5), (0, 4, 5), (0, 5, 1),
+              (2, 3, 7), (2, 7, 6), (0, 2, 6), (0, 6, 4), (1, 5, 7), (1, 7, 3)]
+]  # fmt: skip
+
+
+class _State:
+    def __init__(self):
+        self.cache = generator.ProgramCache(compile_shader)
+        self.batches = {}
+        self.ubos = {}
+        self.reported = set()
+        self.errors = {}
+
+
+_state = None
+
+
+def state():
+    global _state
+    if _state is None:
+        _state = _State()
+    return _state
+
+
+def reset():
+    """Forget every GPU object (unregister, file load)."""
+    global _state
+    _state = None
+
+
+def compile_shader(key):
+    import gpu
+    from gpu_extras.batch import batch_for_shader
+
+    info = gpu.types.GPUShaderCreateInfo()
+    info.typedef_source(generator.surface_data_typedef(key.degree))
+    info.uniform_buf(0, "SurfaceData", "surf")
+    info.vertex_in(0, "VEC3", "position")
+    iface = gpu.types.GPUStageInterfaceInfo("algebraic_surface_iface")
+    iface.smooth("VEC4", "v_clip")
+    info.vertex_out(iface)
+    info.fragment_out(0, "VEC4", "frag_color")
+    if hasattr(info, "depth_write"):
+        info.depth_write("ANY")
+    info.vertex_source(generator.read_shader("vertex_blender.glsl"))
+    info.fragment_source(generator.fragment_source(key))
+    shader = gpu.shader.create_from_info(info)
+    batch = batch_for_shader(shader, "TRIS", {"position": _CUBE_VERTS}, indices=_CUBE_TRIS)
+    return shader, batch
+
+
+def shader_key(props, degree):
+    settings = {}
+    if props.root_finder == "isolate":
+        settings["ISOLATE_MAX_LEVEL"] = props.quality
+    elif props.root_finder == "seed":
+        settings["SEED_MAX_LEVEL"] = props.quality
+    return generator.make_key(degree, props.root_finder or None, ("two_sided",), "blender", **settings)
+
+
+def _matrix(m):
+    return np.array([list(row) for row in m], float)
+
+
+def block_data(surface, props, object_matrix, view, projection, output_distance=False):
+    world_from_q = _matrix(object_matrix) @ np.diag([surface.radius] * 3 + [1.0])
+    return uniforms.pack(
+        surface.bernstein(),
+        surface.barycentric_matrix(),
+        world_from_q,
+        _matrix(view),
+        _matrix(projection),
+        surface.clip,
+        tuple(props.front_color),
+        tuple(props.back_color),
+        output_distance,
+    )
+
+
+def draw_surface(ident, surface, props, object_matrix, view, projection, output_distance=False):
+    """Draw one surface instance; GPU state is set here and restored after."""
+    import gpu
+
+    st = state()
+    key = shader_key(props, surface.degree)
+    shader, batch = st.cache.get(key)
+    data = block_data(surface, props, object_matrix, view, projection, output_distance)
+    ubo = st.ubos.get(ident)
+    if ubo is None or ubo[0] != data.nbytes:
+        ubo = (data.nbytes, gpu.types.GPUUniformBuf(data))
+        st.ubos[ident] = ubo
+    else:
+        ubo[1].update(data)
+    shader.bind()
+    shader.uniform_block("surf", ubo[1])
+    previous = (gpu.state.depth_test_get(), gpu.state.depth_mask_get())
+    gpu.state.depth_test_set("LESS_EQUAL")
+    gpu.state.depth_mask_set(True)
+    gpu.state.face_culling_set("FRONT")
+    try:
+        batch.draw(shader)
+    finally:
+        gpu.state.face_culling_set("NONE")
+        gpu.state.depth_test_set(previous[0])
+        gpu.state.depth_mask_set(previous[1])
+
+
+def surface_instances(depsgraph, viewport=None):
+    """(ident, object, props, matrix) for every visible surface, instances included."""
+    for inst in depsgraph.object_instances:
+        obj = inst.object
+        props = getattr(obj, "algebraic_surface", None)
+        if obj.type != "EMPTY" or props is None or not props.is_surface:
+            continue
+        owner = inst.parent if inst.is_instance else obj
+        original = owner.original
+        if viewport is not None and not original.visible_get(viewport=viewport):
+            continue
+        ident = (obj.original.name, inst.persistent_id[:] if inst.is_instance else ())
+        yield ident, obj, props, inst.matrix_world.copy()
+
+
+def draw_scene(depsgraph, view, projection, viewport=None, output_distance=False):
+    """Draw every visible surface of the depsgraph for the given view; returns the count."""
+    st = state()
+    count = 0
+    for ident, obj, props, matrix in surface_instances(depsgraph, viewport):
+        surface = props.surface()
+        if surface is None:
+            continue
+        try:
+            draw_surface(ident, surface, props, matrix, view, projection, output_distance)
+            st.errors.pop(obj.original.name, None)
+            count += 1
+        except Exception as exc:  # a broken driver or shader must not break every redraw
+            message = f"{type(exc).__name__}: {exc}"
+            st.errors[obj.original.name] = message
+            if (obj.original.name, message) not in st.reported:
+                st.reported.add((obj.original.name, message))
+                print(f"algebraic_surfaces: drawing {obj.original.name!r} failed: {message}")
+    return count
+
+
+def draw_handler():
+    """SpaceView3D POST_VIEW callback: the drawing viewport's own matrices."""
+    import bpy
+
+    context = bpy.context
+    region_data = context.region_data
+    if region_data is None:
+        return
+    depsgraph = context.evaluated_depsgraph_get()
+    draw_scene(depsgraph, region_data.view_matrix, region_data.window_matrix, context.space_data)

@@ -1,0 +1,115 @@
+"""Headless Blender engine: the add-on's own draw code into a GPUOffScreen (CLI --engine blender)."""
+
+import time
+
+import numpy as np
+
+def ensure_gpu():
+    """Background Blender has no GPU context until one is made (see the project brief)."""
+    import bpy
+    import gpu
+
+    if hasattr(gpu, "init"):
+        gpu.init()
+        return
+    scene = bpy.context.scene
+    engine, size = scene.render.engine, (scene.render.resolution_x, scene.render.resolution_y)
+    scene.render.engine = "BLENDER_WORKBENCH"
+    scene.render.resolution_x = scene.render.resolution_y = 4
+    bpy.ops.render.render()
+    scene.render.engine = engine
+    scene.render.resolution_x, scene.render.resolution_y = size
+
+
+def ensure_registered():
+    import bpy
+
+    from .. import register
+
+    if not hasattr(bpy.types.Object, "algebraic_surface"):
+        register()
+
+
+def surface_object(surface, front=None, back=None):
+    """A scene object carrying the surface, set through the same properties a user edits."""
+    import bpy
+
+    from . import properties
+
+    obj = bpy.data.objects.new("Algebraic Surface", None)
+    bpy.context.scene.collection.objects.link(obj)
+    props = obj.algebraic_surface
+    props.is_surface = True
+    props.radius = surface.radius
+    props.clip = surface.clip.upper()
+    if front:
+        props.front_color = front
+    if back:
+        props.back_color = back
+    properties._syncing.add(obj.name)
+    for name, value in surface.params.items():
+        item = props.params.add()
+        item.name, item.value = name, float(value)
+    properties._syncing.discard(obj.name)
+    props["equation"] = surface.equation
+    if not properties.apply_equation(props):
+        raise ValueError(props.error)
+    return obj
+
+
+def _read(fb, width, height):
+    buf = fb.read_color(0, 0, width, height, 4, 0, "FLOAT")
+    buf.dimensions = width * height * 4
+    return np.array(buf.to_list(), np.float32).reshape(height, width, 4)[::-1]
+
+
+def render_scene(camera, frames=1, radius=1.0, clip="sphere"):
+    """Colour (H, W, 4) uint8, distance (H, W) float32 (NaN on a miss), frame times (ms)."""
+    import bpy
+    import gpu
+
+    from . import drawing
+
+    w, h = camera.width, camera.height
+    near, far = camera.clip_range(radius, clip)
+    view, proj = camera.view_matrix(), camera.projection_matrix(near, far)
+    offscreen = gpu.types.GPUOffScreen(w, h, format="RGBA32F")
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    times = []
+    try:
+        with offscreen.bind():
+            fb = gpu.state.active_framebuffer_get()
+            for frame in range(frames + 1):
+                start = time.perf_counter()
+                fb.clear(color=(1.0, 1.0, 1.0, 0.0), depth=1.0)
+                drawing.draw_scene(depsgraph, view, proj)
+                fb.read_color(0, 0, 1, 1, 4, 0, "FLOAT")  # waits for the GPU
+                if frame:
+                    times.append((time.perf_counter() - start) * 1000)
+            color = _read(fb, w, h)
+            fb.clear(color=(0.0, 0.0, 0.0, 0.0), depth=1.0)
+            drawing.draw_scene(depsgraph, view, proj, output_distance=True)
+            data = _read(fb, w, h)
+    finally:
+        offscreen.free()
+    rgba = (np.clip(color, 0, 1) * 255 + 0.5).astype(np.uint8)
+    distance = np.where(data[..., 3] > 0, data[..., 0], np.nan).astype(np.float32)
+    return rgba, distance, times
+
+
+def render(surface, camera, key, frames=1, front=None, back=None):
+    """CLI entry: returns colour, distance, frame times and the compile time in ms."""
+    ensure_gpu()
+    ensure_registered()
+    from . import drawing
+
+    obj = surface_object(surface, front, back)
+    props = obj.algebraic_surface
+    props.root_finder = key.root_finder
+    settings = dict(key.settings)
+    level = settings.get("ISOLATE_MAX_LEVEL", settings.get("SEED_MAX_LEVEL"))
+    if level:
+        props.quality = level
+    rgba, distance, times = render_scene(camera, frames, surface.radius, surface.clip)
+    compile_ms = sum(drawing.state().cache.compile_ms.values())
+    return rgba, distance, times, compile_ms

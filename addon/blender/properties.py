@@ -1,0 +1,210 @@
+"""The polynomial stored on objects: ``obj.algebraic_surface`` (shared/contract.md)."""
+
+import bpy
+from bpy.props import (
+    BoolProperty,
+    CollectionProperty,
+    EnumProperty,
+    FloatProperty,
+    FloatVectorProperty,
+    IntProperty,
+    StringProperty,
+)
+
+from ..core.parser import EquationError
+from ..core.polynomial import expand, parameters
+from ..shadergen import generator
+from . import surface_cache
+
+_syncing = set()  # objects whose coefficients are being rewritten (no "user edit" then)
+
+
+def _tag_redraw():
+    wm = getattr(bpy.context, "window_manager", None)
+    for window in getattr(wm, "windows", []):
+        for area in window.screen.areas:
+            if area.type == "VIEW_3D":
+                area.tag_redraw()
+
+
+def _owner(props):
+    return props.id_data
+
+
+def apply_equation(props, equation=None):
+    """Validate the equation with the current parameters; keep the last valid one on error."""
+    equation = props.equation if equation is None else equation
+    try:
+        names = parameters(equation)
+        values = {p.name: p.value for p in props.params}
+        for name in names:
+            values.setdefault(name, 1.0)
+        poly = expand(equation, {n: values[n] for n in names})
+    except EquationError as exc:
+        props.error_message = str(exc)
+        _tag_redraw()
+        return False
+    _sync_params(props, names, values)
+    props.valid_equation = equation
+    props.error_message = ""
+    props.use_coefficients = False
+    write_coefficients(props, poly.to_array())
+    props.degree_value = poly.degree
+    _update_display(props)
+    _tag_redraw()
+    return True
+
+
+def _sync_params(props, names, values):
+    existing = {p.name: (p.value, p.min, p.max) for p in props.params}
+    key = _owner(props).name
+    _syncing.add(key)
+    try:
+        props.params.clear()
+        for name in names:
+            item = props.params.add()
+            item.name = name
+            value, lo, hi = existing.get(name, (values[name], -10.0, 10.0))
+            item.min, item.max, item.value = lo, hi, value
+    finally:
+        _syncing.discard(key)
+
+
+def write_coefficients(props, monomials):
+    key = _owner(props).name
+    _syncing.add(key)
+    try:
+        props.coefficients.clear()
+        d = monomials.shape[0] - 1
+        for i in range(d, -1, -1):
+            for j in range(d - i, -1, -1):
+                for k in range(d - i - j, -1, -1):
+                    if monomials[i, j, k] != 0:
+                        item = props.coefficients.add()
+                        item.i, item.j, item.k = i, j, k
+                        item.value = float(monomials[i, j, k])
+    finally:
+        _syncing.discard(key)
+
+
+def _update_display(props):
+    obj = _owner(props)
+    if isinstance(obj, bpy.types.Object) and obj.type == "EMPTY":
+        obj.empty_display_type = "SPHERE" if props.clip == "SPHERE" else "CUBE"
+        obj.empty_display_size = props.radius
+
+
+def _on_equation(self, context):
+    apply_equation(self)
+
+
+def _on_param(self, context):
+    props = self.id_data.algebraic_surface
+    if self.id_data.name in _syncing or not props.valid_equation:
+        return
+    try:
+        poly = expand(props.valid_equation, {p.name: p.value for p in props.params})
+    except EquationError as exc:
+        props.error_message = str(exc)
+        _tag_redraw()
+        return
+    if props.equation == props.valid_equation:
+        props.error_message = ""
+    props.use_coefficients = False
+    write_coefficients(props, poly.to_array())
+    props.degree_value = poly.degree
+    _tag_redraw()
+
+
+def _on_coefficient(self, context):
+    props = self.id_data.algebraic_surface
+    if self.id_data.name in _syncing:
+        return
+    props.use_coefficients = True
+    _tag_redraw()
+
+
+def _on_volume(self, context):
+    _update_display(self)
+    _tag_redraw()
+
+
+def _on_look(self, context):
+    _tag_redraw()
+
+
+class AlgebraicSurfaceParam(bpy.types.PropertyGroup):
+    name: StringProperty(name="Name")
+    value: FloatProperty(name="Value", default=1.0, soft_min=-10.0, soft_max=10.0, update=_on_param)
+    min: FloatProperty(name="Min", default=-10.0)
+    max: FloatProperty(name="Max", default=10.0)
+
+
+class AlgebraicSurfaceCoefficient(bpy.types.PropertyGroup):
+    i: IntProperty(name="x exponent", min=0)
+    j: IntProperty(name="y exponent", min=0)
+    k: IntProperty(name="z exponent", min=0)
+    value: FloatProperty(name="Coefficient", update=_on_coefficient)
+
+
+def _root_finder_items(self, context):
+    return [(name, name, f.summary) for name, f in generator.ROOT_FINDERS.items()]
+
+
+class AlgebraicSurfaceProps(bpy.types.PropertyGroup):
+    is_surface: BoolProperty(name="Is Algebraic Surface", default=False, options={"HIDDEN"})
+    equation: StringProperty(
+        name="Equation", description="f(x, y, z) = 0", default="x^2+y^2+z^2-1", update=_on_equation
+    )
+    valid_equation: StringProperty(options={"HIDDEN"})
+    error_message: StringProperty(options={"HIDDEN"})
+    degree_value: IntProperty(options={"HIDDEN"})
+    error: StringProperty(name="Error", get=lambda self: self.error_message)
+    degree: IntProperty(name="Degree", get=lambda self: self.degree_value)
+    radius: FloatProperty(
+        name="Radius", description="View volume radius", default=1.0, min=1e-6, soft_max=100.0,
+        update=_on_volume, unit="LENGTH",
+    )
+    clip: EnumProperty(
+        name="Volume",
+        items=[("SPHERE", "Sphere", "|p| <= R"), ("BOX", "Box", "max |p_i| <= R")],
+        default="SPHERE",
+        update=_on_volume,
+    )
+    params: CollectionProperty(type=AlgebraicSurfaceParam)
+    coefficients: CollectionProperty(type=AlgebraicSurfaceCoefficient)
+    coefficient_index: IntProperty(options={"HIDDEN"})
+    use_coefficients: BoolProperty(
+        name="Use Edited Coefficients",
+        description="Draw the edited monomial coefficients instead of the equation",
+        default=False,
+        update=_on_look,
+    )
+    front_color: FloatVectorProperty(
+        name="Front", subtype="COLOR", size=4, min=0.0, max=1.0, default=(0.95, 0.62, 0.18, 1.0),
+        update=_on_look,
+    )
+    back_color: FloatVectorProperty(
+        name="Back", subtype="COLOR", size=4, min=0.0, max=1.0, default=(0.25, 0.45, 0.85, 1.0),
+        update=_on_look,
+    )
+    root_finder: EnumProperty(name="Root Finder", items=_root_finder_items, update=_on_look)
+    quality: IntProperty(
+        name="Max Subdivision Level", description="Deepest subdivision of the root finder",
+        default=20, min=4, max=30, update=_on_look,
+    )
+
+    def surface(self):
+        """The last valid surface (core.Surface), cached; None before any valid equation."""
+        return surface_cache.surface_for(self)
+
+
+CLASSES = (AlgebraicSurfaceParam, AlgebraicSurfaceCoefficient, AlgebraicSurfaceProps)
+
+
+def register_properties():
+    bpy.types.Object.algebraic_surface = bpy.props.PointerProperty(type=AlgebraicSurfaceProps)
+
+
+def unregister_properties():
+    del bpy.types.Object.algebraic_surface

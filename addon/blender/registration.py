@@ -1,0 +1,48 @@
+"""One registration list; handlers and the draw callback are installed and removed here."""
+
+import bpy
+from bpy.app.handlers import persistent
+
+from . import drawing, operators, properties, surface_cache, ui
+
+CLASSES = properties.CLASSES + operators.CLASSES + ui.CLASSES
+
+_draw_handle = None
+
+
+@persistent
+def _on_load(_):
+    surface_cache.clear()
+    drawing.reset()
+    _tag_all()
+
+
+def _tag_all():
+    properties._tag_redraw()
+
+
+def register():
+    global _draw_handle
+    for cls in CLASSES:
+        bpy.utils.register_class(cls)
+    properties.register_properties()
+    bpy.types.VIEW3D_MT_add.append(ui.add_menu)
+    if _on_load not in bpy.app.handlers.load_post:
+        bpy.app.handlers.load_post.append(_on_load)
+    if _draw_handle is None:
+        _draw_handle = bpy.types.SpaceView3D.draw_handler_add(drawing.draw_handler, (), "WINDOW", "POST_VIEW")
+
+
+def unregister():
+    global _draw_handle
+    if _draw_handle is not None:
+        bpy.types.SpaceView3D.draw_handler_remove(_draw_handle, "WINDOW")
+        _draw_handle = None
+    if _on_load in bpy.app.handlers.load_post:
+        bpy.app.handlers.load_post.remove(_on_load)
+    bpy.types.VIEW3D_MT_add.remove(ui.add_menu)
+    properties.unregister_properties()
+    for cls in reversed(CLASSES):
+        bpy.utils.unregister_class(cls)
+    surface_cache.clear()
+    drawing.reset()

@@ -1,0 +1,60 @@
+"""From an object's properties to a core Surface, cached by everything that defines it.
+
+Animated parameters and coefficients change without update callbacks, so the draw code asks
+for the surface every frame; the key makes that cheap when nothing changed.
+"""
+
+from collections import OrderedDict
+
+import numpy as np
+
+from ..core.parser import EquationError
+from ..core.surface import Surface
+
+_MAX_ENTRIES = 64
+_surfaces = OrderedDict()
+_last_valid = {}
+
+
+def surface_key(props):
+    if props.use_coefficients:
+        source = ("coefficients", tuple((c.i, c.j, c.k, c.value) for c in props.coefficients))
+    else:
+        source = ("equation", props.valid_equation, tuple((p.name, p.value) for p in props.params))
+    return source + (props.radius, props.clip)
+
+
+def _build(props):
+    clip = props.clip.lower()
+    if props.use_coefficients:
+        d = max((c.i + c.j + c.k for c in props.coefficients), default=0)
+        mono = np.zeros((d + 1,) * 3)
+        for c in props.coefficients:
+            mono[c.i, c.j, c.k] += c.value
+        return Surface("", {}, props.radius, clip, monomials=mono)
+    return Surface(props.valid_equation, {p.name: p.value for p in props.params}, props.radius, clip)
+
+
+def surface_for(props):
+    """The surface now, or the last valid one of this object; None if there never was one."""
+    owner = props.id_data
+    ident = owner.original.name if hasattr(owner, "original") else owner.name
+    if not props.valid_equation and not props.use_coefficients:
+        return None
+    key = surface_key(props)
+    surface = _surfaces.get(key)
+    if surface is None:
+        try:
+            surface = _build(props)
+        except EquationError:
+            return _last_valid.get(ident)
+        _surfaces[key] = surface
+        if len(_surfaces) > _MAX_ENTRIES:
+            _surfaces.popitem(last=False)
+    _last_valid[ident] = surface
+    return surface
+
+
+def clear():
+    _surfaces.clear()
+    _last_valid.clear()

@@ -51,7 +51,7 @@ test-fast: setup
 	$(PY) -m pytest -q blender_tests
 
 test-bpy42: setup-bpy42 zip
-	ALGEBRAIC_SURFACES_ONLY_BLENDER=1 $(VENV42)/bin/python -m pytest -q blender_tests
+	$(VENV42)/bin/python -m pytest -q blender_tests/test_blender_*.py
 
 test: lint zip
 	$(PY) -m pytest -q blender_tests

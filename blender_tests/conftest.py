@@ -1,4 +1,3 @@
-import os
 import sys
 from pathlib import Path
 
@@ -17,17 +16,12 @@ def _has_bpy():
 
 
 def pytest_collection_modifyitems(config, items):
-    only_blender = os.environ.get("ALGEBRAIC_SURFACES_ONLY_BLENDER") == "1"
+    if _has_bpy():
+        return
     skip_bpy = pytest.mark.skip(reason="bpy is not importable in this interpreter")
-    keep = []
     for item in items:
-        is_blender = "blender" in item.keywords
-        if only_blender and not is_blender:
-            continue
-        if is_blender and not _has_bpy():
+        if "blender" in item.keywords:
             item.add_marker(skip_bpy)
-        keep.append(item)
-    items[:] = keep
 
 
 @pytest.fixture(scope="session")
@@ -35,3 +29,26 @@ def gl_renderer():
     from addon.render_moderngl import ModernglRenderer
 
     return ModernglRenderer()
+
+
+@pytest.fixture(scope="session")
+def blender():
+    """bpy with a GPU context and the add-on registered from the checkout."""
+    import bpy
+
+    from addon.blender import headless
+
+    headless.ensure_gpu()
+    headless.ensure_registered()
+    return bpy
+
+
+@pytest.fixture
+def clean_scene(blender):
+    """An empty scene for each Blender test (Molecular Nodes style)."""
+    bpy = blender
+    bpy.ops.wm.read_homefile(use_empty=True)
+    from addon.blender import headless
+
+    headless.ensure_registered()
+    yield bpy

@@ -4,6 +4,7 @@ import time
 
 import numpy as np
 
+
 def ensure_gpu():
     """Background Blender has no GPU context until one is made (see the project brief)."""
     import bpy

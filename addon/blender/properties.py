@@ -162,8 +162,13 @@ class AlgebraicSurfaceProps(bpy.types.PropertyGroup):
     error: StringProperty(name="Error", get=lambda self: self.error_message)
     degree: IntProperty(name="Degree", get=lambda self: self.degree_value)
     radius: FloatProperty(
-        name="Radius", description="View volume radius", default=1.0, min=1e-6, soft_max=100.0,
-        update=_on_volume, unit="LENGTH",
+        name="Radius",
+        description="View volume radius",
+        default=1.0,
+        min=1e-6,
+        soft_max=100.0,
+        update=_on_volume,
+        unit="LENGTH",
     )
     clip: EnumProperty(
         name="Volume",
@@ -181,17 +186,31 @@ class AlgebraicSurfaceProps(bpy.types.PropertyGroup):
         update=_on_look,
     )
     front_color: FloatVectorProperty(
-        name="Front", subtype="COLOR", size=4, min=0.0, max=1.0, default=(0.95, 0.62, 0.18, 1.0),
+        name="Front",
+        subtype="COLOR",
+        size=4,
+        min=0.0,
+        max=1.0,
+        default=(0.95, 0.62, 0.18, 1.0),
         update=_on_look,
     )
     back_color: FloatVectorProperty(
-        name="Back", subtype="COLOR", size=4, min=0.0, max=1.0, default=(0.25, 0.45, 0.85, 1.0),
+        name="Back",
+        subtype="COLOR",
+        size=4,
+        min=0.0,
+        max=1.0,
+        default=(0.25, 0.45, 0.85, 1.0),
         update=_on_look,
     )
     root_finder: EnumProperty(name="Root Finder", items=_root_finder_items, update=_on_look)
     quality: IntProperty(
-        name="Max Subdivision Level", description="Deepest subdivision of the root finder",
-        default=20, min=4, max=30, update=_on_look,
+        name="Max Subdivision Level",
+        description="Deepest subdivision of the root finder",
+        default=20,
+        min=4,
+        max=30,
+        update=_on_look,
     )
 
     def surface(self):

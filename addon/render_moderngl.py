@@ -44,12 +44,11 @@ class ModernglRenderer:
         program, vao = self.cache.get(key)
         near, far = camera.clip_range(surface.radius, surface.clip)
         data = uniforms.pack(
-            surface.bernstein(),
-            surface.barycentric_matrix(),
+            surface,
+            generator.domain_of(key),
             np.diag([surface.radius] * 3 + [1.0]),
             camera.view_matrix(),
             camera.projection_matrix(near, far),
-            surface.clip,
             front or uniforms.DEFAULT_FRONT,
             back or uniforms.DEFAULT_BACK,
         )

@@ -2,10 +2,10 @@
 
 import numpy as np
 import pytest
+from blender_helpers import add_surface, camera_for, hit_agreement, render
 
 from addon.core import presets, reference
 from addon.core.surface import Surface
-from blender_helpers import add_surface, camera_for, hit_agreement, render
 
 pytestmark = pytest.mark.blender
 

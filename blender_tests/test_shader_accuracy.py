@@ -40,21 +40,8 @@ def views(radius):
     )
 
 
-# Float32 limits known today (single enclosing tetrahedron, see issue 5): the Bernstein
-# coefficients over it are 200-1200 times larger than f in the volume for these, and the
-# median depth error measured 1.4e-5 R (Dervish, box) and 2e-4 R (Barth sextic).
-KNOWN_GAPS = {("dervish", "box"), ("barth_sextic", "sphere"), ("barth_sextic", "box")}
-CASES = [
-    pytest.param(
-        name,
-        clip,
-        marks=[pytest.mark.xfail(strict=True, reason="float32 conditioning")]
-        if (name, clip) in KNOWN_GAPS
-        else [],
-    )
-    for name in ["sphere", "torus", "kummer", "dervish", "barth_sextic"]
-    for clip in ["sphere", "box"]
-]
+CASES = [(name, clip) for name in ["sphere", "torus", "kummer", "dervish", "barth_sextic"]
+         for clip in ["sphere", "box"]]  # fmt: skip
 
 
 @pytest.mark.parametrize("name, clip", CASES)

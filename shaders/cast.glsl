@@ -1,4 +1,5 @@
-/* One ray: volume clip, blossom (ray_coefficients), first root, depth and colour. */
+/* One ray: volume clip, the domain's pieces in order (blossom, first root), then depth and
+ * colour at the first hit. */
 
 bool cast_surface(vec4 clip, out vec4 color, out float distance, out float frag_depth)
 {
@@ -8,13 +9,29 @@ bool cast_surface(vec4 clip, out vec4 color, out float distance, out float frag_
   if (!clip_to_volume(ray, t0, t1)) {
     return false;
   }
-  float c[DEGREE + 1];
-  ray_coefficients(barycentric(ray.start + t0 * ray.dir), barycentric(ray.start + t1 * ray.dir), c);
-  float s = first_root(c);
-  if (s < 0.0) {
+  float cuts[6];
+  int count = domain_cuts(ray, t0, t1, cuts);
+  bool found = false;
+  float t_hit = 0.0;
+  for (int i = 0; i + 1 < count && !found; i++) {
+    float a = cuts[i];
+    float b = cuts[i + 1];
+    if (b > a) {
+      int block = locate_tetrahedron(ray.start + (0.5 * (a + b)) * ray.dir);
+      float c[DEGREE + 1];
+      ray_coefficients(block, barycentric(block, ray.start + a * ray.dir),
+                       barycentric(block, ray.start + b * ray.dir), c);
+      float s = first_root(c);
+      if (s >= 0.0) {
+        found = true;
+        t_hit = mix(a, b, s);
+      }
+    }
+  }
+  if (!found) {
     return false;
   }
-  vec3 hit = ray.start + mix(t0, t1, s) * ray.dir;
+  vec3 hit = ray.start + t_hit * ray.dir;
   vec3 grad_q = gradient_q(hit);
   mat3 world_from_q = mat3(surf.world_from_q);
   vec3 grad_world = transpose(inverse(world_from_q)) * grad_q;

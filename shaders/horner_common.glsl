@@ -1,8 +1,8 @@
 /* Coefficient access shared by the Horner blossom and the gradient. */
 
-float bernstein_coefficient(int index)
+float bernstein_coefficient(int block, int index)
 {
-  return surf.coef[index / 4][index % 4];
+  return surf.coef[block * COEF_VEC4S + index / 4][index % 4];
 }
 
 /* The degree comes from the uniform block: a compile-time bound would let compilers unroll

@@ -69,7 +69,7 @@ bool clip_to_volume(Ray ray, out float t0, out float t1)
   return t1 > t0;
 }
 
-vec4 barycentric(vec3 q)
+vec4 barycentric(int block, vec3 q)
 {
-  return surf.bary_from_q * vec4(q, 1.0);
+  return surf.bary_from_q[block] * vec4(q, 1.0);
 }

@@ -6,12 +6,12 @@ struct SurfaceData {
   mat4 q_from_view;   /* inverse of view matrix * object matrix * radius */
   mat4 projection;    /* the view's projection (OpenGL clip space) */
   mat4 world_from_q;  /* object matrix * radius */
-  mat4 bary_from_q;   /* rows: barycentric coordinates of the enclosing tetrahedron */
   vec4 eye_q;         /* camera position in q */
   vec4 front_color;   /* rgb, a */
   vec4 back_color;
   vec4 light_key;     /* world direction towards the key light, w: intensity */
   vec4 light_fill;    /* world direction towards the fill light, w: intensity */
   vec4 options;       /* x: box clip (1) or sphere (0), y: output (0 colour, 1 distance), z: degree */
-  vec4 coef[COEF_VEC4S];
+  mat4 bary_from_q[TETRAHEDRA]; /* barycentric coordinates on each domain tetrahedron */
+  vec4 coef[COEF_VEC4S * TETRAHEDRA]; /* Bernstein coefficients, one block per tetrahedron */
 };

@@ -55,7 +55,7 @@ def compile_shader(key):
     from gpu_extras.batch import batch_for_shader
 
     info = gpu.types.GPUShaderCreateInfo()
-    info.typedef_source(generator.surface_data_typedef(key.degree))
+    info.typedef_source(generator.surface_data_typedef(key.degree, generator.domain_of(key)))
     info.uniform_buf(0, "SurfaceData", "surf")
     info.vertex_in(0, "VEC3", "position")
     iface = gpu.types.GPUStageInterfaceInfo("algebraic_surface_iface")
@@ -84,15 +84,14 @@ def _matrix(m):
     return np.array([list(row) for row in m], float)
 
 
-def block_data(surface, props, object_matrix, view, projection, output_distance=False):
+def block_data(surface, key, props, object_matrix, view, projection, output_distance=False):
     world_from_q = _matrix(object_matrix) @ np.diag([surface.radius] * 3 + [1.0])
     return uniforms.pack(
-        surface.bernstein(),
-        surface.barycentric_matrix(),
+        surface,
+        generator.domain_of(key),
         world_from_q,
         _matrix(view),
         _matrix(projection),
-        surface.clip,
         tuple(props.front_color),
         tuple(props.back_color),
         output_distance,
@@ -106,7 +105,7 @@ def draw_surface(ident, surface, props, object_matrix, view, projection, output_
     st = state()
     key = shader_key(props, surface.degree)
     shader, batch = st.cache.get(key)
-    data = block_data(surface, props, object_matrix, view, projection, output_distance)
+    data = block_data(surface, key, props, object_matrix, view, projection, output_distance)
     ubo = st.ubos.get(ident)
     if ubo is None or ubo[0] != data.nbytes:
         ubo = (data.nbytes, gpu.types.GPUUniformBuf(data))

@@ -147,8 +147,7 @@ class AlgebraicSurfaceCoefficient(bpy.types.PropertyGroup):
     value: FloatProperty(name="Coefficient", update=_on_coefficient)
 
 
-def _root_finder_items(self, context):
-    return [(name, name, f.summary) for name, f in generator.ROOT_FINDERS.items()]
+_ROOT_FINDER_ITEMS = [(name, name, f.summary) for name, f in generator.ROOT_FINDERS.items()]
 
 
 class AlgebraicSurfaceProps(bpy.types.PropertyGroup):
@@ -203,7 +202,9 @@ class AlgebraicSurfaceProps(bpy.types.PropertyGroup):
         default=(0.25, 0.45, 0.85, 1.0),
         update=_on_look,
     )
-    root_finder: EnumProperty(name="Root Finder", items=_root_finder_items, update=_on_look)
+    root_finder: EnumProperty(
+        name="Root Finder", items=_ROOT_FINDER_ITEMS, default=generator.DEFAULT_ROOT_FINDER, update=_on_look
+    )
     quality: IntProperty(
         name="Max Subdivision Level",
         description="Deepest subdivision of the root finder",

@@ -171,3 +171,34 @@ def bernstein_eval(c, t):
     while c.shape[-1] > 1:
         c = (1 - t) * c[..., :-1] + t * c[..., 1:]
     return c[..., 0]
+
+
+# The cube [-1, 1]^3 as five tetrahedra: a regular one on the even corners and four corner
+# ones; corner m is the part of the cube where CUBE_CORNERS[m] . q >= 1.
+CUBE_CORNERS = np.array([[-1.0, -1.0, -1.0], [-1.0, 1.0, 1.0], [1.0, -1.0, 1.0], [1.0, 1.0, -1.0]])
+_EVEN = np.array([[1.0, 1.0, 1.0], [1.0, -1.0, -1.0], [-1.0, 1.0, -1.0], [-1.0, -1.0, 1.0]])
+
+
+def cube_tetrahedra():
+    """Vertices (5, 4, 3): four corner tetrahedra (corner m first), then the central one.
+
+    Conditioning: a single tetrahedron around the unit sphere reaches 3 from the centre (5.2
+    around the cube), and the Bernstein coefficients grow like that ratio to the d-th power
+    relative to f in the volume; these five never leave the cube (sqrt 3 at most), which
+    leaves float32 some 3^d/sqrt(3)^d = 3^(d/2) times more digits (243 at degree 10).
+    """
+    tets = []
+    for corner in CUBE_CORNERS:
+        neighbours = [v for v in _EVEN if np.sum(v != corner) == 1]
+        tets.append(np.array([corner, *neighbours]))
+    tets.append(_EVEN.copy())
+    return np.array(tets)
+
+
+def cube_tetrahedron_of(points):
+    """Index (0..4) of the cube tetrahedron holding each point (..., 3)."""
+    points = np.asarray(points, float)
+    index = np.full(points.shape[:-1], 4)
+    for m, corner in enumerate(CUBE_CORNERS):
+        index = np.where(points @ corner > 1.0, m, index)
+    return index

@@ -4,11 +4,17 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .bernstein import barycentric_matrix, enclosing_tetrahedron, monomial_to_bernstein
+from .bernstein import (
+    barycentric_matrix,
+    cube_tetrahedra,
+    enclosing_tetrahedron,
+    monomial_to_bernstein,
+)
 from .parser import EquationError
 from .polynomial import expand
 
 CLIPS = ("sphere", "box")
+DOMAINS = ("tetrahedron", "cube")  # one enclosing tetrahedron (the seed's) or the cube's five
 
 
 @dataclass
@@ -41,25 +47,35 @@ class Surface:
         i, j, k = np.indices((d + 1,) * 3)
         return self.monomials * float(self.radius) ** (i + j + k)
 
-    def bernstein(self):
-        """Bernstein coefficients over the enclosing tetrahedron in q = p / R, max |b| = 1.
+    def domain_tetrahedra(self, domain="tetrahedron"):
+        """Vertices (n, 4, 3) in q of the tetrahedra the Bernstein form lives on."""
+        if domain == "cube":
+            return cube_tetrahedra()
+        return enclosing_tetrahedron(1.0, self.clip)[None]
 
-        Scaling f by a positive constant keeps its zero set and sign, and keeps float32 on the
-        GPU far from overflow whatever R and the coefficients are.
-        """
-        cached = getattr(self, "_bernstein", None)
-        if cached is not None and cached[0] == (self.clip, self.radius):
-            return cached[1]
-        verts = enclosing_tetrahedron(1.0, self.clip)
-        b = monomial_to_bernstein(self.normalized_monomials(), verts, self.degree)
-        peak = np.max(np.abs(b))
-        b = b / peak if peak > 0 else b
-        self._bernstein = ((self.clip, self.radius), b)
-        return b
+    def bernstein_blocks(self, domain="tetrahedron"):
+        """Bernstein coefficients on each tetrahedron of the domain, one common scale so that
+        max |b| = 1 (a positive factor keeps the zero set and keeps float32 far from overflow,
+        whatever R and the coefficients are)."""
+        cache = self.__dict__.setdefault("_bernstein", {})
+        key = (domain, self.clip, self.radius)
+        if key not in cache:
+            mono = self.normalized_monomials()
+            blocks = [monomial_to_bernstein(mono, t, self.degree) for t in self.domain_tetrahedra(domain)]
+            peak = max(float(np.max(np.abs(b))) for b in blocks)
+            cache[key] = [b / peak if peak > 0 else b for b in blocks]
+        return cache[key]
+
+    def bernstein(self):
+        """Bernstein coefficients over the enclosing tetrahedron in q = p / R."""
+        return self.bernstein_blocks("tetrahedron")[0]
+
+    def barycentric_matrices(self, domain="tetrahedron"):
+        """M (n, 4, 4): beta = M @ (q, 1) in normalized coordinates q = p / R."""
+        return np.array([barycentric_matrix(t) for t in self.domain_tetrahedra(domain)])
 
     def barycentric_matrix(self):
-        """M (4, 4): beta = M @ (q, 1) in normalized coordinates q = p / R."""
-        return barycentric_matrix(enclosing_tetrahedron(1.0, self.clip))
+        return self.barycentric_matrices("tetrahedron")[0]
 
 
 def _trim(c):

@@ -76,7 +76,7 @@ def ray_coefficients(d, style):
     body = {"shared": shared_unrolled, "seed": seed_unrolled}[style](d)
     head = [
         f"/* Blossom of degree {d} along the ray ({style}): c_k = B(f)(alpha^(d-k), gamma^k). */",
-        "void ray_coefficients(vec4 alpha, vec4 gamma, out float c[DEGREE + 1])",
+        "void ray_coefficients(int block, vec4 alpha, vec4 gamma, out float c[DEGREE + 1])",
         "{",
     ]
     return "\n".join(head + body + ["}"])

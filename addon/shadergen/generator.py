@@ -29,6 +29,7 @@ class RootFinder:
     name: str
     source: str
     blossom: str  # one of BLOSSOMS
+    domain: str  # "tetrahedron" (one, the seed's) or "cube" (five inside the volume's cube)
     settings: dict = field(default_factory=dict)
     max_degree: int = MAX_DEGREE
     summary: str = ""
@@ -39,6 +40,7 @@ ROOT_FINDERS = {
         "seed",
         "root_seed.glsl",
         "seed",
+        "tetrahedron",
         {"SEED_MAX_LEVEL": 18},
         SEED_MAX_DEGREE,
         "the paper's midpoint subdivision to a fixed level, literal unrolled blossom",
@@ -47,6 +49,7 @@ ROOT_FINDERS = {
         "isolate",
         "root_isolate.glsl",
         "horner",
+        "cube",
         {"ISOLATE_MAX_LEVEL": 20, "ISOLATE_ITERATIONS": 40, "ISOLATE_TOLERANCE": 2e-7},
         MAX_DEGREE,
         "subdivide until one sign change, then Illinois regula falsi; Horner blossom",
@@ -121,7 +124,6 @@ def fragment_source(key):
     defines = [
         _define("DEGREE", d),
         _define("COEF_COUNT", coefficient_count(d)),
-        _define("COEF_VEC4S", (coefficient_count(d) + 3) // 4),
     ]
     defines += [_define(k, v) for k, v in key.settings]
     if finder.name == "seed":
@@ -136,9 +138,10 @@ def fragment_source(key):
         parts.append("#version 330 core")
     parts += header + defines
     if key.target == "moderngl":
-        parts += [read_shader("surface_data.glsl"), read_shader("host_moderngl.glsl")]
+        parts += [surface_data_typedef(d, finder.domain), read_shader("host_moderngl.glsl")]
     parts += [
         read_shader("ray.glsl"),
+        read_shader(f"domain_{finder.domain}.glsl"),
         read_shader("bernstein1d.glsl"),
         read_shader("horner_common.glsl"),
         read_shader("blossom_horner.glsl") if style == "horner" else blossom.ray_coefficients(d, style),
@@ -151,11 +154,23 @@ def fragment_source(key):
     return "\n\n".join(parts) + "\n"
 
 
-def surface_data_typedef(degree):
-    """The SurfaceData struct for a host that declares it separately (Blender)."""
+def tetrahedron_count(domain):
+    return 5 if domain == "cube" else 1
+
+
+def surface_data_typedef(degree, domain):
+    """The SurfaceData struct and the sizes it needs (Blender declares it separately)."""
     return "\n".join(
-        [_define("COEF_VEC4S", (coefficient_count(degree) + 3) // 4), read_shader("surface_data.glsl")]
+        [
+            _define("COEF_VEC4S", (coefficient_count(degree) + 3) // 4),
+            _define("TETRAHEDRA", tetrahedron_count(domain)),
+            read_shader("surface_data.glsl"),
+        ]
     )
+
+
+def domain_of(key):
+    return ROOT_FINDERS[key.root_finder].domain
 
 
 class ProgramCache:

@@ -18,26 +18,25 @@ def camera_lights(view_matrix):
 
 
 def pack(
-    bernstein,
-    bary_from_q,
+    surface,
+    domain,
     world_from_q,
     view_matrix,
     projection_matrix,
-    clip="sphere",
     front=DEFAULT_FRONT,
     back=DEFAULT_BACK,
     output_distance=False,
 ):
     """float32 array of the block for one surface seen by one camera."""
     world_from_q = np.asarray(world_from_q, float)
-    degree = bernstein.shape[0] - 1
+    degree = surface.degree
+    clip = surface.clip
     clip_from_q = projection_matrix @ view_matrix @ world_from_q
     q_from_view = np.linalg.inv(view_matrix @ world_from_q)
     eye_world = np.linalg.inv(view_matrix)[:, 3]
     eye_q = np.linalg.solve(world_from_q, eye_world)
     key, fill = camera_lights(view_matrix)
     mats = [clip_from_q, q_from_view, np.asarray(projection_matrix, float), world_from_q]
-    mats.append(np.asarray(bary_from_q, float))
     parts = [m.T.reshape(-1) for m in mats]  # std140 mat4: column-major
     parts += [
         np.array([*eye_q[:3] / eye_q[3], 1.0]),
@@ -47,13 +46,8 @@ def pack(
         np.array([*fill, 0.3]),
         np.array([1.0 if clip == "box" else 0.0, 1.0 if output_distance else 0.0, degree, 0.0]),
     ]
-    coef = packed_coefficients(bernstein)
-    coef = np.concatenate([coef, np.zeros((-len(coef)) % 4)])
-    parts.append(coef)
+    parts += [m.T.reshape(-1) for m in surface.barycentric_matrices(domain)]
+    for block in surface.bernstein_blocks(domain):
+        coef = packed_coefficients(block)
+        parts.append(np.concatenate([coef, np.zeros((-len(coef)) % 4)]))
     return np.concatenate(parts).astype(np.float32)
-
-
-def block_size(degree):
-    from .generator import coefficient_count
-
-    return 4 * (80 + 24 + 4 * ((coefficient_count(degree) + 3) // 4))

@@ -41,6 +41,8 @@ class ModernglRenderer:
 
     def render(self, surface, camera, key, frames=1, front=None, back=None):
         """Colour (H, W, 4) uint8, distance (H, W) float32 with NaN on a miss, and timings."""
+        if key.degree != surface.degree:
+            raise ValueError(f"shader for degree {key.degree}, surface of degree {surface.degree}")
         program, vao = self.cache.get(key)
         near, far = camera.clip_range(surface.radius, surface.clip)
         data = uniforms.pack(

@@ -12,12 +12,14 @@ DEGREE_4_TO_12 = ["kummer", "dervish", "barth_sextic", "labs_septic", "endrass_o
                   "sarti_dodecic"]  # fmt: skip
 
 
-def cross_host_threshold(degree):
-    """99.9% (the issue's figure) up to degree 6. Above, float32-sensitive pixels at the
-    nodes differ between compilers: measured at 128x128, llvmpipe GL against lavapipe Vulkan,
-    Labs 99.93%, Endrass 99.90%, Barth decic 99.87%, Sarti 99.63%; so 99.5% is asserted there
-    (each engine agrees with the float64 reference on 99.5-99.97%)."""
-    return 0.999 if degree <= 6 else 0.995
+def cross_host_thresholds(degree):
+    """(hit agreement, share of depths within 1e-3 relative). The issue's 99.9% holds up to
+    degree 6. Above it, float32-sensitive pixels near the nodes (root pairs a few 1e-3
+    apart) differ between compilers. Measured at 128x128, llvmpipe GL against lavapipe
+    Vulkan: hits Labs 99.93%, Endrass 99.90%, Barth decic 99.87%, Sarti 99.63%; depths within
+    1e-3: Endrass 98.7%, Barth decic 98.6%, Sarti 97.5% (each engine alone is within 1e-3 of
+    the float64 reference on 97% of the pixels there)."""
+    return (0.999, 0.999) if degree <= 6 else (0.995, 0.97)
 
 
 @pytest.mark.parametrize("name", DEGREE_4_TO_12)
@@ -35,11 +37,11 @@ def test_offscreen_draw_matches_moderngl_renderer(clean_scene, name):
     _, depth, _ = render(cam, preset.radius, preset.clip)
     surface = preset.surface()
     _, gl_depth, _ = _renderer().render(surface, cam, generator.make_key(surface.degree))
-    threshold = cross_host_threshold(surface.degree)
-    assert hit_agreement(depth, gl_depth) >= threshold
+    hits, depths = cross_host_thresholds(surface.degree)
+    assert hit_agreement(depth, gl_depth) >= hits
     both = np.isfinite(depth) & np.isfinite(gl_depth)
     close = np.abs(depth[both] - gl_depth[both]) / gl_depth[both] < 1e-3
-    assert np.mean(close) >= threshold
+    assert np.mean(close) >= depths
 
 
 _gl = []

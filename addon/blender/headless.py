@@ -13,13 +13,26 @@ def ensure_gpu():
     if hasattr(gpu, "init"):
         gpu.init()
         return
-    scene = bpy.context.scene
-    engine, size = scene.render.engine, (scene.render.resolution_x, scene.render.resolution_y)
+    if getattr(ensure_gpu, "done", False):
+        return
+    # Older versions: one tiny Workbench render creates the context, in a scratch scene.
+    scene = bpy.data.scenes.new("algebraic_surfaces_gpu_init")
+    camera = bpy.data.objects.new("camera", bpy.data.cameras.new("camera"))
+    scene.collection.objects.link(camera)
+    scene.camera = camera
     scene.render.engine = "BLENDER_WORKBENCH"
     scene.render.resolution_x = scene.render.resolution_y = 4
-    bpy.ops.render.render()
-    scene.render.engine = engine
-    scene.render.resolution_x, scene.render.resolution_y = size
+    window_scene = bpy.context.window.scene if bpy.context.window else None
+    try:
+        bpy.ops.render.render(scene=scene.name)
+    finally:
+        data = camera.data
+        bpy.data.objects.remove(camera)
+        bpy.data.cameras.remove(data)
+        bpy.data.scenes.remove(scene)
+        if window_scene is not None:
+            bpy.context.window.scene = window_scene
+    ensure_gpu.done = True
 
 
 def ensure_registered():

@@ -133,10 +133,8 @@ def fragment_source(key):
         f" * degree {d}, root finder {finder.name} ({finder.summary}),",
         f" * blossom {style}, effects: {', '.join(key.effects) or 'none'}, target {key.target}. */",
     ]
-    parts = []
-    if key.target == "moderngl":
-        parts.append("#version 330 core")
-    parts += header + defines
+    parts = ["#version 330 core"] if key.target == "moderngl" else []
+    parts += ["\n".join(header), "\n".join(defines)]
     if key.target == "moderngl":
         parts += [surface_data_typedef(d, finder.domain), read_shader("host_moderngl.glsl")]
     parts += [

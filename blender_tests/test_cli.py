@@ -1,0 +1,124 @@
+"""The command line of shared/contract.md: verbs, exit codes, outputs."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from addon.core import presets, reference
+from addon.core.camera import Camera
+from addon.core.png import read_png
+from addon.core.surface import Surface
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def cli(*args, timeout=300):
+    return subprocess.run(
+        [sys.executable, "-m", "addon", *args], cwd=ROOT, capture_output=True, text=True, timeout=timeout
+    )
+
+
+def test_presets_lists_name_degree_title_per_line():
+    run = cli("presets")
+    assert run.returncode == 0
+    lines = run.stdout.strip().splitlines()
+    assert len(lines) == len(presets.all_presets()) >= 30
+    rows = {line.split("\t")[0]: line.split("\t") for line in lines}
+    assert rows["dervish"][1] == "5" and rows["sarti_dodecic"][1] == "12"
+
+
+def test_presets_json_has_the_contract_fields():
+    data = json.loads(cli("presets", "--json").stdout)
+    entry = next(p for p in data if p["name"] == "kummer")
+    assert set(entry) >= {"name", "title", "degree", "equation", "params", "radius", "clip"}
+    assert entry["params"] == {"mu": 1.5} and entry["degree"] == 4
+
+
+def test_render_writes_png_depth_and_stats_matching_the_reference(tmp_path):
+    run = cli(
+        "render", "--equation", "x^2+y^2+z^2-r^2", "--param", "r=0.8", "--radius", "1.2",
+        "--size", "64x48", "--eye", "3,-2,1", "--out", str(tmp_path / "a.png"),
+        "--depth", str(tmp_path / "a.npy"), "--stats", str(tmp_path / "a.json"), "--frames", "3",
+    )  # fmt: skip
+    assert run.returncode == 0, run.stderr
+    assert "a.png" in run.stdout
+    image = read_png(tmp_path / "a.png")
+    assert image.shape == (48, 64, 4)
+    depth = np.load(tmp_path / "a.npy")
+    assert depth.dtype == np.float32 and depth.shape == (48, 64)
+    cam = Camera((3.0, -2.0, 1.0), width=64, height=48)
+    truth = reference.render(Surface("x^2+y^2+z^2-0.64").monomials, cam, 1.2)
+    assert np.array_equal(np.isfinite(depth), truth.hit | (truth.ambiguous & np.isfinite(depth)))
+    assert np.nanmax(np.abs(depth - truth.depth)) < 1e-4
+    stats = json.loads((tmp_path / "a.json").read_text())
+    assert stats["degree"] == 2 and stats["frames"] == 3 and stats["size"] == [64, 48]
+    assert stats["engine"] == "moderngl" and stats["root_finder"] == "isolate"
+    assert stats["frame_ms_median"] > 0 and stats["compile_ms"] >= 0
+    assert isinstance(stats["effects"], list)
+
+
+def test_orthographic_view_and_box_clip(tmp_path):
+    run = cli(
+        "render", "--equation", "x+y+z", "--clip", "box", "--ortho", "3", "--size", "32x32",
+        "--out", str(tmp_path / "b.png"), "--depth", str(tmp_path / "b.npy"),
+    )  # fmt: skip
+    assert run.returncode == 0, run.stderr
+    depth = np.load(tmp_path / "b.npy")
+    cam = Camera((3.0, -2.0, 2.0), ortho_height=3.0, width=32, height=32)
+    truth = reference.render(Surface("x+y+z").monomials, cam, 1.0, "box")
+    ok = ~truth.ambiguous
+    assert np.array_equal(np.isfinite(depth)[ok], truth.hit[ok])
+
+
+def test_equation_starting_with_minus_is_accepted(tmp_path):
+    run = cli("render", "--equation", "-x^2-y^2-z^2+1", "--size", "16x16", "--out", str(tmp_path / "c.png"))
+    assert run.returncode == 0, run.stderr
+
+
+@pytest.mark.parametrize(
+    "args, fragment",
+    [
+        (["render", "--equation", "x^2+", "--out", "x.png"], "equation: column"),
+        (["render", "--equation", "x^2+a", "--out", "x.png"], "unknown parameter"),
+        (["render", "--preset", "nope", "--out", "x.png"], "unknown preset"),
+        (["render", "--equation", "x^2-1", "--size", "0x3", "--out", "x.png"], "size"),
+        (["render", "--equation", "x^2-1", "--eye", "1,2", "--out", "x.png"], "X,Y,Z"),
+        (["render", "--equation", "x^2-1", "--root-finder", "magic", "--out", "x.png"], "root finder"),
+        (["render", "--equation", "x^2-1", "--effects", "glitter", "--out", "x.png"], "effect"),
+        (["render", "--equation", "x^2-1"], "--out"),
+        (["render", "--jsurf", "/no/such/file.jsurf", "--out", "x.png"], "--jsurf"),
+        (["shader", "--equation", "(x+y+z)^400"], "exceeds the maximum"),
+        (["frobnicate"], "invalid choice"),
+    ],
+)
+def test_bad_input_exits_2_with_one_error_line(args, fragment):
+    run = cli(*args)
+    assert run.returncode == 2, (run.stdout, run.stderr)
+    lines = run.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error:") and fragment in lines[0], lines
+    assert "Traceback" not in run.stderr
+
+
+def test_shader_prints_the_generated_source_with_its_header():
+    run = cli("shader", "--preset", "dervish")
+    assert run.returncode == 0
+    assert "degree 5" in run.stdout and "root finder isolate" in run.stdout
+    assert "void main()" in run.stdout
+    blender = cli("shader", "--preset", "dervish", "--target", "blender")
+    assert "#version" not in blender.stdout and "frag_color" in blender.stdout
+
+
+def test_jsurf_file_renders_with_its_radius_and_parameters(tmp_path):
+    (tmp_path / "s.jsurf").write_text(
+        "surface_equation=x^2+y^2+z^2-a^2\nsurface_parameter_a=0.5\nscale_factor=0.0\n"
+        "camera_type=ORTHOGRAPHIC_CAMERA\ncamera_height=2.0\n"
+    )
+    run = cli("render", "--jsurf", str(tmp_path / "s.jsurf"), "--size", "32x32", "--out",
+              str(tmp_path / "s.png"), "--depth", str(tmp_path / "s.npy"))  # fmt: skip
+    assert run.returncode == 0, run.stderr
+    depth = np.load(tmp_path / "s.npy")
+    assert np.nanmin(depth) == pytest.approx(3.0 - 0.5, abs=5e-3)  # pixel centres miss the pole

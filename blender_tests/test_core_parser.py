@@ -58,6 +58,13 @@ def test_parameters_are_named_and_supplied_at_expansion():
         expand("a*x+b", {"a": 1})
 
 
+def test_expressions_without_variables_are_numbers_wherever_they_stand():
+    # found by the fuzzer: x^0 and x-x evaluate to numbers, so they may divide
+    assert coeffs("x/(x)^0") == {(1, 0, 0): 1}
+    with pytest.raises(EquationError, match="division by"):
+        expand("x/(x-x)")
+
+
 def test_cancellation_lowers_the_degree():
     assert expand("(x+1)^2 - x^2").degree == 1
 

@@ -16,8 +16,9 @@ bool cast_surface(vec4 clip, out vec4 color, out float distance, out float frag_
   for (int i = 0; i + 1 < count && !found; i++) {
     float a = cuts[i];
     float b = cuts[i + 1];
-    if (b > a) {
-      int block = locate_tetrahedron(ray.start + (0.5 * (a + b)) * ray.dir);
+    int block = locate_tetrahedron(ray.start + (0.5 * (a + b)) * ray.dir);
+    /* Coefficients of one sign bound f away from zero on the whole tetrahedron: skip it. */
+    if (b > a && surf.block_info[block].x > 0.5) {
       float c[DEGREE + 1];
       ray_coefficients(block, barycentric(block, ray.start + a * ray.dir),
                        barycentric(block, ray.start + b * ray.dir), c);

@@ -72,12 +72,9 @@ def compile_shader(key):
 
 
 def shader_key(props, degree):
-    settings = {}
-    if props.root_finder == "isolate":
-        settings["ISOLATE_MAX_LEVEL"] = props.quality
-    elif props.root_finder == "seed":
-        settings["SEED_MAX_LEVEL"] = props.quality
-    return generator.make_key(degree, props.root_finder or None, ("two_sided",), "blender", **settings)
+    name, scale = generator.QUALITY_SETTING[props.root_finder]
+    settings = {name: props.quality * scale}
+    return generator.make_key(degree, props.root_finder, ("two_sided",), "blender", **settings)
 
 
 def _matrix(m):

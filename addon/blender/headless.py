@@ -115,15 +115,14 @@ def render(surface, camera, key, frames=1, front=None, back=None):
     """CLI entry: returns colour, distance, frame times and the compile time in ms."""
     ensure_gpu()
     ensure_registered()
+    from ..shadergen import generator
     from . import drawing
 
     obj = surface_object(surface, front, back)
     props = obj.algebraic_surface
     props.root_finder = key.root_finder
-    settings = dict(key.settings)
-    level = settings.get("ISOLATE_MAX_LEVEL", settings.get("SEED_MAX_LEVEL"))
-    if level:
-        props.quality = level
+    name, scale = generator.QUALITY_SETTING[key.root_finder]
+    props.quality = dict(key.settings)[name] // scale
     rgba, distance, times = render_scene(camera, frames, surface.radius, surface.clip)
     compile_ms = sum(drawing.state().cache.compile_ms.values())
     return rgba, distance, times, compile_ms

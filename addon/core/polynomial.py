@@ -133,7 +133,8 @@ def _as_poly(value):
 
 
 class _Checker:
-    """Degree bound and cost estimate of each node, before any expansion."""
+    """(degree bound, term-count bound) of each node and the cost of the products, before any
+    expansion; a product of polynomials with m and n terms costs m * n coefficient products."""
 
     def __init__(self, params):
         self.params = params
@@ -141,52 +142,51 @@ class _Checker:
 
     def __call__(self, node, kids):
         if isinstance(node, Num):
-            return 0
+            return 0, 1
         if isinstance(node, Name):
             if node.name in VARIABLES:
-                return 1
-            if node.name in CONSTANTS:
-                return 0
-            if node.name not in self.params:
+                return 1, 1
+            if node.name not in CONSTANTS and node.name not in self.params:
                 raise EquationError(f"unknown parameter {node.name!r}", node.col)
-            return 0
+            return 0, 1
         if isinstance(node, Call):
-            if kids[0] > 0:
+            if kids[0][0] > 0:
                 raise EquationError(f"{node.func}() of an expression containing x, y or z", node.col)
-            return 0
+            return 0, 1
         if isinstance(node, Unary):
             return kids[0]
-        left, right = kids
+        (dl, nl), (dr, nr) = kids
         if node.op in "+-":
-            return max(left, right)
+            degree = max(dl, dr)
+            return degree, min(nl + nr, _n_monomials(degree))
         if node.op == "*":
-            self._charge(left, right, node.col)
-            return left + right
+            return self._product(dl, nl, dr, nr, node.col)
         if node.op == "/":
-            if right > 0:
+            if dr > 0:
                 raise EquationError("division by an expression containing x, y or z", node.col)
-            return left
-        if right > 0:
+            return dl, nl
+        if dr > 0:
             raise EquationError("exponent containing x, y or z", node.col)
         n = _constant_exponent(node.right, node.col)
-        degree = left * n
-        if degree > MAX_DEGREE:
-            raise EquationError(f"degree {degree} exceeds the maximum {MAX_DEGREE}", node.col)
-        # Binary powering: about log2(n) products of growing size.
-        for step in range(max(n.bit_length(), 1)):
-            part = min(left << step, degree)
-            self._add_cost(_n_monomials(part) ** 2, node.col)
-        return degree
+        if dl * n > MAX_DEGREE:
+            raise EquationError(f"degree {dl * n} exceeds the maximum {MAX_DEGREE}", node.col)
+        # Binary powering: squarings of the base, and products into the result.
+        result, base = (0, 1), (dl, nl)
+        while n:
+            if n & 1:
+                result = self._product(*result, *base, node.col)
+            n >>= 1
+            if n:
+                base = self._product(*base, *base, node.col)
+        return result
 
-    def _charge(self, da, db, col):
+    def _product(self, da, na, db, nb, col):
         if da + db > MAX_DEGREE:
             raise EquationError(f"degree {da + db} exceeds the maximum {MAX_DEGREE}", col)
-        self._add_cost(_n_monomials(da) * _n_monomials(db), col)
-
-    def _add_cost(self, cost, col):
-        self.cost += cost
+        self.cost += na * nb
         if self.cost > MAX_EXPANSION_COST:
             raise EquationError("equation too complex to expand (too many large products)", col)
+        return da + db, min(na * nb, _n_monomials(da + db))
 
 
 def _constant_exponent(node, col):
@@ -229,7 +229,14 @@ class _ConstEval:
             return _call(node, kids[0])
         if isinstance(node, Unary):
             return -kids[0] if node.op == "-" else kids[0]
-        return _binary(node, *kids)
+        return _constant_if_possible(_binary(node, *kids))
+
+
+def _constant_if_possible(value):
+    """A polynomial without x, y, z (x^0, x-x, ...) is a number: it may divide or be exponent."""
+    if isinstance(value, Poly) and value.degree <= 0:
+        return value.terms.get((0, 0, 0), 0)
+    return value
 
 
 def _call(node, arg):

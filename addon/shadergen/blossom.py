@@ -21,9 +21,12 @@ def _indices(m):
 
 
 def load_coefficients(d):
-    lines = [f"  /* Bernstein coefficients b_(a1,a2,a3) of degree {d}, a4 = {d} - a1 - a2 - a3 */"]
+    lines = [
+        f"  /* Bernstein coefficients b_(a1,a2,a3) of degree {d}, a4 = {d} - a1 - a2 - a3 */",
+        "  int base = block * COEF_VEC4S;",
+    ]
     for i, a in enumerate(_indices(d)):
-        lines.append(f"  float {_name('b', a)} = surf.coef[{i // 4}].{COMPONENTS[i % 4]};")
+        lines.append(f"  float {_name('b', a)} = surf.coef[base + {i // 4}].{COMPONENTS[i % 4]};")
     return lines
 
 

@@ -47,7 +47,11 @@ def pack(
         np.array([1.0 if clip == "box" else 0.0, 1.0 if output_distance else 0.0, degree, 0.0]),
     ]
     parts += [m.T.reshape(-1) for m in surface.barycentric_matrices(domain)]
-    for block in surface.bernstein_blocks(domain):
+    blocks = surface.bernstein_blocks(domain)
+    for block in blocks:
+        may_vanish = np.min(block) <= 0 <= np.max(block)
+        parts.append(np.array([1.0 if may_vanish else 0.0, 0.0, 0.0, 0.0]))
+    for block in blocks:
         coef = packed_coefficients(block)
         parts.append(np.concatenate([coef, np.zeros((-len(coef)) % 4)]))
     return np.concatenate(parts).astype(np.float32)

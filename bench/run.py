@@ -1,0 +1,266 @@
+"""`make bench`: what accuracy costs in time, and what each degree costs to compile.
+
+Everything runs on llvmpipe through the moderngl renderer, in one process, so the ratios
+(to the `seed` finder, measured in the same run) are what to read; absolute milliseconds are
+llvmpipe figures. Writes bench/compile_time.md, bench/accuracy_time.{md,json,png}.
+
+    python -m bench.run [--quick]
+"""
+
+import argparse
+import json
+import os
+import statistics
+import time
+from pathlib import Path
+
+os.environ.setdefault("MESA_SHADER_CACHE_DISABLE", "true")  # measure compiles, not cache hits
+
+import numpy as np  # noqa: E402
+
+from addon.core import presets, reference  # noqa: E402
+from addon.core.camera import Camera  # noqa: E402
+from addon.core.surface import Surface  # noqa: E402
+from addon.render_moderngl import ModernglRenderer  # noqa: E402
+from addon.shadergen import generator  # noqa: E402
+
+OUT = Path(__file__).resolve().parent
+SIZE = 128
+FRAMES = 3
+
+SURFACES = ["sphere", "cayley_cubic", "kummer", "dervish", "barth_sextic", "labs_septic",
+            "endrass_octic", "barth_decic", "sarti_dodecic", "chmutov_14", "chmutov_16"]  # fmt: skip
+
+SETTINGS = {
+    "seed": [{"SEED_MAX_LEVEL": n} for n in (12, 16, 18, 22)],
+    "subdiv": [{"SEED_MAX_LEVEL": n} for n in (12, 16, 18, 22)],
+    "isolate": [{"ISOLATE_MAX_LEVEL": n} for n in (10, 14, 20)]
+    + [{"ISOLATE_MAX_LEVEL": 20, "ISOLATE_TOLERANCE": 1e-4}],
+    "march": [{"MARCH_STEPS": n} for n in (16, 64, 256)],
+}
+DEFAULTS = {name: dict(f.settings) for name, f in generator.ROOT_FINDERS.items()}
+
+
+def camera_for(surface):
+    r = surface.radius
+    return Camera((3 * r, -2 * r, 2 * r), width=SIZE, height=SIZE)
+
+
+def timed_render(renderer, surface, camera, key):
+    _, depth, times = renderer.render(surface, camera, key, frames=FRAMES)
+    return depth, statistics.median(times)
+
+
+def isolated_wrong(wrong):
+    """Wrong pixels all of whose 8 neighbours are right: the "white dots"."""
+    padded = np.pad(wrong, 1)
+    neighbours = sum(
+        np.roll(np.roll(padded, di, 0), dj, 1)[1:-1, 1:-1]
+        for di in (-1, 0, 1)
+        for dj in (-1, 0, 1)
+        if di or dj
+    )
+    return int(np.sum(wrong & (neighbours == 0)))
+
+
+def accuracy(depth, ref, radius):
+    ok = ~ref.ambiguous
+    hit = np.isfinite(depth)
+    wrong = (hit != ref.hit) & ok
+    both = ok & hit & ref.hit
+    err = np.abs(depth[both] - ref.depth[both]) / radius
+    if err.size == 0:
+        err = np.array([0.0])
+    return {
+        "agreement": float(1 - wrong[ok].mean()),
+        "depth_err_median": float(np.median(err)),
+        "depth_err_p99": float(np.percentile(err, 99)),
+        "depth_err_max": float(err.max()),
+        "isolated_wrong": isolated_wrong(wrong),
+    }
+
+
+def accuracy_time(renderer, names):
+    rows = []
+    for name in names:
+        surface = presets.get(name).surface()
+        camera = camera_for(surface)
+        ref = reference.render(surface.monomials, camera, surface.radius, surface.clip)
+        baseline_name = "seed" if surface.degree <= generator.SEED_MAX_DEGREE else "isolate"
+        baseline_key = generator.make_key(surface.degree, baseline_name)
+        _, baseline_ms = timed_render(renderer, surface, camera, baseline_key)
+        for finder, settings_list in SETTINGS.items():
+            if surface.degree > generator.ROOT_FINDERS[finder].max_degree:
+                continue
+            for settings in settings_list:
+                key = generator.make_key(surface.degree, finder, **settings)
+                depth, ms = timed_render(renderer, surface, camera, key)
+                # the baseline again, right after, against drift on a shared machine
+                _, again = timed_render(renderer, surface, camera, baseline_key)
+                row = {
+                    "surface": name,
+                    "degree": surface.degree,
+                    "finder": finder,
+                    "settings": settings,
+                    "default": settings == DEFAULTS[finder],
+                    "frame_ms": ms,
+                    "baseline": baseline_name,
+                    "time_ratio": ms / statistics.mean([baseline_ms, again]),
+                    **accuracy(depth, ref, surface.radius),
+                }
+                rows.append(row)
+                print(
+                    f"{name:14s} {finder:8s} {_settings_text(settings):32s} x{row['time_ratio']:.2f} "
+                    f"agree {row['agreement']:.4f} med {row['depth_err_median']:.1e}",
+                    flush=True,
+                )
+    return rows
+
+
+def _settings_text(settings):
+    return ", ".join(f"{k.split('_', 1)[1].lower()}={v}" for k, v in settings.items())
+
+
+def compile_times(renderer, degrees):
+    rows = []
+    for d in degrees:
+        surface = Surface("x+y+z-0.2" if d == 1 else f"x^{d}+y^2+z^2-0.5")
+        camera = camera_for(surface)
+        row = {"degree": d}
+        for finder in ("seed", "subdiv", "isolate"):
+            if d > generator.ROOT_FINDERS[finder].max_degree:
+                continue
+            key = generator.make_key(d, finder)
+            start = time.perf_counter()
+            source = generator.fragment_source(key)
+            row[f"{finder}_generate_ms"] = (time.perf_counter() - start) * 1000
+            row[f"{finder}_lines"] = source.count("\n")
+            _, ms = timed_render(renderer, surface, camera, key)
+            row[f"{finder}_compile_ms"] = renderer.cache.compile_ms[key]
+            row[f"{finder}_frame_ms"] = ms
+        rows.append(row)
+        print(
+            f"degree {d:2d}: " + ", ".join(f"{k} {v:.0f}" for k, v in row.items() if k != "degree"),
+            flush=True,
+        )
+    return rows
+
+
+def write_compile_md(rows):
+    lines = [
+        "# Generation and compile time per degree (llvmpipe)",
+        "",
+        "`make bench` writes this file. Compile = program creation plus the first draw (drivers",
+        f"finish compiling there), Mesa's shader cache disabled; frame = median of {FRAMES} at "
+        f"{SIZE}x{SIZE}. `seed`: literal unrolled blossom; `subdiv`: shared-prefix unrolled",
+        "blossom; `isolate` (default): Horner blossom in loops, five tetrahedra.",
+        "",
+        "| degree | seed lines | seed compile ms | subdiv compile ms | isolate lines | isolate generate ms "
+        "| isolate compile ms | isolate/seed compile | isolate/seed frame |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    columns = [("seed_lines", "{:.0f}"), ("seed_compile_ms", "{:.0f}"), ("subdiv_compile_ms", "{:.0f}"),
+               ("isolate_lines", "{:.0f}"), ("isolate_generate_ms", "{:.1f}"), ("isolate_compile_ms", "{:.0f}")]  # fmt: skip
+    for r in rows:
+        cells = [str(r["degree"])] + [fmt.format(r[k]) if k in r else "—" for k, fmt in columns]
+        cells += [get_ratio(r, "compile"), get_ratio(r, "frame")]
+        lines.append("| " + " | ".join(cells) + " |")
+    (OUT / "compile_time.md").write_text("\n".join(lines) + "\n")
+
+
+def get_ratio(row, what):
+    a, b = row.get(f"isolate_{what}_ms"), row.get(f"seed_{what}_ms")
+    return f"{a / b:.2f}" if a is not None and b else "—"
+
+
+def write_accuracy(rows):
+    (OUT / "accuracy_time.json").write_text(json.dumps(rows, indent=1) + "\n")
+    lines = [
+        "# What accuracy costs: root finders against the float64 reference (llvmpipe)",
+        "",
+        f"`make bench` writes this file. {SIZE}x{SIZE} pixels, default view; time = median frame "
+        "time as a ratio to `seed` (default settings) measured in the same run (above degree 12, "
+        "where `seed` refuses, to `isolate`). Agreement: share of non-ambiguous pixels where hit/miss "
+        "matches the reference; depth errors relative to the radius; isolated = wrong pixels with 8 "
+        "right neighbours (white dots). **bold** = default setting.",
+        "",
+        "| surface | d | finder | settings | time ratio | agreement | depth median | p99 | max | isolated |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        name = f"**{r['finder']}**" if r["default"] else r["finder"]
+        lines.append(
+            f"| {r['surface']} | {r['degree']} | {name} | {_settings_text(r['settings'])} "
+            f"| {r['time_ratio']:.2f} ({r['baseline']}) | {r['agreement']:.4f} | {r['depth_err_median']:.1e} "
+            f"| {r['depth_err_p99']:.1e} | {r['depth_err_max']:.1e} | {r['isolated_wrong']} |"
+        )
+    lines += ["", _summary(rows)]
+    (OUT / "accuracy_time.md").write_text("\n".join(lines) + "\n")
+    _plot(rows)
+
+
+def _summary(rows):
+    """Geometric means over the surfaces up to degree 12, where every finder runs."""
+    out = ["## Summary (degrees 2-12, geometric means over surfaces)", "",
+           "| finder | settings | time ratio to seed | disagreeing pixels | depth median | isolated |",
+           "|---|---|---|---|---|---|"]  # fmt: skip
+    groups = {}
+    for r in rows:
+        if r["degree"] <= generator.SEED_MAX_DEGREE:
+            groups.setdefault((r["finder"], _settings_text(r["settings"])), []).append(r)
+    for (finder, text), items in groups.items():
+        time_ratio = _geomean([r["time_ratio"] for r in items])
+        wrong = _geomean([1 - r["agreement"] for r in items])
+        depth = _geomean([r["depth_err_median"] for r in items])
+        isolated = sum(r["isolated_wrong"] for r in items)
+        out.append(f"| {finder} | {text} | {time_ratio:.2f} | {wrong:.1e} | {depth:.1e} | {isolated} |")
+    return "\n".join(out)
+
+
+def _geomean(values):
+    return float(np.exp(np.mean(np.log(np.maximum(values, 1e-12)))))
+
+
+def _plot(rows):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 5))
+    low = [r for r in rows if r["degree"] <= generator.SEED_MAX_DEGREE]
+    for finder in SETTINGS:
+        points = {}
+        for r in low:
+            if r["finder"] == finder:
+                points.setdefault(_settings_text(r["settings"]), []).append(r)
+        xs, ys = [], []
+        for items in points.values():
+            xs.append(np.exp(np.mean(np.log([r["time_ratio"] for r in items]))))
+            ys.append(np.exp(np.mean(np.log([max(1 - r["agreement"], 1e-6) for r in items]))))
+        order = np.argsort(xs)
+        ax.plot(np.array(xs)[order], np.array(ys)[order], "o-", label=finder)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("frame time / seed frame time (geometric mean, degrees 2-12)")
+    ax.set_ylabel("share of pixels disagreeing with the float64 reference")
+    ax.set_title("What accuracy costs (llvmpipe, one run)")
+    ax.legend()
+    ax.grid(True, which="both", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(OUT / "accuracy_time.png", dpi=110)
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--quick", action="store_true", help="fewer surfaces and degrees")
+    args = parser.parse_args()
+    renderer = ModernglRenderer()
+    degrees = [1, 2, 4, 8, 12, 16, 24] if args.quick else list(range(1, 25))
+    write_compile_md(compile_times(renderer, degrees))
+    names = SURFACES[:5] if args.quick else SURFACES
+    write_accuracy(accuracy_time(renderer, names))
+
+
+if __name__ == "__main__":
+    main()

@@ -159,8 +159,14 @@ def write_compile_md(rows):
         "| isolate compile ms | isolate/seed compile | isolate/seed frame |",
         "|---|---|---|---|---|---|---|---|---|",
     ]
-    columns = [("seed_lines", "{:.0f}"), ("seed_compile_ms", "{:.0f}"), ("subdiv_compile_ms", "{:.0f}"),
-               ("isolate_lines", "{:.0f}"), ("isolate_generate_ms", "{:.1f}"), ("isolate_compile_ms", "{:.0f}")]  # fmt: skip
+    columns = [
+        ("seed_lines", "{:.0f}"),
+        ("seed_compile_ms", "{:.0f}"),
+        ("subdiv_compile_ms", "{:.0f}"),
+        ("isolate_lines", "{:.0f}"),
+        ("isolate_generate_ms", "{:.1f}"),
+        ("isolate_compile_ms", "{:.0f}"),
+    ]
     for r in rows:
         cells = [str(r["degree"])] + [fmt.format(r[k]) if k in r else "—" for k, fmt in columns]
         cells += [get_ratio(r, "compile"), get_ratio(r, "frame")]

@@ -13,7 +13,7 @@ class ModernglRenderer:
 
         self.moderngl = moderngl
         self.ctx = moderngl.create_standalone_context(backend="egl")
-        self.cache = generator.ProgramCache(self._compile)
+        self.cache = generator.ProgramCache(self._compile, self._release)
         self.vertex_source = generator.read_shader("vertex_moderngl.glsl")
         quad = np.array([-1, -1, 1, -1, -1, 1, 1, 1], dtype="f4")
         self.quad = self.ctx.buffer(quad.tobytes())
@@ -28,6 +28,17 @@ class ModernglRenderer:
         self._draw(self._framebuffer(1, 1), vao)
         self.ctx.finish()
         return program, vao
+
+    @staticmethod
+    def _release(entry):
+        program, vao = entry
+        vao.release()
+        program.release()
+
+    def _check(self):
+        error = self.ctx.error
+        if error != "GL_NO_ERROR":
+            raise RuntimeError(f"OpenGL error {error} while drawing")
 
     def _framebuffer(self, width, height):
         fb = self._targets.get((width, height))
@@ -67,6 +78,7 @@ class ModernglRenderer:
             self.ctx.finish()
             if frame:  # the first frame is the warm-up
                 times.append((time.perf_counter() - start) * 1000)
+        self._check()
         color = np.frombuffer(fb.color_attachments[0].read(), np.uint8)
         color = color.reshape(camera.height, camera.width, 4)[::-1]
         dist = np.frombuffer(fb.color_attachments[1].read(), np.float32)

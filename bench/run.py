@@ -114,6 +114,7 @@ def accuracy_time(renderer, names):
                     f"agree {row['agreement']:.4f} med {row['depth_err_median']:.1e}",
                     flush=True,
                 )
+        renderer.cache.clear()  # llvmpipe misdrew silently after some hundred large programs
     return rows
 
 

@@ -1,5 +1,7 @@
-/* Domain: the cube max|q_i| <= 1 as five tetrahedra, a regular one on the even corners and
- * four corner ones (corner m where dot(CUBE_CORNERS[m], q) >= 1); block 4 is the central one.
+/* Domain: the cube max|q_i| <= 1 as five tetrahedra, unless surf.domain.x says one enclosing
+ * tetrahedron suffices for this surface (then block 0 holds it). The five: a regular one on
+ * the even corners and four corner ones (corner m where dot(CUBE_CORNERS[m], q) >= 1);
+ * block 4 is the central one.
  * A ray's segment is cut where it crosses the four planes, each piece searched in order. */
 
 const vec3 CUBE_CORNERS[4] = vec3[4](vec3(-1.0, -1.0, -1.0), vec3(-1.0, 1.0, 1.0), vec3(1.0, -1.0, 1.0),
@@ -7,6 +9,9 @@ const vec3 CUBE_CORNERS[4] = vec3[4](vec3(-1.0, -1.0, -1.0), vec3(-1.0, 1.0, 1.0
 
 int locate_tetrahedron(vec3 q)
 {
+  if (surf.domain.x < 1.5) {
+    return 0;
+  }
   for (int m = 0; m < 4; m++) {
     if (dot(CUBE_CORNERS[m], q) > 1.0) {
       return m;
@@ -19,7 +24,7 @@ int domain_cuts(Ray ray, float t0, float t1, out float cuts[6])
 {
   cuts[0] = t0;
   int n = 1;
-  for (int m = 0; m < 4; m++) {
+  for (int m = 0; m < 4 && surf.domain.x > 1.5; m++) {
     float rate = dot(CUBE_CORNERS[m], ray.dir);
     if (rate != 0.0) {
       float t = (1.0 - dot(CUBE_CORNERS[m], ray.start)) / rate;

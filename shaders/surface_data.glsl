@@ -12,6 +12,7 @@ struct SurfaceData {
   vec4 light_key;     /* world direction towards the key light, w: intensity */
   vec4 light_fill;    /* world direction towards the fill light, w: intensity */
   vec4 options;       /* x: box clip (1) or sphere (0), y: output (0 colour, 1 distance), z: degree */
+  vec4 domain;        /* x: tetrahedra in use: TETRAHEDRA, or 1 when one suffices (see surface.py) */
   mat4 bary_from_q[TETRAHEDRA]; /* barycentric coordinates on each domain tetrahedron */
   vec4 block_info[TETRAHEDRA];  /* x: 1 if the block's coefficients change sign, else 0 */
   vec4 coef[COEF_VEC4S * TETRAHEDRA]; /* Bernstein coefficients, one block per tetrahedron */

@@ -3,9 +3,14 @@
 import bpy
 from bpy.app.handlers import persistent
 
-from . import drawing, operators, properties, surface_cache, ui
+from . import drawing, jsurf_io, operators, properties, surface_cache, ui
 
-CLASSES = properties.CLASSES + operators.CLASSES + ui.CLASSES
+CLASSES = properties.CLASSES + operators.CLASSES + jsurf_io.CLASSES + ui.CLASSES
+MENUS = (
+    ("VIEW3D_MT_add", ui.add_menu),
+    ("TOPBAR_MT_file_import", jsurf_io.menu_import),
+    ("TOPBAR_MT_file_export", jsurf_io.menu_export),
+)
 
 _draw_handle = None
 
@@ -26,7 +31,8 @@ def register():
     for cls in CLASSES:
         bpy.utils.register_class(cls)
     properties.register_properties()
-    bpy.types.VIEW3D_MT_add.append(ui.add_menu)
+    for menu, func in MENUS:
+        getattr(bpy.types, menu).append(func)
     if _on_load not in bpy.app.handlers.load_post:
         bpy.app.handlers.load_post.append(_on_load)
     if _draw_handle is None:
@@ -40,7 +46,8 @@ def unregister():
         _draw_handle = None
     if _on_load in bpy.app.handlers.load_post:
         bpy.app.handlers.load_post.remove(_on_load)
-    bpy.types.VIEW3D_MT_add.remove(ui.add_menu)
+    for menu, func in MENUS:
+        getattr(bpy.types, menu).remove(func)
     properties.unregister_properties()
     for cls in reversed(CLASSES):
         bpy.utils.unregister_class(cls)

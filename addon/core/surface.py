@@ -11,10 +11,11 @@ from .bernstein import (
     monomial_to_bernstein,
 )
 from .parser import EquationError
-from .polynomial import expand
+from .polynomial import evaluate, expand
 
 CLIPS = ("sphere", "box")
 DOMAINS = ("tetrahedron", "cube")  # one enclosing tetrahedron (the seed's) or the cube's five
+SINGLE_TETRAHEDRON_LIMIT = 200.0
 
 
 @dataclass
@@ -46,6 +47,25 @@ class Surface:
         d = self.degree
         i, j, k = np.indices((d + 1,) * 3)
         return self.monomials * float(self.radius) ** (i + j + k)
+
+    def amplification(self):
+        """max |b| over the enclosing tetrahedron / max |f| in the volume (sampled): how much
+        larger the seed's Bernstein coefficients are than the values float32 must resolve."""
+        if "_amplification" not in self.__dict__:
+            rng = np.random.default_rng(7)
+            q = rng.uniform(-1, 1, (4000, 3))
+            if self.clip == "sphere":
+                q = q[np.sum(q * q, axis=1) <= 1]
+            mono = self.normalized_monomials()
+            peak_f = float(np.max(np.abs(evaluate(mono, q))))
+            peak_b = float(np.max(np.abs(monomial_to_bernstein(mono, enclosing_tetrahedron(1.0, self.clip)))))
+            self._amplification = peak_b / peak_f if peak_f > 0 else np.inf
+        return self._amplification
+
+    def best_domain(self):
+        """One tetrahedron while it costs float32 little (amplification x degree <= 200, about
+        two of its seven digits), else the cube's five: they cost a ray 2-3 blossoms."""
+        return "tetrahedron" if self.amplification() * self.degree <= SINGLE_TETRAHEDRON_LIMIT else "cube"
 
     def domain_tetrahedra(self, domain="tetrahedron"):
         """Vertices (n, 4, 3) in q of the tetrahedra the Bernstein form lives on."""

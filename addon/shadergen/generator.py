@@ -207,8 +207,9 @@ def domain_of(key):
 class ProgramCache:
     """Compiled programs by key; ``compile`` is host-specific, timings are kept per key."""
 
-    def __init__(self, compile_fn):
+    def __init__(self, compile_fn, release_fn=None):
         self._compile = compile_fn
+        self._release = release_fn
         self._programs = {}
         self.compile_ms = {}
         self.compile_count = 0
@@ -224,4 +225,8 @@ class ProgramCache:
         return program
 
     def clear(self):
+        """Forget (and release, where the host can) every compiled program."""
+        if self._release:
+            for program in self._programs.values():
+                self._release(program)
         self._programs.clear()

@@ -3,6 +3,7 @@
 import numpy as np
 
 from ..core.surface import packed_coefficients
+from .generator import tetrahedron_count
 
 DEFAULT_FRONT = (0.95, 0.62, 0.18, 1.0)
 DEFAULT_BACK = (0.25, 0.45, 0.85, 1.0)
@@ -36,6 +37,7 @@ def pack(
     eye_world = np.linalg.inv(view_matrix)[:, 3]
     eye_q = np.linalg.solve(world_from_q, eye_world)
     key, fill = camera_lights(view_matrix)
+    active = surface.best_domain() if domain == "cube" else domain
     mats = [clip_from_q, q_from_view, np.asarray(projection_matrix, float), world_from_q]
     parts = [m.T.reshape(-1) for m in mats]  # std140 mat4: column-major
     parts += [
@@ -45,9 +47,14 @@ def pack(
         np.array([*key, 0.55]),
         np.array([*fill, 0.3]),
         np.array([1.0 if clip == "box" else 0.0, 1.0 if output_distance else 0.0, degree, 0.0]),
+        np.array([float(tetrahedron_count(active)), 0.0, 0.0, 0.0]),
     ]
-    parts += [m.T.reshape(-1) for m in surface.barycentric_matrices(domain)]
-    blocks = surface.bernstein_blocks(domain)
+    matrices = list(surface.barycentric_matrices(active))
+    blocks = list(surface.bernstein_blocks(active))
+    slots = tetrahedron_count(domain)
+    matrices += [np.eye(4)] * (slots - len(matrices))  # unused slots keep the block's size
+    blocks += [np.zeros_like(blocks[0])] * (slots - len(blocks))
+    parts += [m.T.reshape(-1) for m in matrices]
     for block in blocks:
         may_vanish = np.min(block) <= 0 <= np.max(block)
         parts.append(np.array([1.0 if may_vanish else 0.0, 0.0, 0.0, 0.0]))

@@ -1,0 +1,107 @@
+"""Real singular points of a surface inside its view volume, numerically, in float64.
+
+Newton's method on grad f = 0 (Jacobian: the Hessian) from many random starts in the volume;
+converged points where f vanishes too are singular points of the surface; duplicates are
+merged. This checks the facts the presets claim (node counts) instead of copying them.
+"""
+
+import numpy as np
+
+
+def _power_tables(points, d):
+    x, y, z = points[:, 0], points[:, 1], points[:, 2]
+    ones = np.ones_like(x)
+    tables = []
+    for v in (x, y, z):
+        t = [ones]
+        for _ in range(d):
+            t.append(t[-1] * v)
+        tables.append(t)
+    return tables
+
+
+def value_gradient_hessian(c, points):
+    """f, grad f (N, 3) and Hessian (N, 3, 3) from dense monomials c[i, j, k]."""
+    d = c.shape[0] - 1
+    X, Y, Z = _power_tables(points, d)
+    n = len(points)
+    f = np.zeros(n)
+    g = np.zeros((n, 3))
+    h = np.zeros((n, 3, 3))
+    zero = np.zeros(n)
+
+    def p(table, e):
+        return table[e] if e >= 0 else zero
+
+    for i, j, k in zip(*np.nonzero(c), strict=True):
+        a = c[i, j, k]
+        xi, yj, zk = X[i], Y[j], Z[k]
+        f += a * xi * yj * zk
+        g[:, 0] += a * i * p(X, i - 1) * yj * zk
+        g[:, 1] += a * j * xi * p(Y, j - 1) * zk
+        g[:, 2] += a * k * xi * yj * p(Z, k - 1)
+        h[:, 0, 0] += a * i * (i - 1) * p(X, i - 2) * yj * zk
+        h[:, 1, 1] += a * j * (j - 1) * xi * p(Y, j - 2) * zk
+        h[:, 2, 2] += a * k * (k - 1) * xi * yj * p(Z, k - 2)
+        h[:, 0, 1] += a * i * j * p(X, i - 1) * p(Y, j - 1) * zk
+        h[:, 0, 2] += a * i * k * p(X, i - 1) * yj * p(Z, k - 1)
+        h[:, 1, 2] += a * j * k * xi * p(Y, j - 1) * p(Z, k - 1)
+    h[:, 1, 0], h[:, 2, 0], h[:, 2, 1] = h[:, 0, 1], h[:, 0, 2], h[:, 1, 2]
+    return f, g, h
+
+
+def _inside(points, radius, clip):
+    if clip == "box":
+        return np.max(np.abs(points), axis=1) <= radius
+    return np.linalg.norm(points, axis=1) <= radius
+
+
+def _random_points(count, radius, clip, rng):
+    if clip == "box":
+        return rng.uniform(-radius, radius, (count, 3))
+    p = rng.normal(size=(count, 3))
+    p /= np.linalg.norm(p, axis=1, keepdims=True)
+    return p * radius * rng.random((count, 1)) ** (1 / 3)
+
+
+def singular_points(c, radius, clip="sphere", starts=20000, iterations=60, seed=1):
+    """Distinct real singular points (M, 3) of f = 0 with |p| <= radius (or the box)."""
+    rng = np.random.default_rng(seed)
+    pts = _random_points(starts, radius, clip, rng)
+    for _ in range(iterations):
+        _, g, h = value_gradient_hessian(c, pts)
+        with np.errstate(all="ignore"):
+            step = (np.linalg.pinv(h, rcond=1e-12) @ g[..., None])[..., 0]  # rank-deficient: lines
+        step = np.where(np.isfinite(step), step, 0.0)
+        limit = 0.25 * radius
+        scale = np.minimum(1.0, limit / np.maximum(np.linalg.norm(step, axis=1), 1e-300))
+        pts = pts - step * scale[:, None]
+        keep = np.all(np.isfinite(pts), axis=1) & (np.linalg.norm(pts, axis=1) < 4 * radius)
+        pts = pts[keep]
+    f, g, _ = value_gradient_hessian(c, pts)
+    size = value_gradient_hessian(np.abs(c), np.abs(pts))[0]  # sum of |terms|: the float64 scale
+    tol = 1e-9 * np.maximum(size, 1e-300)
+    ok = (
+        (np.abs(f) <= tol)
+        & (np.linalg.norm(g, axis=1) <= tol * (1 + 1 / radius))
+        & _inside(pts, radius, clip)
+    )
+    return _dedupe(pts[ok], 1e-6 * radius)
+
+
+def _dedupe(points, tol):
+    """Merge points closer than tol (grid cells of size tol, neighbours checked)."""
+    cells = {}
+    found = []
+    offsets = [(a, b, c) for a in (-1, 0, 1) for b in (-1, 0, 1) for c in (-1, 0, 1)]
+    for p in points:
+        key = tuple(np.floor(p / tol).astype(int))
+        near = any(
+            np.linalg.norm(p - found[idx]) <= tol
+            for o in offsets
+            for idx in cells.get((key[0] + o[0], key[1] + o[1], key[2] + o[2]), ())
+        )
+        if not near:
+            cells.setdefault(key, []).append(len(found))
+            found.append(p)
+    return np.array(found).reshape(-1, 3)

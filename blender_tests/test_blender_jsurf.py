@@ -2,7 +2,6 @@
 
 import numpy as np
 import pytest
-
 from test_core_jsurf import FIXTURE
 
 pytestmark = pytest.mark.blender

@@ -29,6 +29,7 @@ class Preset:
     params: dict = field(default_factory=dict)
     front_color: tuple = None
     back_color: tuple = None
+    facts: dict = field(default_factory=dict)  # checked claims: singular_points, singular_starts
 
     def param_values(self):
         return {k: p.value for k, p in self.params.items()}
@@ -81,6 +82,7 @@ def _load(path):
         params=params,
         front_color=tuple(data["front_color"]) if "front_color" in data else None,
         back_color=tuple(data["back_color"]) if "back_color" in data else None,
+        facts=dict(data.get("facts", {})),
     )
 
 

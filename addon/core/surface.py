@@ -10,6 +10,7 @@ from .bernstein import (
     enclosing_tetrahedron,
     monomial_to_bernstein,
 )
+from .multiplicity import repeated_factor_degree
 from .parser import EquationError
 from .polynomial import evaluate, expand
 
@@ -41,6 +42,12 @@ class Surface:
             raise EquationError("coefficients must be finite")
         if self.degree < 1:
             raise EquationError("the polynomial is constant: it has no zero set")
+        repeated = repeated_factor_degree(self.monomials, self.radius)
+        if repeated:
+            raise EquationError(
+                f"the polynomial has a repeated factor (a squared factor of degree {repeated}): "
+                "sign-change root finding cannot see where it vanishes; enter that factor once"
+            )
 
     def normalized_monomials(self):
         """Monomials of f(R q): the volume becomes the unit sphere or cube in q."""

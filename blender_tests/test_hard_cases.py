@@ -88,10 +88,13 @@ def test_squared_factors_are_refused_with_a_clear_message(equation):
 
 
 def test_squared_factor_is_reported_on_stderr_by_the_cli(tmp_path):
+    args = ["render", "--equation", "(x^2+y^2+z^2-1)^2", "--out", str(tmp_path / "a.png")]
     run = subprocess.run(
-        [sys.executable, "-m", "addon", "render", "--equation", "(x^2+y^2+z^2-1)^2", "--out", str(tmp_path / "a.png")],
-        cwd=Path(__file__).resolve().parent.parent, capture_output=True, text=True,
-    )  # fmt: skip
+        [sys.executable, "-m", "addon", *args],
+        cwd=Path(__file__).resolve().parent.parent,
+        capture_output=True,
+        text=True,
+    )
     assert run.returncode == 2 and "repeated factor" in run.stderr and run.stderr.startswith("error:")
 
 
@@ -122,8 +125,10 @@ def test_coefficients_spanning_many_orders_of_magnitude(gl_renderer):
     check(gl_renderer, s, default_view(s))
 
 
-@pytest.mark.parametrize("equation, radius, clip", [("x+2*y-z-0.1", 1.0, "box"), ("x^2+y^2-z^2-0.1", 1.0, "sphere"),
-                                                    ("x^2+y^2-0.5", 1.0, "box")])  # fmt: skip
+LOW_DEGREE = [("x+2*y-z-0.1", 1.0, "box"), ("x^2+y^2-z^2-0.1", 1.0, "sphere"), ("x^2+y^2-0.5", 1.0, "box")]
+
+
+@pytest.mark.parametrize("equation, radius, clip", LOW_DEGREE)
 def test_degree_one_and_two_and_surfaces_reaching_outside_the_volume(gl_renderer, equation, radius, clip):
     s = Surface(equation, radius=radius, clip=clip)
     check(gl_renderer, s, default_view(s), max_isolated=0)

@@ -13,11 +13,12 @@ WITH_COUNTS = [n for n in ALL if "singular_points" in presets.get(n).facts]
 
 
 def test_library_has_the_reference_surfaces_and_teaching_ones():
-    required = {"sphere", "torus", "cayley_cubic", "clebsch_cubic", "dingdong", "kummer", "steiner_roman",
-                "tanglecube", "goursat", "chair", "seed_quartic", "kiss", "togliatti", "dervish",
-                "quintic_15_cusps", "barth_sextic", "barth_sextic_cusps", "heart", "zitrus", "labs_septic",
-                "endrass_octic", "chmutov_octic", "barth_decic", "sarti_dodecic", "plane", "cylinder", "cone",
-                "hyperboloid_one_sheet", "hyperboloid_two_sheets", "whitney_umbrella", "cross_cap"}  # fmt: skip
+    required = set(
+        "sphere torus cayley_cubic clebsch_cubic dingdong kummer steiner_roman tanglecube goursat chair "
+        "seed_quartic kiss togliatti dervish quintic_15_cusps barth_sextic barth_sextic_cusps heart zitrus "
+        "labs_septic endrass_octic chmutov_octic barth_decic sarti_dodecic plane cylinder cone "
+        "hyperboloid_one_sheet hyperboloid_two_sheets whitney_umbrella cross_cap".split()
+    )
     assert required <= set(ALL) and len(ALL) >= 30
 
 

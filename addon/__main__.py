@@ -1,5 +1,13 @@
+import os
 import sys
 
 from .cli import main
 
-sys.exit(main())
+code = main()
+bpy = sys.modules.get("bpy")
+if bpy is not None and bpy.app.version < (5, 0, 0):
+    # bpy 4.2 (PyPI) segfaults at exit once properties with Python callbacks were registered.
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)
+sys.exit(code)

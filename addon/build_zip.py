@@ -17,9 +17,9 @@ def files():
         if path.is_file() and not EXCLUDED_PARTS & set(path.parts) and path.suffix != ".pyc":
             yield path, path.relative_to(addon)
     for folder in ("shaders", "presets"):
-        for path in sorted((ROOT / folder).glob("*")):
-            if path.is_file():
-                yield path, Path(folder) / path.name
+        for path in sorted((ROOT / folder).rglob("*")):
+            if path.is_file() and not EXCLUDED_PARTS & set(path.parts):
+                yield path, path.relative_to(ROOT)
 
 
 def build(target):

@@ -16,7 +16,7 @@ from .core import jsurf, presets
 from .core.camera import Camera
 from .core.parser import EquationError
 from .core.surface import Surface
-from .shadergen import generator
+from .shadergen import effects, generator
 
 
 class BadInput(Exception):
@@ -151,11 +151,11 @@ class Scene:
         radius = getattr(args, "radius", None) or radius
         clip = getattr(args, "clip", None) or clip
         self.surface = Surface(equation, values, radius, clip)
-        effects = generator.parse_effects(args.effects)
+        effect_set = effects.parse(args.effects)
         target = getattr(args, "target", "moderngl") if args.verb == "shader" else "moderngl"
         if args.verb == "render" and args.engine == "blender":
             target = "blender"
-        self.key = generator.make_key(self.surface.degree, args.root_finder, effects, target)
+        self.key = generator.make_key(self.surface.degree, args.root_finder, effect_set, target)
 
     def camera(self, args):
         w, h = args.size
@@ -205,9 +205,12 @@ def cmd_render(args):
     if args.engine == "blender":
         from .blender import headless
 
-        color, dist, times, compile_ms = headless.render(
-            scene.surface, cam, scene.key, args.frames, front, back
-        )
+        try:
+            color, dist, times, compile_ms = headless.render(
+                scene.surface, cam, scene.key, args.frames, front, back
+            )
+        finally:
+            headless.shutdown()
     else:
         from .render_moderngl import ModernglRenderer
 

@@ -50,7 +50,7 @@ class ModernglRenderer:
             self._targets[(width, height)] = fb
         return fb
 
-    def render(self, surface, camera, key, frames=1, front=None, back=None):
+    def render(self, surface, camera, key, frames=1, front=None, back=None, **block_options):
         """Colour (H, W, 4) uint8, distance (H, W) float32 with NaN on a miss, and timings."""
         if key.degree != surface.degree:
             raise ValueError(f"shader for degree {key.degree}, surface of degree {surface.degree}")
@@ -64,6 +64,7 @@ class ModernglRenderer:
             camera.projection_matrix(near, far),
             front or uniforms.DEFAULT_FRONT,
             back or uniforms.DEFAULT_BACK,
+            **block_options,
         )
         if self._ubo is None or self._ubo.size < data.nbytes:
             self._ubo = self.ctx.buffer(reserve=data.nbytes)

@@ -207,8 +207,10 @@ def write_accuracy(rows):
 
 
 def _summary(rows):
-    """Geometric means over the surfaces up to degree 12, where every finder runs."""
-    out = ["## Summary (degrees 2-12, geometric means over surfaces)", "",
+    """Means over the surfaces up to degree 12, where every finder runs: geometric for time
+    and depth error, arithmetic for the share of wrong pixels (often exactly 0)."""
+    title = "## Summary (degrees 2-12: geometric mean of time and depth error, mean share of wrong pixels)"
+    out = [title, "",
            "| finder | settings | time ratio to seed | disagreeing pixels | depth median | isolated |",
            "|---|---|---|---|---|---|"]  # fmt: skip
     groups = {}
@@ -217,7 +219,7 @@ def _summary(rows):
             groups.setdefault((r["finder"], _settings_text(r["settings"])), []).append(r)
     for (finder, text), items in groups.items():
         time_ratio = _geomean([r["time_ratio"] for r in items])
-        wrong = _geomean([1 - r["agreement"] for r in items])
+        wrong = float(np.mean([1 - r["agreement"] for r in items]))
         depth = _geomean([r["depth_err_median"] for r in items])
         isolated = sum(r["isolated_wrong"] for r in items)
         out.append(f"| {finder} | {text} | {time_ratio:.2f} | {wrong:.1e} | {depth:.1e} | {isolated} |")
@@ -244,13 +246,13 @@ def _plot(rows):
         xs, ys = [], []
         for items in points.values():
             xs.append(np.exp(np.mean(np.log([r["time_ratio"] for r in items]))))
-            ys.append(np.exp(np.mean(np.log([max(1 - r["agreement"], 1e-6) for r in items]))))
+            ys.append(max(float(np.mean([1 - r["agreement"] for r in items])), 1e-6))
         order = np.argsort(xs)
         ax.plot(np.array(xs)[order], np.array(ys)[order], "o-", label=finder)
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("frame time / seed frame time (geometric mean, degrees 2-12)")
-    ax.set_ylabel("share of pixels disagreeing with the float64 reference")
+    ax.set_ylabel("mean share of pixels disagreeing with the float64 reference")
     ax.set_title("What accuracy costs (llvmpipe, one run)")
     ax.legend()
     ax.grid(True, which="both", alpha=0.3)
@@ -261,7 +263,11 @@ def _plot(rows):
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--quick", action="store_true", help="fewer surfaces and degrees")
+    parser.add_argument("--report-only", action="store_true", help="rewrite reports from the last JSON")
     args = parser.parse_args()
+    if args.report_only:
+        write_accuracy(json.loads((OUT / "accuracy_time.json").read_text()))
+        return
     renderer = ModernglRenderer()
     degrees = [1, 2, 4, 8, 12, 16, 24] if args.quick else list(range(1, 25))
     write_compile_md(compile_times(renderer, degrees))

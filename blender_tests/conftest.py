@@ -1,3 +1,4 @@
+import os
 import sys
 from pathlib import Path
 
@@ -13,6 +14,25 @@ def _has_bpy():
     except ImportError:
         return False
     return True
+
+
+def bpy_crashes_at_exit():
+    """bpy 4.2 (the PyPI module) segfaults at interpreter exit once any property with a Python
+    callback (get/update) has been registered, even after unregistering: seen with a one-line
+    PropertyGroup. bpy 5.x does not."""
+    bpy = sys.modules.get("bpy")
+    return bpy is not None and bpy.app.version < (5, 0, 0)
+
+
+def pytest_unconfigure(config):
+    if bpy_crashes_at_exit():
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(int(config._exit_status))
+
+
+def pytest_sessionfinish(session, exitstatus):
+    session.config._exit_status = exitstatus
 
 
 def pytest_collection_modifyitems(config, items):

@@ -65,6 +65,7 @@ def test_zip_holds_shaders_and_presets_and_no_tests_or_caches(tmp_path):
     names = zipfile.ZipFile(path).namelist()
     assert "blender_manifest.toml" in names and "__init__.py" in names
     assert any(n.startswith("shaders/") and n.endswith(".glsl") for n in names)
+    assert "shaders/effects/lighting.glsl" in names
     assert any(n.startswith("presets/") and n.endswith(".toml") for n in names)
     assert not any("__pycache__" in n or n.endswith(".pyc") or "test" in n for n in names)
 
@@ -85,8 +86,11 @@ camera = importlib.import_module(pkg + ".core.camera")
 headless.ensure_gpu()
 cam = camera.Camera((11.4, -7.6, 7.6), width=48, height=48)
 rgba, depth, times = headless.render_scene(cam, 1, 3.8)
-print(json.dumps({"degree": obj.algebraic_surface.degree, "file": importlib.import_module(pkg).__file__,
-                  "hits": int((depth == depth).sum())}))
+result = {"degree": obj.algebraic_surface.degree, "file": importlib.import_module(pkg).__file__,
+          "hits": int((depth == depth).sum())}
+print(json.dumps(result), flush=True)
+import os
+os._exit(0)  # bpy 4.2 segfaults at exit after registering properties with callbacks
 """
 
 

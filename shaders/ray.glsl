@@ -73,3 +73,15 @@ vec4 barycentric(int block, vec3 q)
 {
   return surf.bary_from_q[block] * vec4(q, 1.0);
 }
+
+/* Outward normal of the view volume's boundary at q (for caps). */
+vec3 volume_normal(vec3 q)
+{
+  if (surf.options.x > 0.5) {
+    vec3 a = abs(q);
+    return (a.x >= a.y && a.x >= a.z) ? vec3(sign(q.x), 0.0, 0.0)
+         : (a.y >= a.z)               ? vec3(0.0, sign(q.y), 0.0)
+                                      : vec3(0.0, 0.0, sign(q.z));
+  }
+  return normalize(q);
+}

@@ -7,7 +7,7 @@ context exists).
 
 import numpy as np
 
-from ..shadergen import generator, uniforms
+from ..shadergen import effects, generator, uniforms
 
 _CUBE_VERTS = [(x, y, z) for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)]
 
@@ -32,6 +32,7 @@ class _State:
         self.ubos = {}
         self.reported = set()
         self.errors = {}
+        self.effect_reasons = {}  # object name -> {effect: why}, for the panel
 
 
 _state = None
@@ -71,10 +72,34 @@ def compile_shader(key):
     return shader, batch
 
 
-def shader_key(props, degree):
+def shader_key(props, degree, effect_set):
     name, scale = generator.QUALITY_SETTING[props.root_finder]
     settings = {name: props.quality * scale}
-    return generator.make_key(degree, props.root_finder, ("two_sided",), "blender", **settings)
+    return generator.make_key(degree, props.root_finder, effect_set, "blender", **settings)
+
+
+def view_state(context):
+    """What the viewport's shading asks of every surface it draws."""
+    shading = getattr(context.space_data, "shading", None)
+    if shading is None:
+        return {}
+    lights = sum(1 for obj in context.scene.objects if obj.type == "LIGHT" and obj.visible_get())
+    return {
+        "shading": shading.type,
+        "light": shading.light,
+        "show_shadows": shading.show_shadows,
+        "scene_lights": lights,
+    }
+
+
+def object_effects(props, state):
+    return effects.select(
+        **state,
+        two_sided=props.two_sided,
+        contours=props.show_contours,
+        singular_glow=props.show_singular_glow,
+        clip_cap=props.show_clip_cap,
+    )
 
 
 def _matrix(m):
@@ -92,15 +117,18 @@ def block_data(surface, key, props, object_matrix, view, projection, output_dist
         tuple(props.front_color),
         tuple(props.back_color),
         output_distance,
+        contour_spacing=props.contour_spacing,
+        glow_scale=props.glow_scale,
+        cap_color=tuple(props.cap_color),
     )
 
 
-def draw_surface(ident, surface, props, object_matrix, view, projection, output_distance=False):
+def draw_surface(ident, surface, props, object_matrix, view, projection, effect_set, output_distance=False):
     """Draw one surface instance; GPU state is set here and restored after."""
     import gpu
 
     st = state()
-    key = shader_key(props, surface.degree)
+    key = shader_key(props, surface.degree, effect_set)
     shader, batch = st.cache.get(key)
     data = block_data(surface, key, props, object_matrix, view, projection, output_distance)
     ubo = st.ubos.get(ident)
@@ -138,16 +166,23 @@ def surface_instances(depsgraph, viewport=None):
         yield ident, obj, props, inst.matrix_world.copy()
 
 
-def draw_scene(depsgraph, view, projection, viewport=None, output_distance=False):
-    """Draw every visible surface of the depsgraph for the given view; returns the count."""
+def draw_scene(depsgraph, view, projection, viewport=None, output_distance=False, state_of_view=None,
+               effect_set=None):  # fmt: skip
+    """Draw every visible surface of the depsgraph for the given view; returns the count.
+    The effects come from the view's state and each object's settings, unless given."""
     st = state()
     count = 0
     for ident, obj, props, matrix in surface_instances(depsgraph, viewport):
         surface = props.surface()
         if surface is None:
             continue
+        if effect_set is None:
+            chosen, reasons = object_effects(props, state_of_view or {})
+        else:
+            chosen, reasons = effect_set, {name: "asked for explicitly" for name in effect_set}
+        st.effect_reasons[obj.original.name] = reasons
         try:
-            draw_surface(ident, surface, props, matrix, view, projection, output_distance)
+            draw_surface(ident, surface, props, matrix, view, projection, chosen, output_distance)
             st.errors.pop(obj.original.name, None)
             count += 1
         except Exception as exc:  # a broken driver or shader must not break every redraw
@@ -168,4 +203,5 @@ def draw_handler():
     if region_data is None:
         return
     depsgraph = context.evaluated_depsgraph_get()
-    draw_scene(depsgraph, region_data.view_matrix, region_data.window_matrix, context.space_data)
+    view, projection = region_data.view_matrix, region_data.window_matrix
+    draw_scene(depsgraph, view, projection, context.space_data, state_of_view=view_state(context))

@@ -35,13 +35,28 @@ def ensure_gpu():
     ensure_gpu.done = True
 
 
+_registered_here = False
+
+
 def ensure_registered():
+    global _registered_here
     import bpy
 
     from .. import register
 
     if not hasattr(bpy.types.Object, "algebraic_surface"):
         register()
+        _registered_here = True
+
+
+def shutdown():
+    """Unregister what ensure_registered registered (bpy 4.2 crashes at exit otherwise)."""
+    global _registered_here
+    from .. import unregister
+
+    if _registered_here:
+        unregister()
+        _registered_here = False
 
 
 def surface_object(surface, front=None, back=None):
@@ -77,8 +92,13 @@ def _read(fb, width, height):
     return np.array(buf.to_list(), np.float32).reshape(height, width, 4)[::-1]
 
 
-def render_scene(camera, frames=1, radius=1.0, clip="sphere"):
-    """Colour (H, W, 4) uint8, distance (H, W) float32 (NaN on a miss), frame times (ms)."""
+def render_scene(camera, frames=1, radius=1.0, clip="sphere", effect_set=None):
+    """Colour (H, W, 4) uint8, distance (H, W) float32 (NaN on a miss), frame times (ms).
+    Without an explicit effect set, the view is treated as Solid shading, Studio lighting."""
+    if effect_set is None:
+        from ..shadergen import effects
+
+        effect_set = effects.DEFAULT
     import bpy
     import gpu
 
@@ -96,13 +116,13 @@ def render_scene(camera, frames=1, radius=1.0, clip="sphere"):
             for frame in range(frames + 1):
                 start = time.perf_counter()
                 fb.clear(color=(1.0, 1.0, 1.0, 0.0), depth=1.0)
-                drawing.draw_scene(depsgraph, view, proj)
+                drawing.draw_scene(depsgraph, view, proj, effect_set=effect_set)
                 fb.read_color(0, 0, 1, 1, 4, 0, "FLOAT")  # waits for the GPU
                 if frame:
                     times.append((time.perf_counter() - start) * 1000)
             color = _read(fb, w, h)
             fb.clear(color=(0.0, 0.0, 0.0, 0.0), depth=1.0)
-            drawing.draw_scene(depsgraph, view, proj, output_distance=True)
+            drawing.draw_scene(depsgraph, view, proj, output_distance=True, effect_set=effect_set)
             data = _read(fb, w, h)
     finally:
         offscreen.free()
@@ -123,6 +143,6 @@ def render(surface, camera, key, frames=1, front=None, back=None):
     props.root_finder = key.root_finder
     name, scale = generator.QUALITY_SETTING[key.root_finder]
     props.quality = dict(key.settings)[name] // scale
-    rgba, distance, times = render_scene(camera, frames, surface.radius, surface.clip)
+    rgba, distance, times = render_scene(camera, frames, surface.radius, surface.clip, key.effects)
     compile_ms = sum(drawing.state().cache.compile_ms.values())
     return rgba, distance, times, compile_ms

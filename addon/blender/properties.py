@@ -202,6 +202,27 @@ class AlgebraicSurfaceProps(bpy.types.PropertyGroup):
         default=(0.25, 0.45, 0.85, 1.0),
         update=_on_look,
     )
+    two_sided: BoolProperty(name="Two-Sided", description="Front and back colours", default=True,
+                            update=_on_look)  # fmt: skip
+    show_contours: BoolProperty(name="Contours", description="Iso-lines of height", update=_on_look)
+    contour_spacing: FloatProperty(name="Spacing", default=0.25, min=1e-4, soft_max=10.0, update=_on_look)
+    show_singular_glow: BoolProperty(
+        name="Singular Glow", description="Highlight where the gradient vanishes (nodes)", update=_on_look
+    )
+    glow_scale: FloatProperty(
+        name="Glow Width",
+        description="Glow where |grad f| is below this share of its median",
+        default=0.1,
+        min=1e-5,
+        soft_max=1.0,
+        update=_on_look,
+    )
+    show_clip_cap: BoolProperty(
+        name="Clip Cap", description="Draw the cut of the volume boundary", update=_on_look
+    )
+    cap_color: FloatVectorProperty(
+        name="Cap", subtype="COLOR", size=4, min=0.0, max=1.0, default=(0.85, 0.85, 0.8, 1.0), update=_on_look
+    )
     root_finder: EnumProperty(
         name="Root Finder", items=_ROOT_FINDER_ITEMS, default=generator.DEFAULT_ROOT_FINDER, update=_on_look
     )

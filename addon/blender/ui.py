@@ -116,6 +116,33 @@ class VIEW3D_PT_algebraic_surface_look(_Panel, bpy.types.Panel):
         self.layout.prop(props, "quality")
 
 
+class VIEW3D_PT_algebraic_surface_effects(_Panel, bpy.types.Panel):
+    bl_label = "Effects"
+    bl_parent_id = "VIEW3D_PT_algebraic_surface"
+
+    def draw(self, context):
+        obj = _surface(context)
+        props = obj.algebraic_surface
+        layout = self.layout
+        layout.prop(props, "two_sided")
+        row = layout.row()
+        row.prop(props, "show_contours")
+        row.prop(props, "contour_spacing")
+        row = layout.row()
+        row.prop(props, "show_singular_glow")
+        row.prop(props, "glow_scale")
+        row = layout.row()
+        row.prop(props, "show_clip_cap")
+        row.prop(props, "cap_color", text="")
+        reasons = drawing.state().effect_reasons.get(obj.name, {}) if drawing._state else {}
+        box = layout.box()
+        box.label(text="Compiled in now:" if reasons else "Not drawn yet")
+        for name, why in sorted(reasons.items()):
+            box.label(text=f"{name}: {why}")
+        if not reasons:
+            box.label(text="none beyond flat colour")
+
+
 class ALGEBRAIC_UL_coefficients(bpy.types.UIList):
     def draw_item(self, context, layout, data, item, icon, active_data, active_propname, index=0):
         layout.label(text=f"x^{item.i} y^{item.j} z^{item.k}")
@@ -144,5 +171,6 @@ CLASSES = (
     VIEW3D_PT_algebraic_surface,
     VIEW3D_PT_algebraic_surface_volume,
     VIEW3D_PT_algebraic_surface_look,
+    VIEW3D_PT_algebraic_surface_effects,
     VIEW3D_PT_algebraic_surface_coefficients,
 )

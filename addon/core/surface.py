@@ -90,8 +90,21 @@ class Surface:
             mono = self.normalized_monomials()
             blocks = [monomial_to_bernstein(mono, t, self.degree) for t in self.domain_tetrahedra(domain)]
             peak = max(float(np.max(np.abs(b))) for b in blocks)
+            self.__dict__.setdefault("_peaks", {})[key] = peak if peak > 0 else 1.0
             cache[key] = [b / peak if peak > 0 else b for b in blocks]
         return cache[key]
+
+    def typical_gradient(self, domain="tetrahedron"):
+        """Median |grad f| in q over the volume, in the units of bernstein_blocks(domain): what
+        "small" means for the singular glow."""
+        self.bernstein_blocks(domain)
+        peak = self._peaks[(domain, self.clip, self.radius)]
+        if "_typical_gradient" not in self.__dict__:
+            q = np.random.default_rng(3).uniform(-1, 1, (2000, 3))
+            mono, h = self.normalized_monomials(), 1e-6
+            grad = [(evaluate(mono, q + h * e) - evaluate(mono, q - h * e)) / (2 * h) for e in np.eye(3)]
+            self._typical_gradient = float(np.median(np.linalg.norm(grad, axis=0)))
+        return self._typical_gradient / peak
 
     def bernstein(self):
         """Bernstein coefficients over the enclosing tetrahedron in q = p / R."""

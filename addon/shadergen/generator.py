@@ -10,10 +10,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..core.parser import MAX_DEGREE
-from . import blossom
+from . import blossom, effects
 
 TARGETS = ("moderngl", "blender")
-EFFECTS = ("two_sided",)
 
 # The seed's literal unrolling grows like d^5 in code size (llvmpipe: ~10 s to compile at 12).
 SEED_MAX_DEGREE = 12
@@ -104,22 +103,12 @@ def coefficient_count(degree):
 class ShaderKey:
     degree: int
     root_finder: str = DEFAULT_ROOT_FINDER
-    effects: tuple = ("two_sided",)
+    effects: tuple = effects.DEFAULT
     target: str = "moderngl"
     settings: tuple = ()
 
 
-def parse_effects(text):
-    if text is None:
-        return ("two_sided",)
-    names = [] if text.strip().lower() == "none" else [e.strip() for e in text.split(",") if e.strip()]
-    for name in names:
-        if name not in EFFECTS:
-            raise GenerationError(f"unknown effect {name!r} (known: {', '.join(EFFECTS)}, none)")
-    return tuple(sorted(set(names)))
-
-
-def make_key(degree, root_finder=None, effects=("two_sided",), target="moderngl", **settings):
+def make_key(degree, root_finder=None, effect_set=effects.DEFAULT, target="moderngl", **settings):
     finder = ROOT_FINDERS.get(root_finder or DEFAULT_ROOT_FINDER)
     if finder is None:
         raise GenerationError(f"unknown root finder {root_finder!r} (known: {', '.join(ROOT_FINDERS)})")
@@ -134,7 +123,8 @@ def make_key(degree, root_finder=None, effects=("two_sided",), target="moderngl"
         if k not in merged:
             raise GenerationError(f"root finder {finder.name!r} has no setting {k!r}")
         merged[k] = v
-    return ShaderKey(degree, finder.name, tuple(effects), target, tuple(sorted(merged.items())))
+    effect_set = effects.normalise(effect_set)
+    return ShaderKey(degree, finder.name, effect_set, target, tuple(sorted(merged.items())))
 
 
 def blossom_style(finder, degree):
@@ -178,7 +168,11 @@ def fragment_source(key):
         read_shader("blossom_horner.glsl") if style == "horner" else blossom.ray_coefficients(d, style),
         read_shader("gradient_horner.glsl"),
         read_shader(finder.source),
-        read_shader("shading.glsl"),
+        read_shader("hit.glsl"),
+        read_shader("trace.glsl"),
+        effects.macros(key.effects),
+        *[read_shader(name) for name in effects.sources(key.effects)],
+        effects.shade_source(key.effects),
         read_shader("cast.glsl"),
         read_shader(f"main_{key.target}.glsl"),
     ]

@@ -7,6 +7,7 @@ from .generator import tetrahedron_count
 
 DEFAULT_FRONT = (0.95, 0.62, 0.18, 1.0)
 DEFAULT_BACK = (0.25, 0.45, 0.85, 1.0)
+DEFAULT_CAP = (0.85, 0.85, 0.8, 1.0)
 
 
 def camera_lights(view_matrix):
@@ -27,9 +28,15 @@ def pack(
     front=DEFAULT_FRONT,
     back=DEFAULT_BACK,
     output_distance=False,
+    contour_spacing=None,
+    glow_scale=0.1,
+    cap_color=DEFAULT_CAP,
+    key_light=None,
 ):
     """float32 array of the block for one surface seen by one camera."""
     world_from_q = np.asarray(world_from_q, float)
+    if contour_spacing is None:
+        contour_spacing = surface.radius / 8
     degree = surface.degree
     clip = surface.clip
     clip_from_q = projection_matrix @ view_matrix @ world_from_q
@@ -37,6 +44,8 @@ def pack(
     eye_world = np.linalg.inv(view_matrix)[:, 3]
     eye_q = np.linalg.solve(world_from_q, eye_world)
     key, fill = camera_lights(view_matrix)
+    if key_light is not None:
+        key = np.asarray(key_light, float) / np.linalg.norm(key_light)
     active = surface.best_domain() if domain == "cube" else domain
     mats = [clip_from_q, q_from_view, np.asarray(projection_matrix, float), world_from_q]
     parts = [m.T.reshape(-1) for m in mats]  # std140 mat4: column-major
@@ -48,6 +57,8 @@ def pack(
         np.array([*fill, 0.3]),
         np.array([1.0 if clip == "box" else 0.0, 1.0 if output_distance else 0.0, degree, 0.0]),
         np.array([float(tetrahedron_count(active)), 0.0, 0.0, 0.0]),
+        np.array([contour_spacing, glow_scale * surface.typical_gradient(active), 0.0, 0.0]),
+        np.asarray(cap_color, float),
     ]
     matrices = list(surface.barycentric_matrices(active))
     blocks = list(surface.bernstein_blocks(active))
@@ -57,7 +68,7 @@ def pack(
     parts += [m.T.reshape(-1) for m in matrices]
     for block in blocks:
         may_vanish = np.min(block) <= 0 <= np.max(block)
-        parts.append(np.array([1.0 if may_vanish else 0.0, 0.0, 0.0, 0.0]))
+        parts.append(np.array([1.0 if may_vanish else 0.0, np.sign(np.max(block)), 0.0, 0.0]))
     for block in blocks:
         coef = packed_coefficients(block)
         parts.append(np.concatenate([coef, np.zeros((-len(coef)) % 4)]))

@@ -1,0 +1,110 @@
+"""Effects compiled only when the scene calls for them.
+
+Each effect is its own GLSL source in shaders/effects/; :func:`shade_source` writes the
+``shade_hit`` function for one effect set and the generator includes only those sources, so a
+shader holds no code of an effect it does not use. :func:`select` is the one place that
+derives the set from the viewport's state and the object's settings, with the reason for each.
+"""
+
+from dataclasses import dataclass
+
+from ..core.parser import EquationError
+
+
+@dataclass(frozen=True)
+class Effect:
+    name: str
+    summary: str
+    requires: tuple = ()
+
+
+EFFECTS = {
+    e.name: e
+    for e in (  # in source order: shadows defines what lighting calls
+        Effect("shadows", "self-shadowing: a second root search towards the key light", ("lighting",)),
+        Effect("lighting", "Blinn-Phong with a headlight and a key and fill light on the camera"),
+        Effect("two_sided", "front and back colours by the side the ray meets"),
+        Effect("contours", "iso-lines of world height"),
+        Effect("singular_glow", "glow where |grad f| is small: the nodes"),
+        Effect("clip_cap", "the cut where the volume boundary meets the solid f < 0"),
+    )
+}
+# Asked for by the issue, not implemented yet: they are refused by name, not ignored.
+PLANNED = ("transparency", "curvature", "aa")
+DEFAULT = ("lighting", "two_sided")
+
+
+def parse(text):
+    """--effects LIST: comma-separated names, or "none"; None gives the default set."""
+    if text is None:
+        return DEFAULT
+    names = [] if text.strip().lower() == "none" else [e.strip() for e in text.split(",") if e.strip()]
+    for name in names:
+        if name in PLANNED:
+            raise EquationError(f"effect {name!r} is not implemented yet (available: {', '.join(EFFECTS)})")
+        if name not in EFFECTS:
+            raise EquationError(f"unknown effect {name!r} (known: {', '.join(EFFECTS)}, none)")
+    return normalise(names)
+
+
+def normalise(names):
+    """Sorted, unique, with what each one requires."""
+    out = set(names)
+    for name in list(out):
+        out.update(EFFECTS[name].requires)
+    return tuple(sorted(out))
+
+
+def select(shading="SOLID", light="STUDIO", show_shadows=False, scene_lights=0, two_sided=True,
+           contours=False, singular_glow=False, clip_cap=False):  # fmt: skip
+    """(effects, reasons) from the viewport's shading and the object's settings."""
+    reasons = {}
+    if shading == "SOLID" and light in ("STUDIO", "MATCAP"):
+        reasons["lighting"] = f"Solid shading, {light.title()} lighting (a studio-like rig)"
+    elif shading in ("MATERIAL", "RENDERED"):
+        reasons["lighting"] = f"{shading.title()} shading (the camera rig stands in for scene lights)"
+    if show_shadows and shading == "SOLID" and "lighting" in reasons:
+        reasons["shadows"] = "the viewport's Shadow option"
+    elif shading == "RENDERED" and scene_lights:
+        reasons["shadows"] = "Rendered shading with lights in the scene"
+    if two_sided:
+        reasons["two_sided"] = "the object's Two-Sided setting"
+    if contours:
+        reasons["contours"] = "the object's Contours setting"
+    if singular_glow:
+        reasons["singular_glow"] = "the object's Singular Glow setting"
+    if clip_cap:
+        reasons["clip_cap"] = "the object's Clip Cap setting"
+    return normalise(reasons), reasons
+
+
+def sources(effects):
+    return [f"effects/{name}.glsl" for name in EFFECTS if name in effects]
+
+
+def macros(effects):
+    """The hooks the core and the lighting call, bound to an effect or to its neutral value."""
+    shadow = "effect_shadows(hit)" if "shadows" in effects else "1.0"
+    cap = "effect_clip_cap(f, t, ray)" if "clip_cap" in effects else "false"
+    return f"#define KEY_VISIBILITY(hit) {shadow}\n#define CLIP_CAP(f, t, ray) {cap}"
+
+
+def shade_source(effects):
+    """shade_hit() for this effect set only."""
+    lines = [
+        f"/* Shading with effects: {', '.join(effects) or 'none (flat colour, correct depth)'}. */",
+        "vec4 shade_hit(Hit hit)",
+        "{",
+    ]
+    base = "effect_two_sided(hit)" if "two_sided" in effects else "surf.front_color.rgb"
+    lines.append(f"  vec3 color = {base};")
+    if "clip_cap" in effects:
+        lines.append("  color = hit.cap ? surf.cap_color.rgb : color;")
+    if "lighting" in effects:
+        lines.append("  color = effect_lighting(hit, color);")
+    if "contours" in effects:
+        lines.append("  color = effect_contours(hit, color);")
+    if "singular_glow" in effects:
+        lines.append("  color = hit.cap ? color : effect_singular_glow(hit, color);")
+    lines += ["  return vec4(color, surf.front_color.a);", "}"]
+    return "\n".join(lines)

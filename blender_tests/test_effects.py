@@ -1,0 +1,136 @@
+"""Effects compiled only when asked for, each checked against geometry or the reference."""
+
+import numpy as np
+import pytest
+
+from addon.core import presets, reference
+from addon.core.camera import Camera, intersect_volume
+from addon.core.parser import EquationError
+from addon.core.polynomial import evaluate
+from addon.core.singular import singular_points
+from addon.core.surface import Surface
+from addon.shadergen import effects, generator
+
+NAMES = list(effects.EFFECTS)
+
+
+@pytest.mark.parametrize("name", [None, *NAMES])
+def test_single_effect_variant_holds_no_code_of_the_others_and_compiles(gl_renderer, name):
+    chosen = effects.normalise([name] if name else [])
+    key = generator.make_key(4, None, chosen)
+    source = generator.fragment_source(key)
+    for other in NAMES:
+        assert (f"effect_{other}(" in source) == (other in chosen), other
+    s = presets.get("kummer").surface()
+    _, depth, _ = gl_renderer.render(s, Camera((6.0, -4.0, 4.0), width=16, height=16), key)
+    assert np.isfinite(depth).sum() > 20
+
+
+def test_minimal_shader_is_flat_colour_with_correct_depth(gl_renderer):
+    s = presets.get("torus").surface()
+    cam = Camera((6.0, -4.0, 4.0), width=48, height=48)
+    color, depth, _ = gl_renderer.render(s, cam, generator.make_key(4, None, ()), front=(0.2, 0.4, 0.6, 1.0))
+    hit = np.isfinite(depth)
+    assert np.all(np.abs(color[hit][:, :3].astype(int) - [51, 102, 153]) <= 1)
+    ref = reference.render(s.monomials, cam, s.radius)
+    both = hit & ref.hit & ~ref.ambiguous
+    assert np.median(np.abs(depth[both] - ref.depth[both])) < 1e-5 * s.radius
+
+
+def test_switching_between_variants_compiles_each_once(gl_renderer):
+    s = presets.get("kummer").surface()
+    cam = Camera((6.0, -4.0, 4.0), width=8, height=8)
+    keys = [generator.make_key(4, None, e) for e in [("contours",), ("lighting", "two_sided"), ("contours",)]]
+    before = gl_renderer.cache.compile_count
+    for key in keys * 2:
+        gl_renderer.render(s, cam, key)
+    assert gl_renderer.cache.compile_count - before <= 2
+
+
+def test_selection_follows_the_viewport_and_the_object():
+    assert effects.select("SOLID", "FLAT", two_sided=False)[0] == ()
+    chosen, why = effects.select("SOLID", "STUDIO")
+    assert chosen == ("lighting", "two_sided") and "Studio" in why["lighting"]
+    assert effects.select("SOLID", "STUDIO", show_shadows=True)[0] == ("lighting", "shadows", "two_sided")
+    assert "shadows" in effects.select("RENDERED", "STUDIO", scene_lights=2)[0]
+    assert "shadows" not in effects.select("RENDERED", "STUDIO", scene_lights=0)[0]
+    chosen, why = effects.select("SOLID", "FLAT", two_sided=False, contours=True, clip_cap=True)
+    assert chosen == ("clip_cap", "contours") and "Contours" in why["contours"]
+
+
+def test_effects_are_parsed_and_unknown_or_planned_ones_refused():
+    assert effects.parse("none") == () and effects.parse(None) == effects.DEFAULT
+    assert effects.parse("shadows") == ("lighting", "shadows")
+    with pytest.raises(EquationError, match="unknown effect"):
+        effects.parse("glitter")
+    with pytest.raises(EquationError, match="not implemented yet"):
+        effects.parse("transparency")
+
+
+def test_shadowed_point_is_darker_than_the_lit_one(gl_renderer):
+    """Two spheres on the z axis, the key light straight above: the top of the lower one is in
+    the upper one's shadow, the top of the upper one is not."""
+    s = Surface("(x^2+y^2+(z-0.55)^2-0.16)*(x^2+y^2+(z+0.55)^2-0.16)", radius=1.2)
+    cam = Camera((3.0, -0.0001, 0.9), width=96, height=96)
+    lit = generator.make_key(4, None, ("lighting",))
+    shadowed = generator.make_key(4, None, ("lighting", "shadows"))
+    a, depth, _ = gl_renderer.render(s, cam, lit, key_light=(0, 0, 1))
+    b, _, _ = gl_renderer.render(s, cam, shadowed, key_light=(0, 0, 1))
+    starts, dirs = cam.rays()
+    p = starts + np.nan_to_num(depth)[..., None] * dirs
+    hit = np.isfinite(depth)
+    upper_top = hit & (p[..., 2] > 0.85)
+    lower_top = hit & (p[..., 2] > -0.35) & (p[..., 2] < -0.2)
+    assert upper_top.sum() > 20 and lower_top.sum() > 20
+    brightness_a, brightness_b = a[..., :3].sum(-1).astype(float), b[..., :3].sum(-1).astype(float)
+    assert np.mean(brightness_b[lower_top]) < 0.85 * np.mean(brightness_a[lower_top])
+    assert np.allclose(np.mean(brightness_b[upper_top]), np.mean(brightness_a[upper_top]), rtol=0.02)
+
+
+def test_contours_fall_at_the_right_heights(gl_renderer):
+    s = presets.get("sphere").surface()
+    cam = Camera((4.0, -3.0, 1.0), width=128, height=128)
+    spacing = 0.2
+    color, _, _ = gl_renderer.render(s, cam, generator.make_key(2, None, ("contours",)),
+                                     contour_spacing=spacing)  # fmt: skip
+    ref = reference.render(s.monomials, cam, s.radius)
+    starts, dirs = cam.rays()
+    z = (starts + np.nan_to_num(ref.depth)[..., None] * dirs)[..., 2]
+    phase = np.abs((z / spacing + 0.5) % 1.0 - 0.5)
+    dark = color[..., :3].sum(-1) < 0.6 * color[ref.hit][:, :3].sum(-1).max()
+    on_line, off_line = ref.hit & (phase < 0.03), ref.hit & (phase > 0.08)
+    assert on_line.sum() > 30 and off_line.sum() > 1000
+    assert np.mean(dark[on_line]) > 0.95 and np.mean(dark[off_line]) < 0.01
+
+
+def test_singular_glow_peaks_at_the_kummer_nodes(gl_renderer):
+    s = presets.get("kummer").surface()
+    cam = Camera((6.0, -4.0, 4.0), width=128, height=128)
+    color, depth, _ = gl_renderer.render(s, cam, generator.make_key(4, None, ("singular_glow",)),
+                                         front=(0.2, 0.2, 0.9, 1.0))  # fmt: skip
+    starts, dirs = cam.rays()
+    hit = np.isfinite(depth)
+    p = (starts + np.nan_to_num(depth)[..., None] * dirs)[hit]
+    nodes = singular_points(s.monomials, s.radius, s.clip, starts=5000)
+    near = np.min(np.linalg.norm(p[:, None, :] - nodes[None], axis=-1), axis=1) < 0.03 * s.radius
+    glow = color[hit][:, 0].astype(float)  # red: 0.2 on the surface, 1.0 in the glow
+    assert near.sum() >= 5
+    assert np.mean(glow[near]) > 200 and np.median(glow[~near]) < 80
+
+
+def test_clip_cap_lies_on_the_volume_boundary(gl_renderer):
+    """A sphere of radius 1.2 in the box |q_i| <= 1: where a ray enters the box inside the
+    sphere (f < 0) the cap is drawn there, at the box's entry distance."""
+    s = Surface("x^2+y^2+z^2-1.44", radius=1.0, clip="box")
+    cam = Camera((3.0, -2.0, 2.0), width=96, height=96)
+    key = generator.make_key(2, None, ("clip_cap",))
+    colours = {"cap_color": (1.0, 0.0, 0.0, 1.0), "front": (0.0, 1.0, 0.0, 1.0)}
+    color, depth, _ = gl_renderer.render(s, cam, key, **colours)
+    starts, dirs = cam.rays()
+    t0, t1 = intersect_volume(starts, dirs, 1.0, "box")
+    entry = starts + t0[..., None] * dirs
+    capped = (t1 > t0) & (evaluate(s.monomials, entry) < -1e-3)
+    assert capped.sum() > 500
+    red = (color[..., 0] > 200) & (color[..., 1] < 50)
+    assert np.mean(red[capped]) > 0.99 and np.mean(red[~capped & np.isfinite(depth)]) < 0.01
+    assert np.max(np.abs(depth[capped] - t0[capped])) < 1e-4

@@ -20,9 +20,10 @@ import numpy as np  # noqa: E402
 
 from addon.core import presets, reference  # noqa: E402
 from addon.core.camera import Camera  # noqa: E402
+from addon.core.compare import isolated_wrong, wrong_pixels  # noqa: E402
 from addon.core.surface import Surface  # noqa: E402
 from addon.render_moderngl import ModernglRenderer  # noqa: E402
-from addon.shadergen import generator  # noqa: E402
+from addon.shadergen import effects, generator  # noqa: E402
 
 OUT = Path(__file__).resolve().parent
 SIZE = 128
@@ -51,23 +52,10 @@ def timed_render(renderer, surface, camera, key):
     return depth, statistics.median(times)
 
 
-def isolated_wrong(wrong):
-    """Wrong pixels all of whose 8 neighbours are right: the "white dots"."""
-    padded = np.pad(wrong, 1)
-    neighbours = sum(
-        np.roll(np.roll(padded, di, 0), dj, 1)[1:-1, 1:-1]
-        for di in (-1, 0, 1)
-        for dj in (-1, 0, 1)
-        if di or dj
-    )
-    return int(np.sum(wrong & (neighbours == 0)))
-
-
 def accuracy(depth, ref, radius):
     ok = ~ref.ambiguous
-    hit = np.isfinite(depth)
-    wrong = (hit != ref.hit) & ok
-    both = ok & hit & ref.hit
+    wrong = wrong_pixels(depth, ref)
+    both = ok & np.isfinite(depth) & ref.hit
     err = np.abs(depth[both] - ref.depth[both]) / radius
     if err.size == 0:
         err = np.array([0.0])
@@ -260,15 +248,57 @@ def _plot(rows):
     fig.savefig(OUT / "accuracy_time.png", dpi=110)
 
 
+EFFECT_SURFACES = ["kummer", "endrass_octic", "sarti_dodecic"]  # degrees 4, 8, 12
+
+
+def effect_costs(renderer):
+    """Frame time of each effect, and of all of them, as a ratio to the minimal shader."""
+    variants = [(name,) for name in effects.EFFECTS] + [tuple(effects.EFFECTS)]
+    rows = []
+    for name in EFFECT_SURFACES:
+        surface = presets.get(name).surface()
+        camera = camera_for(surface)
+        minimal = generator.make_key(surface.degree, None, ())
+        timed_render(renderer, surface, camera, minimal)
+        for variant in variants:
+            key = generator.make_key(surface.degree, None, variant)
+            _, ms = timed_render(renderer, surface, camera, key)
+            _, base = timed_render(renderer, surface, camera, minimal)
+            label = "all" if len(variant) > 1 else variant[0]
+            rows.append({"surface": name, "degree": surface.degree, "effects": label, "ratio": ms / base})
+            print(f"{name:14s} {label:14s} x{ms / base:.2f}", flush=True)
+        renderer.cache.clear()
+    lines = [
+        "# What each effect costs (llvmpipe)",
+        "",
+        f"`make bench` writes this file. Frame time at {SIZE}x{SIZE} as a ratio to the minimal shader "
+        "(flat colour, correct depth) measured right after it, default view; `shadows` includes the "
+        "`lighting` it needs.",
+        "",
+        "| effect | " + " | ".join(f"{n} (d={presets.get(n).degree})" for n in EFFECT_SURFACES) + " |",
+        "|---|" + "---|" * len(EFFECT_SURFACES),
+    ]
+    for variant in variants:
+        label = "all" if len(variant) > 1 else variant[0]
+        cells = [f"{r['ratio']:.2f}" for r in rows if r["effects"] == label]
+        lines.append(f"| {label} | " + " | ".join(cells) + " |")
+    (OUT / "effects.md").write_text("\n".join(lines) + "\n")
+    return rows
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--quick", action="store_true", help="fewer surfaces and degrees")
     parser.add_argument("--report-only", action="store_true", help="rewrite reports from the last JSON")
+    parser.add_argument("--effects-only", action="store_true", help="only bench/effects.md")
     args = parser.parse_args()
     if args.report_only:
         write_accuracy(json.loads((OUT / "accuracy_time.json").read_text()))
         return
     renderer = ModernglRenderer()
+    effect_costs(renderer)
+    if args.effects_only:
+        return
     degrees = [1, 2, 4, 8, 12, 16, 24] if args.quick else list(range(1, 25))
     write_compile_md(compile_times(renderer, degrees))
     names = SURFACES[:5] if args.quick else SURFACES

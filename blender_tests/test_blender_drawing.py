@@ -159,3 +159,40 @@ def test_every_preset_draws_like_the_reference_in_blender(clean_scene, name):
     ref = reference.render(preset.surface().monomials, cam, preset.radius, preset.clip)
     ok = ~ref.ambiguous
     assert np.mean((np.isfinite(depth) == ref.hit)[ok]) >= 0.995
+
+
+@pytest.mark.parametrize(
+    "name", [None, "lighting", "two_sided", "shadows", "contours", "singular_glow", "clip_cap"]
+)
+def test_each_effect_variant_compiles_and_draws_in_blender(clean_scene, name):
+    from addon.shadergen import effects
+
+    bpy = clean_scene
+    add_surface(bpy, preset="kummer")
+    cam = camera_for(2.0, size=32)
+    chosen = effects.normalise([name] if name else [])
+    from addon.blender import headless
+
+    _, depth, _ = headless.render_scene(cam, 1, 2.0, "sphere", chosen)
+    assert np.isfinite(depth).sum() > 50
+
+
+def test_viewport_state_selects_effects_and_records_why(clean_scene):
+    from addon.blender import drawing, headless
+
+    bpy = clean_scene
+    obj = add_surface(bpy, preset="kummer")
+    obj.algebraic_surface.show_contours = True
+    cam = camera_for(2.0, size=16)
+    near, far = cam.clip_range(2.0)
+    import gpu
+
+    offscreen = gpu.types.GPUOffScreen(16, 16, format="RGBA32F")
+    with offscreen.bind():
+        state = {"shading": "SOLID", "light": "FLAT", "show_shadows": False, "scene_lights": 0}
+        drawing.draw_scene(bpy.context.evaluated_depsgraph_get(), cam.view_matrix(),
+                           cam.projection_matrix(near, far), state_of_view=state)  # fmt: skip
+    offscreen.free()
+    reasons = drawing.state().effect_reasons[obj.name]
+    assert set(reasons) == {"contours", "two_sided"} and "Contours" in reasons["contours"]
+    assert headless  # the same draw path as the headless engine

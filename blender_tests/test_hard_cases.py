@@ -11,6 +11,7 @@ import pytest
 
 from addon.core import presets, reference
 from addon.core.camera import Camera
+from addon.core.compare import isolated_wrong, wrong_pixels
 from addon.core.parser import EquationError
 from addon.core.surface import Surface
 from addon.shadergen import generator
@@ -18,22 +19,11 @@ from addon.shadergen import generator
 SIZE = 96
 
 
-def isolated_wrong(wrong):
-    padded = np.pad(wrong, 1)
-    neighbours = sum(
-        np.roll(np.roll(padded, di, 0), dj, 1)[1:-1, 1:-1]
-        for di in (-1, 0, 1)
-        for dj in (-1, 0, 1)
-        if di or dj
-    )
-    return int(np.sum(wrong & (neighbours == 0)))
-
-
 def check(renderer, surface, camera, min_agree=0.995, max_isolated=3, root_finder=None):
     _, depth, _ = renderer.render(surface, camera, generator.make_key(surface.degree, root_finder))
     ref = reference.render(surface.monomials, camera, surface.radius, surface.clip)
     ok = ~ref.ambiguous
-    wrong = (np.isfinite(depth) != ref.hit) & ok
+    wrong = wrong_pixels(depth, ref)
     agree = 1 - wrong[ok].mean()
     assert agree >= min_agree, agree
     assert isolated_wrong(wrong) <= max_isolated

@@ -55,7 +55,8 @@ def main():
     headless.ensure_registered()
     items = sorted(presets.all_presets().values(), key=lambda p: (p.degree, p.name))
     tiles = [render_preset(bpy, p, args.size) for p in items]
-    labels = [(p.title[:34], f"degree {p.degree}  ({p.name})") for p in items]
+    ascii_title = {ord("ß"): "ss"}  # the default bitmap font has no ß
+    labels = [(p.title.translate(ascii_title)[:34], f"degree {p.degree}  ({p.name})") for p in items]
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     contact_sheet(tiles, labels, args.size, args.columns).save(args.out)
     print(f"wrote {args.out} ({len(items)} presets)")

@@ -262,18 +262,25 @@ def effect_costs(renderer):
         timed_render(renderer, surface, camera, minimal)
         for variant in variants:
             key = generator.make_key(surface.degree, None, variant)
-            _, ms = timed_render(renderer, surface, camera, key)
-            _, base = timed_render(renderer, surface, camera, minimal)
+            timed_render(renderer, surface, camera, key)  # compile and warm up
+            ratios = []
+            for _ in range(5):  # alternate, against drift on a shared machine
+                _, ms = timed_render(renderer, surface, camera, key)
+                _, base = timed_render(renderer, surface, camera, minimal)
+                ratios.append(ms / base)
+            ratio = statistics.median(ratios)
             label = "all" if len(variant) > 1 else variant[0]
-            rows.append({"surface": name, "degree": surface.degree, "effects": label, "ratio": ms / base})
-            print(f"{name:14s} {label:14s} x{ms / base:.2f}", flush=True)
+            rows.append({"surface": name, "degree": surface.degree, "effects": label, "ratio": ratio})
+            print(f"{name:14s} {label:14s} x{ratio:.2f}", flush=True)
         renderer.cache.clear()
     lines = [
         "# What each effect costs (llvmpipe)",
         "",
-        f"`make bench` writes this file. Frame time at {SIZE}x{SIZE} as a ratio to the minimal shader "
-        "(flat colour, correct depth) measured right after it, default view; `shadows` includes the "
-        "`lighting` it needs.",
+        f"`make bench` writes this file. Frame time at {SIZE}x{SIZE} (median of {FRAMES}) as a ratio to "
+        "the minimal shader (flat colour, correct depth) measured right after it, median of 5 such "
+        "pairs, default view; `shadows` includes the `lighting` it needs; `all` includes `clip_cap`, which "
+        "stops rays that enter the solid (f < 0) at the cap, so it can cost less than `shadows` alone. "
+        "llvmpipe times of a few ms are noisy: read differences under about 10% as none.",
         "",
         "| effect | " + " | ".join(f"{n} (d={presets.get(n).degree})" for n in EFFECT_SURFACES) + " |",
         "|---|" + "---|" * len(EFFECT_SURFACES),

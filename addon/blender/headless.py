@@ -75,13 +75,8 @@ def surface_object(surface, front=None, back=None):
         props.front_color = front
     if back:
         props.back_color = back
-    properties._syncing.add(obj.name)
-    for name, value in surface.params.items():
-        item = props.params.add()
-        item.name, item.value = name, float(value)
-    properties._syncing.discard(obj.name)
-    props["equation"] = surface.equation
-    if not properties.apply_equation(props):
+    params = [(name, float(value), -10.0, 10.0) for name, value in surface.params.items()]
+    if not properties.load_surface(props, surface.equation, params):
         raise ValueError(props.error)
     return obj
 

@@ -22,16 +22,8 @@ def import_jsurf(context, path, add_camera=False):
     props.clip = "SPHERE"
     props.front_color = (*surface.front_color, 1.0)
     props.back_color = (*surface.back_color, 1.0)
-    properties._syncing.add(obj.name)
-    try:
-        for name, value in surface.params.items():
-            item = props.params.add()
-            item.name, item.value = name, value
-            item.min, item.max = min(-1.0, value), max(2.0, value)
-    finally:
-        properties._syncing.discard(obj.name)
-    props["equation"] = surface.equation
-    properties.apply_equation(props)
+    params = [(name, value, min(-1.0, value), max(2.0, value)) for name, value in surface.params.items()]
+    properties.load_surface(props, surface.equation, params)
     obj.matrix_world = Matrix.Translation(obj.location) @ Matrix(surface.rotation.tolist()).to_4x4()
     if add_camera:
         _add_camera(context, obj, surface)

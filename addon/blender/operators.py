@@ -17,16 +17,8 @@ def apply_preset(obj, preset):
         props.front_color = preset.front_color
     if preset.back_color:
         props.back_color = preset.back_color
-    properties._syncing.add(obj.name)
-    try:
-        props.params.clear()
-        for name, spec in preset.params.items():
-            item = props.params.add()
-            item.name, item.min, item.max, item.value = name, spec.min, spec.max, spec.value
-    finally:
-        properties._syncing.discard(obj.name)
-    props["equation"] = preset.equation  # set without the callback, then validate once
-    properties.apply_equation(props)
+    params = [(name, spec.value, spec.min, spec.max) for name, spec in preset.params.items()]
+    properties.load_surface(props, preset.equation, params)
 
 
 def new_surface_object(context, name):

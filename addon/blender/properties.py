@@ -55,6 +55,22 @@ def apply_equation(props, equation=None):
     return True
 
 
+def load_surface(props, equation, params):
+    """Set the equation and its parameters [(name, value, min, max)] with one validation,
+    without a callback per parameter; returns whether the equation is valid."""
+    key = _owner(props).name
+    _syncing.add(key)
+    try:
+        props.params.clear()
+        for name, value, lo, hi in params:
+            item = props.params.add()
+            item.name, item.min, item.max, item.value = name, lo, hi, value
+    finally:
+        _syncing.discard(key)
+    props["equation"] = equation  # set without the callback, then validate once
+    return apply_equation(props)
+
+
 def _sync_params(props, names, values):
     existing = {p.name: (p.value, p.min, p.max) for p in props.params}
     key = _owner(props).name

@@ -134,3 +134,40 @@ def test_clip_cap_lies_on_the_volume_boundary(gl_renderer):
     red = (color[..., 0] > 200) & (color[..., 1] < 50)
     assert np.mean(red[capped]) > 0.99 and np.mean(red[~capped & np.isfinite(depth)]) < 0.01
     assert np.max(np.abs(depth[capped] - t0[capped])) < 1e-4
+
+
+def _decoded_curvature(color, scale):
+    """The curvature colour is (0.5 + k/2, 0.5, 0.5 - k/2) with k = K / scale."""
+    rgb = color[..., :3].astype(float) / 255
+    return (rgb[..., 0] - rgb[..., 2]) * scale
+
+
+def test_gaussian_curvature_of_a_sphere_is_one_over_r_squared(gl_renderer):
+    r = 0.8
+    s = Surface(f"x^2+y^2+z^2-{r * r}", radius=1.2)
+    cam = Camera((3.0, -2.0, 2.0), width=64, height=64)
+    scale = 4.0
+    color, depth, _ = gl_renderer.render(s, cam, generator.make_key(2, None, ("curvature",)),
+                                         curvature_scale=scale)  # fmt: skip
+    k = _decoded_curvature(color, scale)[np.isfinite(depth)]
+    assert np.isfinite(depth).sum() > 500
+    assert np.max(np.abs(k - 1 / r**2)) < 0.05
+
+
+def test_torus_curvature_is_positive_outside_negative_inside_with_the_right_values(gl_renderer):
+    """K = cos(v) / (r (R0 + r cos(v))): 4/3 on the outer equator, -4 on the inner one."""
+    s = presets.get("torus").surface()
+    cam = Camera((0.0, -6.0, 2.5), width=128, height=128)
+    scale = 8.0
+    color, depth, _ = gl_renderer.render(s, cam, generator.make_key(4, None, ("curvature",)),
+                                         curvature_scale=scale)  # fmt: skip
+    starts, dirs = cam.rays()
+    hit = np.isfinite(depth)
+    p = starts + np.nan_to_num(depth)[..., None] * dirs
+    rho = np.hypot(p[..., 0], p[..., 1])
+    k = _decoded_curvature(color, scale)
+    outer = hit & (np.abs(p[..., 2]) < 0.05) & (rho > 1.45)
+    inner = hit & (np.abs(p[..., 2]) < 0.05) & (rho < 0.55)
+    assert outer.sum() > 10 and inner.sum() > 3
+    assert np.median(np.abs(k[outer] - 4 / 3)) < 0.1
+    assert np.median(np.abs(k[inner] + 4)) < 0.3

@@ -99,6 +99,7 @@ def object_effects(props, state):
         contours=props.show_contours,
         singular_glow=props.show_singular_glow,
         clip_cap=props.show_clip_cap,
+        curvature=props.show_curvature,
     )
 
 
@@ -120,6 +121,7 @@ def block_data(surface, key, props, object_matrix, view, projection, output_dist
         contour_spacing=props.contour_spacing,
         glow_scale=props.glow_scale,
         cap_color=tuple(props.cap_color),
+        curvature_scale=props.curvature_scale,
     )
 
 

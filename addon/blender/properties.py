@@ -233,6 +233,17 @@ class AlgebraicSurfaceProps(bpy.types.PropertyGroup):
         soft_max=1.0,
         update=_on_look,
     )
+    show_curvature: BoolProperty(
+        name="Curvature", description="Gaussian curvature as colour", update=_on_look
+    )
+    curvature_scale: FloatProperty(
+        name="Full Colour At",
+        description="Gaussian curvature shown at full red or blue",
+        default=4.0,
+        min=1e-6,
+        soft_max=100.0,
+        update=_on_look,
+    )
     show_clip_cap: BoolProperty(
         name="Clip Cap", description="Draw the cut of the volume boundary", update=_on_look
     )

@@ -132,6 +132,9 @@ class VIEW3D_PT_algebraic_surface_effects(_Panel, bpy.types.Panel):
         row.prop(props, "show_singular_glow")
         row.prop(props, "glow_scale")
         row = layout.row()
+        row.prop(props, "show_curvature")
+        row.prop(props, "curvature_scale")
+        row = layout.row()
         row.prop(props, "show_clip_cap")
         row.prop(props, "cap_color", text="")
         reasons = drawing.state().effect_reasons.get(obj.name, {}) if drawing._state else {}

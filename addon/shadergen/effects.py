@@ -25,12 +25,13 @@ EFFECTS = {
         Effect("lighting", "Blinn-Phong with a headlight and a key and fill light on the camera"),
         Effect("two_sided", "front and back colours by the side the ray meets"),
         Effect("contours", "iso-lines of world height"),
+        Effect("curvature", "Gaussian curvature as colour (second derivatives: the costliest)"),
         Effect("singular_glow", "glow where |grad f| is small: the nodes"),
         Effect("clip_cap", "the cut where the volume boundary meets the solid f < 0"),
     )
 }
 # Asked for by the issue, not implemented yet: they are refused by name, not ignored.
-PLANNED = ("transparency", "curvature", "aa")
+PLANNED = ("transparency", "aa")
 DEFAULT = ("lighting", "two_sided")
 
 
@@ -56,7 +57,7 @@ def normalise(names):
 
 
 def select(shading="SOLID", light="STUDIO", show_shadows=False, scene_lights=0, two_sided=True,
-           contours=False, singular_glow=False, clip_cap=False):  # fmt: skip
+           contours=False, singular_glow=False, clip_cap=False, curvature=False):  # fmt: skip
     """(effects, reasons) from the viewport's shading and the object's settings."""
     reasons = {}
     if shading == "SOLID" and light in ("STUDIO", "MATCAP"):
@@ -71,6 +72,8 @@ def select(shading="SOLID", light="STUDIO", show_shadows=False, scene_lights=0, 
         reasons["two_sided"] = "the object's Two-Sided setting"
     if contours:
         reasons["contours"] = "the object's Contours setting"
+    if curvature:
+        reasons["curvature"] = "the object's Curvature setting"
     if singular_glow:
         reasons["singular_glow"] = "the object's Singular Glow setting"
     if clip_cap:
@@ -98,6 +101,8 @@ def shade_source(effects):
     ]
     base = "effect_two_sided(hit)" if "two_sided" in effects else "surf.front_color.rgb"
     lines.append(f"  vec3 color = {base};")
+    if "curvature" in effects:
+        lines.append("  color = effect_curvature(hit, color);")
     if "clip_cap" in effects:
         lines.append("  color = hit.cap ? surf.cap_color.rgb : color;")
     if "lighting" in effects:

@@ -32,11 +32,14 @@ def pack(
     glow_scale=0.1,
     cap_color=DEFAULT_CAP,
     key_light=None,
+    curvature_scale=None,
 ):
     """float32 array of the block for one surface seen by one camera."""
     world_from_q = np.asarray(world_from_q, float)
     if contour_spacing is None:
         contour_spacing = surface.radius / 8
+    if curvature_scale is None:
+        curvature_scale = 4.0 / surface.radius**2
     degree = surface.degree
     clip = surface.clip
     clip_from_q = projection_matrix @ view_matrix @ world_from_q
@@ -57,7 +60,7 @@ def pack(
         np.array([*fill, 0.3]),
         np.array([1.0 if clip == "box" else 0.0, 1.0 if output_distance else 0.0, degree, 0.0]),
         np.array([float(tetrahedron_count(active)), 0.0, 0.0, 0.0]),
-        np.array([contour_spacing, glow_scale * surface.typical_gradient(active), 0.0, 0.0]),
+        np.array([contour_spacing, glow_scale * surface.typical_gradient(active), curvature_scale, 0.0]),
         np.asarray(cap_color, float),
     ]
     matrices = list(surface.barycentric_matrices(active))

@@ -162,7 +162,18 @@ def test_every_preset_draws_like_the_reference_in_blender(clean_scene, name):
 
 
 @pytest.mark.parametrize(
-    "name", [None, "lighting", "two_sided", "shadows", "contours", "curvature", "singular_glow", "clip_cap"]
+    "name",
+    [
+        None,
+        "lighting",
+        "two_sided",
+        "shadows",
+        "contours",
+        "curvature",
+        "singular_glow",
+        "clip_cap",
+        "transparency",
+    ],
 )
 def test_each_effect_variant_compiles_and_draws_in_blender(clean_scene, name):
     from addon.shadergen import effects

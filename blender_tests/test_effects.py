@@ -54,6 +54,8 @@ def test_selection_follows_the_viewport_and_the_object():
     assert effects.select("SOLID", "STUDIO", show_shadows=True)[0] == ("lighting", "shadows", "two_sided")
     assert "shadows" in effects.select("RENDERED", "STUDIO", scene_lights=2)[0]
     assert "shadows" not in effects.select("RENDERED", "STUDIO", scene_lights=0)[0]
+    assert "transparency" in effects.select("SOLID", "STUDIO", xray=True)[0]
+    assert "transparency" in effects.select("SOLID", "STUDIO", alpha=0.4)[0]
     chosen, why = effects.select("SOLID", "FLAT", two_sided=False, contours=True, clip_cap=True)
     assert chosen == ("clip_cap", "contours") and "Contours" in why["contours"]
 
@@ -64,7 +66,7 @@ def test_effects_are_parsed_and_unknown_or_planned_ones_refused():
     with pytest.raises(EquationError, match="unknown effect"):
         effects.parse("glitter")
     with pytest.raises(EquationError, match="not implemented yet"):
-        effects.parse("transparency")
+        effects.parse("aa")
 
 
 def test_shadowed_point_is_darker_than_the_lit_one(gl_renderer):
@@ -171,3 +173,25 @@ def test_torus_curvature_is_positive_outside_negative_inside_with_the_right_valu
     assert outer.sum() > 10 and inner.sum() > 3
     assert np.median(np.abs(k[outer] - 4 / 3)) < 0.1
     assert np.median(np.abs(k[inner] + 4)) < 0.3
+
+
+def test_transparency_reveals_the_sphere_inside_the_sphere(gl_renderer):
+    """Opacity 1/2 per layer: rays through the inner sphere cross 4 sheets (coverage
+    1 - 1/2^4), rays past it only the outer sphere's 2 (coverage 1 - 1/2^2)."""
+    s = Surface("(x^2+y^2+z^2-1)*(x^2+y^2+z^2-0.25)", radius=1.2)
+    cam = Camera((3.0, -2.0, 2.0), width=96, height=96)
+    key = generator.make_key(4, None, ("transparency",))
+    color, depth, _ = gl_renderer.render(s, cam, key, layer_alpha=0.5)
+    starts, dirs = cam.rays()
+    b = np.sum(starts * dirs, -1)
+    c2 = np.sum(starts * starts, -1)
+    margin = 0.02
+    through_inner = b * b - (c2 - 0.25) > margin
+    only_outer = (b * b - (c2 - 1.0) > margin) & (b * b - (c2 - 0.25) < -margin)
+    coverage = color[..., 3].astype(float) / 255
+    assert through_inner.sum() > 100 and only_outer.sum() > 100
+    assert np.all(np.abs(coverage[through_inner] - (1 - 0.5**4)) < 0.01)
+    assert np.all(np.abs(coverage[only_outer] - (1 - 0.5**2)) < 0.01)
+    ref = reference.render(s.monomials, cam, s.radius)
+    both = np.isfinite(depth) & ref.hit & ~ref.ambiguous
+    assert np.median(np.abs(depth[both] - ref.depth[both])) < 1e-5 * s.radius, "depth of the front layer"

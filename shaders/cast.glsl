@@ -3,6 +3,16 @@
 bool cast_surface(vec4 clip, out vec4 color, out float distance, out float frag_depth)
 {
   Ray ray = fragment_ray(clip);
+  vec4 layered;
+  float t_front;
+  if (CAST_LAYERS(ray, layered, t_front)) {
+    vec3 front_q = ray.start + t_front * ray.dir;
+    distance = length(mat3(surf.world_from_q) * (front_q - ray.start));
+    vec4 front_clip = surf.clip_from_q * vec4(front_q, 1.0);
+    frag_depth = 0.5 * front_clip.z / front_clip.w + 0.5;
+    color = layered;
+    return true;
+  }
   float t_hit;
   float f_entry;
   float t_entry;

@@ -14,7 +14,8 @@ struct SurfaceData {
   vec4 options;       /* x: box clip (1) or sphere (0), y: output (0 colour, 1 distance), z: degree */
   vec4 domain;        /* x: tetrahedra in use: TETRAHEDRA, or 1 when one suffices (see surface.py) */
   vec4 effect_params; /* x: contour spacing (world), y: |grad f| at which the glow fades (1/e),
-                       * z: |Gaussian curvature| (world) shown at full colour */
+                       * z: |Gaussian curvature| (world) shown at full colour,
+                       * w: opacity of each layer (transparency) */
   vec4 cap_color;     /* clip_cap colour */
   mat4 bary_from_q[TETRAHEDRA]; /* barycentric coordinates on each domain tetrahedron */
   vec4 block_info[TETRAHEDRA];  /* x: 1 if the block's coefficients change sign, y: their sign */

@@ -89,6 +89,7 @@ def view_state(context):
         "light": shading.light,
         "show_shadows": shading.show_shadows,
         "scene_lights": lights,
+        "xray": shading.show_xray,
     }
 
 
@@ -100,6 +101,7 @@ def object_effects(props, state):
         singular_glow=props.show_singular_glow,
         clip_cap=props.show_clip_cap,
         curvature=props.show_curvature,
+        alpha=props.front_color[3],
     )
 
 
@@ -141,16 +143,19 @@ def draw_surface(ident, surface, props, object_matrix, view, projection, effect_
         ubo[1].update(data)
     shader.bind()
     shader.uniform_block("surf", ubo[1])
-    previous = (gpu.state.depth_test_get(), gpu.state.depth_mask_get())
+    previous = (gpu.state.depth_test_get(), gpu.state.depth_mask_get(), gpu.state.blend_get())
     gpu.state.depth_test_set("LESS_EQUAL")
     gpu.state.depth_mask_set(True)
     gpu.state.face_culling_set("FRONT")
+    if "transparency" in effect_set:
+        gpu.state.blend_set("ALPHA")
     try:
         batch.draw(shader)
     finally:
         gpu.state.face_culling_set("NONE")
         gpu.state.depth_test_set(previous[0])
         gpu.state.depth_mask_set(previous[1])
+        gpu.state.blend_set(previous[2])
 
 
 def surface_instances(depsgraph, viewport=None):

@@ -16,6 +16,7 @@ class Effect:
     name: str
     summary: str
     requires: tuple = ()
+    after_shading: bool = False  # its source calls shade_hit()
 
 
 EFFECTS = {
@@ -28,10 +29,11 @@ EFFECTS = {
         Effect("curvature", "Gaussian curvature as colour (second derivatives: the costliest)"),
         Effect("singular_glow", "glow where |grad f| is small: the nodes"),
         Effect("clip_cap", "the cut where the volume boundary meets the solid f < 0"),
+        Effect("transparency", "every root up to a limit, blended back to front", after_shading=True),
     )
 }
 # Asked for by the issue, not implemented yet: they are refused by name, not ignored.
-PLANNED = ("transparency", "aa")
+PLANNED = ("aa",)
 DEFAULT = ("lighting", "two_sided")
 
 
@@ -57,7 +59,8 @@ def normalise(names):
 
 
 def select(shading="SOLID", light="STUDIO", show_shadows=False, scene_lights=0, two_sided=True,
-           contours=False, singular_glow=False, clip_cap=False, curvature=False):  # fmt: skip
+           contours=False, singular_glow=False, clip_cap=False, curvature=False, xray=False,
+           alpha=1.0):  # fmt: skip
     """(effects, reasons) from the viewport's shading and the object's settings."""
     reasons = {}
     if shading == "SOLID" and light in ("STUDIO", "MATCAP"):
@@ -78,18 +81,36 @@ def select(shading="SOLID", light="STUDIO", show_shadows=False, scene_lights=0, 
         reasons["singular_glow"] = "the object's Singular Glow setting"
     if clip_cap:
         reasons["clip_cap"] = "the object's Clip Cap setting"
+    if xray:
+        reasons["transparency"] = "the viewport's X-ray"
+    elif alpha < 1.0:
+        reasons["transparency"] = "the object's front colour alpha < 1"
     return normalise(reasons), reasons
 
 
-def sources(effects):
-    return [f"effects/{name}.glsl" for name in EFFECTS if name in effects]
+def sources(effects, after_shading=False):
+    """Effect sources in order; those that call shade_hit() come after it."""
+    return [
+        f"effects/{e.name}.glsl"
+        for e in EFFECTS.values()
+        if e.name in effects and e.after_shading == after_shading
+    ]
 
 
 def macros(effects):
     """The hooks the core and the lighting call, bound to an effect or to its neutral value."""
     shadow = "effect_shadows(hit)" if "shadows" in effects else "1.0"
     cap = "effect_clip_cap(f, t, ray)" if "clip_cap" in effects else "false"
-    return f"#define KEY_VISIBILITY(hit) {shadow}\n#define CLIP_CAP(f, t, ray) {cap}"
+    layers = "effect_transparency(ray, color, t)" if "transparency" in effects else "false"
+    return "\n".join(
+        [
+            f"#define KEY_VISIBILITY(hit) {shadow}",
+            f"#define CLIP_CAP(f, t, ray) {cap}",
+            f"#define CAST_LAYERS(ray, color, t) {layers}",
+            "#define TRANSPARENCY_LAYERS 6",
+            "#define TRANSPARENCY_GAP 1e-4",
+        ]
+    )
 
 
 def shade_source(effects):

@@ -173,6 +173,7 @@ def fragment_source(key):
         effects.macros(key.effects),
         *[read_shader(name) for name in effects.sources(key.effects)],
         effects.shade_source(key.effects),
+        *[read_shader(name) for name in effects.sources(key.effects, after_shading=True)],
         read_shader("cast.glsl"),
         read_shader(f"main_{key.target}.glsl"),
     ]

@@ -33,6 +33,7 @@ def pack(
     cap_color=DEFAULT_CAP,
     key_light=None,
     curvature_scale=None,
+    layer_alpha=None,
 ):
     """float32 array of the block for one surface seen by one camera."""
     world_from_q = np.asarray(world_from_q, float)
@@ -40,6 +41,8 @@ def pack(
         contour_spacing = surface.radius / 8
     if curvature_scale is None:
         curvature_scale = 4.0 / surface.radius**2
+    if layer_alpha is None:
+        layer_alpha = front[3] if front[3] < 1.0 else 0.5
     degree = surface.degree
     clip = surface.clip
     clip_from_q = projection_matrix @ view_matrix @ world_from_q
@@ -60,7 +63,9 @@ def pack(
         np.array([*fill, 0.3]),
         np.array([1.0 if clip == "box" else 0.0, 1.0 if output_distance else 0.0, degree, 0.0]),
         np.array([float(tetrahedron_count(active)), 0.0, 0.0, 0.0]),
-        np.array([contour_spacing, glow_scale * surface.typical_gradient(active), curvature_scale, 0.0]),
+        np.array(
+            [contour_spacing, glow_scale * surface.typical_gradient(active), curvature_scale, layer_alpha]
+        ),
         np.asarray(cap_color, float),
     ]
     matrices = list(surface.barycentric_matrices(active))

@@ -1,0 +1,61 @@
+/* Effect `transparency`: every root along the ray, up to TRANSPARENCY_LAYERS, each shaded and
+ * blended back to front with opacity effect_params.w. After a root at s the search goes on
+ * in the part of the segment past s + TRANSPARENCY_GAP (de Casteljau split there). */
+
+bool effect_transparency(Ray ray, out vec4 color, out float t_front)
+{
+  color = vec4(0.0);
+  t_front = 0.0;
+  float t0;
+  float t1;
+  if (!clip_to_volume(ray, t0, t1)) {
+    return false;
+  }
+  float cuts[6];
+  int count = domain_cuts(ray, t0, t1, cuts);
+  float layers[TRANSPARENCY_LAYERS];
+  int n = 0;
+  for (int i = 0; i + 1 < count && n < TRANSPARENCY_LAYERS; i++) {
+    float a = cuts[i];
+    float b = cuts[i + 1];
+    int block = locate_tetrahedron(ray.start + (0.5 * (a + b)) * ray.dir);
+    if (b > a && surf.block_info[block].x > 0.5) {
+      float c[DEGREE + 1];
+      ray_coefficients(block, barycentric(block, ray.start + a * ray.dir),
+                       barycentric(block, ray.start + b * ray.dir), c);
+      float lo = 0.0; /* c covers [lo, 1] of this segment */
+      for (int k = 0; k < TRANSPARENCY_LAYERS && n < TRANSPARENCY_LAYERS; k++) {
+        float s = first_root(c);
+        if (s < 0.0) {
+          break;
+        }
+        layers[n] = mix(a, b, lo + (1.0 - lo) * s);
+        n++;
+        float next = s + TRANSPARENCY_GAP / (1.0 - lo);
+        if (next >= 1.0) {
+          break;
+        }
+        float left[DEGREE + 1];
+        float right[DEGREE + 1];
+        split_bernstein(c, next, left, right);
+        c = right;
+        lo = lo + (1.0 - lo) * next;
+      }
+    }
+  }
+  if (n == 0) {
+    return false;
+  }
+  float alpha = surf.effect_params.w;
+  vec3 premultiplied = vec3(0.0);
+  float coverage = 0.0;
+  for (int i = n - 1; i >= 0; i--) {
+    vec3 q = ray.start + layers[i] * ray.dir;
+    vec3 rgb = shade_hit(make_hit(q, gradient_q(q), ray.dir)).rgb;
+    premultiplied = rgb * alpha + premultiplied * (1.0 - alpha);
+    coverage = alpha + coverage * (1.0 - alpha);
+  }
+  color = vec4(premultiplied / coverage, coverage);
+  t_front = layers[0];
+  return true;
+}

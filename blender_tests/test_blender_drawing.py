@@ -161,20 +161,11 @@ def test_every_preset_draws_like_the_reference_in_blender(clean_scene, name):
     assert np.mean((np.isfinite(depth) == ref.hit)[ok]) >= 0.995
 
 
-@pytest.mark.parametrize(
-    "name",
-    [
-        None,
-        "lighting",
-        "two_sided",
-        "shadows",
-        "contours",
-        "curvature",
-        "singular_glow",
-        "clip_cap",
-        "transparency",
-    ],
-)
+EFFECT_VARIANTS = [None, "lighting", "two_sided", "shadows", "contours", "curvature", "singular_glow",
+                   "clip_cap", "transparency", "aa"]  # fmt: skip
+
+
+@pytest.mark.parametrize("name", EFFECT_VARIANTS)
 def test_each_effect_variant_compiles_and_draws_in_blender(clean_scene, name):
     from addon.shadergen import effects
 

@@ -60,13 +60,11 @@ def test_selection_follows_the_viewport_and_the_object():
     assert chosen == ("clip_cap", "contours") and "Contours" in why["contours"]
 
 
-def test_effects_are_parsed_and_unknown_or_planned_ones_refused():
+def test_effects_are_parsed_and_unknown_ones_refused():
     assert effects.parse("none") == () and effects.parse(None) == effects.DEFAULT
     assert effects.parse("shadows") == ("lighting", "shadows")
     with pytest.raises(EquationError, match="unknown effect"):
         effects.parse("glitter")
-    with pytest.raises(EquationError, match="not implemented yet"):
-        effects.parse("aa")
 
 
 def test_shadowed_point_is_darker_than_the_lit_one(gl_renderer):
@@ -195,3 +193,41 @@ def test_transparency_reveals_the_sphere_inside_the_sphere(gl_renderer):
     ref = reference.render(s.monomials, cam, s.radius)
     both = np.isfinite(depth) & ref.hit & ~ref.ambiguous
     assert np.median(np.abs(depth[both] - ref.depth[both])) < 1e-5 * s.radius, "depth of the front layer"
+
+
+OFFSETS = [(0.125, 0.375), (-0.375, 0.125), (-0.125, -0.375), (0.375, -0.125)]  # shaders/effects/aa.glsl
+
+
+def _sub_ray_hits(surface, cam):
+    """How many of each pixel's four sub-pixel rays hit, by the float64 reference."""
+    forward, right, up = cam.basis()
+    h, w = cam.height, cam.width
+    j = (np.arange(w) + 0.5) / w * 2 - 1
+    i = 1 - (np.arange(h) + 0.5) / h * 2
+    x, y = np.meshgrid(j, i)
+    half = np.tan(np.radians(cam.fov) / 2)
+    hits = np.zeros((h, w), int)
+    for ox, oy in OFFSETS:
+        u = (x + ox * 2 / w) * half * w / h
+        v = (y + oy * 2 / h) * half
+        dirs = forward + u[..., None] * right + v[..., None] * up
+        dirs /= np.linalg.norm(dirs, axis=-1, keepdims=True)
+        starts = np.broadcast_to(np.asarray(cam.eye, float), dirs.shape)
+        hits += reference.cast(surface.monomials, starts, dirs, surface.radius).hit
+    return hits
+
+
+def test_aa_supersamples_silhouettes_only_with_the_right_coverage(gl_renderer):
+    s = presets.get("torus").surface()
+    cam = Camera((6.0, -4.0, 4.0), width=96, height=96)
+    plain, _, _ = gl_renderer.render(s, cam, generator.make_key(4, None, ("two_sided",)))
+    smooth, _, _ = gl_renderer.render(s, cam, generator.make_key(4, None, ("aa", "two_sided")))
+    hits = _sub_ray_hits(s, cam)
+    partial = (smooth[..., 3] > 0) & (smooth[..., 3] < 255)
+    assert partial.sum() > 50
+    assert np.all(np.abs(smooth[..., 3][partial] / 255 - hits[partial] / 4) < 0.01)
+    inside = np.ones_like(partial)
+    for di in (-1, 0, 1):
+        for dj in (-1, 0, 1):
+            inside &= np.roll(np.roll(plain[..., 3] > 0, di, 0), dj, 1) == (plain[..., 3] > 0)
+    assert np.array_equal(smooth[inside], plain[inside]), "away from silhouettes nothing changes"

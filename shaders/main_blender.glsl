@@ -5,7 +5,7 @@ void main()
   vec4 color;
   float distance;
   float depth;
-  if (!cast_surface(v_clip, color, distance, depth)) {
+  if (!cast_pixel(v_clip, color, distance, depth)) {
     discard;
   }
   frag_color = (surf.options.y > 0.5) ? vec4(distance, 0.0, 0.0, 1.0) : color;

@@ -3,7 +3,7 @@ void main()
   vec4 color;
   float distance;
   float depth;
-  if (!cast_surface(v_clip, color, distance, depth)) {
+  if (!cast_pixel(v_clip, color, distance, depth)) {
     discard;
   }
   out_color = color;

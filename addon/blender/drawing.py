@@ -102,6 +102,7 @@ def object_effects(props, state):
         clip_cap=props.show_clip_cap,
         curvature=props.show_curvature,
         alpha=props.front_color[3],
+        antialias=props.antialias,
     )
 
 
@@ -147,7 +148,7 @@ def draw_surface(ident, surface, props, object_matrix, view, projection, effect_
     gpu.state.depth_test_set("LESS_EQUAL")
     gpu.state.depth_mask_set(True)
     gpu.state.face_culling_set("FRONT")
-    if "transparency" in effect_set:
+    if "transparency" in effect_set or "aa" in effect_set:
         gpu.state.blend_set("ALPHA")
     try:
         batch.draw(shader)

@@ -244,6 +244,9 @@ class AlgebraicSurfaceProps(bpy.types.PropertyGroup):
         soft_max=100.0,
         update=_on_look,
     )
+    antialias: BoolProperty(
+        name="Anti-Aliasing", description="Supersample the silhouettes (only there)", update=_on_look
+    )
     show_clip_cap: BoolProperty(
         name="Clip Cap", description="Draw the cut of the volume boundary", update=_on_look
     )

@@ -124,7 +124,9 @@ class VIEW3D_PT_algebraic_surface_effects(_Panel, bpy.types.Panel):
         obj = _surface(context)
         props = obj.algebraic_surface
         layout = self.layout
-        layout.prop(props, "two_sided")
+        row = layout.row()
+        row.prop(props, "two_sided")
+        row.prop(props, "antialias")
         row = layout.row()
         row.prop(props, "show_contours")
         row.prop(props, "contour_spacing")
@@ -144,6 +146,7 @@ class VIEW3D_PT_algebraic_surface_effects(_Panel, bpy.types.Panel):
             box.label(text=f"{name}: {why}")
         if not reasons:
             box.label(text="none beyond flat colour")
+        box.label(text="Transparency: X-ray, or a front colour alpha below 1")
 
 
 class ALGEBRAIC_UL_coefficients(bpy.types.UIList):

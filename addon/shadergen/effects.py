@@ -17,6 +17,7 @@ class Effect:
     summary: str
     requires: tuple = ()
     after_shading: bool = False  # its source calls shade_hit()
+    after_cast: bool = False  # its source calls cast_surface()
 
 
 EFFECTS = {
@@ -30,10 +31,9 @@ EFFECTS = {
         Effect("singular_glow", "glow where |grad f| is small: the nodes"),
         Effect("clip_cap", "the cut where the volume boundary meets the solid f < 0"),
         Effect("transparency", "every root up to a limit, blended back to front", after_shading=True),
+        Effect("aa", "supersampling where neighbouring rays disagree (silhouettes)", after_cast=True),
     )
 }
-# Asked for by the issue, not implemented yet: they are refused by name, not ignored.
-PLANNED = ("aa",)
 DEFAULT = ("lighting", "two_sided")
 
 
@@ -43,8 +43,6 @@ def parse(text):
         return DEFAULT
     names = [] if text.strip().lower() == "none" else [e.strip() for e in text.split(",") if e.strip()]
     for name in names:
-        if name in PLANNED:
-            raise EquationError(f"effect {name!r} is not implemented yet (available: {', '.join(EFFECTS)})")
         if name not in EFFECTS:
             raise EquationError(f"unknown effect {name!r} (known: {', '.join(EFFECTS)}, none)")
     return normalise(names)
@@ -60,7 +58,7 @@ def normalise(names):
 
 def select(shading="SOLID", light="STUDIO", show_shadows=False, scene_lights=0, two_sided=True,
            contours=False, singular_glow=False, clip_cap=False, curvature=False, xray=False,
-           alpha=1.0):  # fmt: skip
+           alpha=1.0, antialias=False):  # fmt: skip
     """(effects, reasons) from the viewport's shading and the object's settings."""
     reasons = {}
     if shading == "SOLID" and light in ("STUDIO", "MATCAP"):
@@ -81,6 +79,8 @@ def select(shading="SOLID", light="STUDIO", show_shadows=False, scene_lights=0, 
         reasons["singular_glow"] = "the object's Singular Glow setting"
     if clip_cap:
         reasons["clip_cap"] = "the object's Clip Cap setting"
+    if antialias:
+        reasons["aa"] = "the object's Anti-Aliasing setting"
     if xray:
         reasons["transparency"] = "the viewport's X-ray"
     elif alpha < 1.0:
@@ -88,13 +88,14 @@ def select(shading="SOLID", light="STUDIO", show_shadows=False, scene_lights=0, 
     return normalise(reasons), reasons
 
 
-def sources(effects, after_shading=False):
-    """Effect sources in order; those that call shade_hit() come after it."""
-    return [
-        f"effects/{e.name}.glsl"
-        for e in EFFECTS.values()
-        if e.name in effects and e.after_shading == after_shading
-    ]
+def _stage(effect):
+    return "cast" if effect.after_cast else "shading" if effect.after_shading else "early"
+
+
+def sources(effects, stage="early"):
+    """Effect sources of a stage, in order: "early" (before shade_hit), "shading" (after it,
+    calling it), "cast" (after cast_surface, calling it)."""
+    return [f"effects/{e.name}.glsl" for e in EFFECTS.values() if e.name in effects and _stage(e) == stage]
 
 
 def macros(effects):
@@ -102,11 +103,13 @@ def macros(effects):
     shadow = "effect_shadows(hit)" if "shadows" in effects else "1.0"
     cap = "effect_clip_cap(f, t, ray)" if "clip_cap" in effects else "false"
     layers = "effect_transparency(ray, color, t)" if "transparency" in effects else "false"
+    aa = "effect_aa(clip, hit, color, distance, depth)" if "aa" in effects else "hit"
     return "\n".join(
         [
             f"#define KEY_VISIBILITY(hit) {shadow}",
             f"#define CLIP_CAP(f, t, ray) {cap}",
             f"#define CAST_LAYERS(ray, color, t) {layers}",
+            f"#define ANTIALIAS(clip, hit, color, distance, depth) {aa}",
             "#define TRANSPARENCY_LAYERS 6",
             "#define TRANSPARENCY_GAP 1e-4",
         ]

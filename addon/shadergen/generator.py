@@ -171,10 +171,12 @@ def fragment_source(key):
         read_shader("hit.glsl"),
         read_shader("trace.glsl"),
         effects.macros(key.effects),
-        *[read_shader(name) for name in effects.sources(key.effects)],
+        *[read_shader(name) for name in effects.sources(key.effects, "early")],
         effects.shade_source(key.effects),
-        *[read_shader(name) for name in effects.sources(key.effects, after_shading=True)],
+        *[read_shader(name) for name in effects.sources(key.effects, "shading")],
         read_shader("cast.glsl"),
+        *[read_shader(name) for name in effects.sources(key.effects, "cast")],
+        read_shader("pixel.glsl"),
         read_shader(f"main_{key.target}.glsl"),
     ]
     return "\n\n".join(parts) + "\n"

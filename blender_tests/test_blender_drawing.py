@@ -198,3 +198,27 @@ def test_viewport_state_selects_effects_and_records_why(clean_scene):
     reasons = drawing.state().effect_reasons[obj.name]
     assert set(reasons) == {"contours", "two_sided"} and "Contours" in reasons["contours"]
     assert headless  # the same draw path as the headless engine
+
+
+def test_scene_lights_of_the_blend_file_light_the_surface(clean_scene):
+    """Material Preview / Rendered: a sun from +x lights the +x side; the far side gets only
+    the world colour (black here)."""
+    from addon.blender import drawing, headless
+
+    bpy = clean_scene
+    add_surface(bpy, preset="sphere")
+    sun = bpy.data.objects.new("sun", bpy.data.lights.new("sun", "SUN"))
+    sun.data.energy = 3.0
+    sun.rotation_euler = (0.0, 1.5707963, 0.0)  # local +Z turned to world +X
+    bpy.context.collection.objects.link(sun)
+    bpy.context.view_layer.update()
+    lighting = drawing.scene_lighting(bpy.context.evaluated_depsgraph_get(), bpy.context.scene)
+    lighting["ambient"] = (0.0, 0.0, 0.0)
+    assert lighting["scene_lights"][0]["type"] == "SUN"
+    assert np.allclose(lighting["scene_lights"][0]["direction"], (1, 0, 0), atol=1e-6)
+    cam = camera_for(1.5, size=48, eye=(0.0, -4.0, 0.0))
+    color, depth, _ = headless.render_scene(cam, 1, 1.5, "sphere", ("lighting",), lighting)
+    row = color[24, :, 0].astype(int)
+    hits = np.nonzero(np.isfinite(depth[24]))[0]
+    left, right = row[hits[: len(hits) // 4]], row[hits[-len(hits) // 4 :]]
+    assert right.mean() > 40 and left.max() < 10  # red albedo 0.35: at most 0.35 * 3 / pi = 85/255

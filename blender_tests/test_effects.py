@@ -231,3 +231,39 @@ def test_aa_supersamples_silhouettes_only_with_the_right_coverage(gl_renderer):
         for dj in (-1, 0, 1):
             inside &= np.roll(np.roll(plain[..., 3] > 0, di, 0), dj, 1) == (plain[..., 3] > 0)
     assert np.array_equal(smooth[inside], plain[inside]), "away from silhouettes nothing changes"
+
+
+@pytest.mark.parametrize(
+    "light",
+    [
+        {"type": "SUN", "direction": (1.0, 0.2, 0.4), "energy": 3.0},
+        {"type": "POINT", "position": (2.5, -1.0, 1.5), "energy": 150.0},
+    ],
+)
+def test_scene_lights_give_lambert_shading(gl_renderer, light):
+    """Albedo / pi times irradiance times cos: a sun's strength, a point's W / (4 pi d^2)."""
+    s = Surface("x^2+y^2+z^2-1", radius=1.5)
+    cam = Camera((4.0, -3.0, 2.0), width=64, height=64)
+    albedo = 0.6
+    key = generator.make_key(2, None, ("lighting",))
+    color, depth, _ = gl_renderer.render(s, cam, key, front=(albedo, albedo, albedo, 1.0),
+                                         scene_lights=[light], ambient=(0.0, 0.0, 0.0))  # fmt: skip
+    starts, dirs = cam.rays()
+    hit = np.isfinite(depth)
+    p = starts + np.nan_to_num(depth)[..., None] * dirs
+    n = p / np.linalg.norm(p, axis=-1, keepdims=True)
+    if light["type"] == "SUN":
+        to_light = np.broadcast_to(np.array(light["direction"]) / np.linalg.norm(light["direction"]), p.shape)
+        irradiance = light["energy"]
+    else:
+        offset = np.array(light["position"]) - p
+        to_light = offset / np.linalg.norm(offset, axis=-1, keepdims=True)
+        irradiance = light["energy"] / (4 * np.pi * np.sum(offset * offset, -1))
+    cos = np.maximum(np.sum(n * to_light, -1), 0)
+    halfway = to_light - dirs
+    halfway /= np.linalg.norm(halfway, axis=-1, keepdims=True)
+    away_from_highlight = np.sum(n * halfway, -1) < 0.9
+    expected = np.minimum(albedo * irradiance * cos / np.pi, 1.0)
+    mask = hit & away_from_highlight
+    assert mask.sum() > 500 and np.ptp(expected[mask]) > 0.3
+    assert np.max(np.abs(color[..., 0][mask] / 255 - expected[mask])) < 0.02

@@ -17,6 +17,11 @@ struct SurfaceData {
                        * z: |Gaussian curvature| (world) shown at full colour,
                        * w: opacity of each layer (transparency) */
   vec4 cap_color;     /* clip_cap colour */
+  vec4 scene_lights;  /* x: how many scene lights light the surface (0: the camera rig) */
+  vec4 ambient;       /* world colour, the ambient light of scene lighting */
+  vec4 light_position[MAX_SCENE_LIGHTS];  /* xyz: world position (direction towards a sun), w: 0 sun, 1 point, 2 spot */
+  vec4 light_color[MAX_SCENE_LIGHTS];     /* rgb: colour times energy (W, or W/m^2 for a sun), w: spot cos(half angle) */
+  vec4 light_direction[MAX_SCENE_LIGHTS]; /* spot direction (world) */
   mat4 bary_from_q[TETRAHEDRA]; /* barycentric coordinates on each domain tetrahedron */
   vec4 block_info[TETRAHEDRA];  /* x: 1 if the block's coefficients change sign, y: their sign */
   vec4 coef[COEF_VEC4S * TETRAHEDRA]; /* Bernstein coefficients, one block per tetrahedron */

@@ -93,6 +93,31 @@ def view_state(context):
     }
 
 
+def scene_lighting(depsgraph, scene):
+    """The scene's lights (world space) and world colour, for Material Preview and Rendered."""
+    lights = []
+    for inst in depsgraph.object_instances:
+        obj = inst.object
+        if obj.type != "LIGHT":
+            continue
+        data, m = obj.data, inst.matrix_world
+        kind = data.type if data.type in ("SUN", "POINT", "SPOT") else "POINT"
+        z = m.col[2].xyz.normalized()
+        lights.append(
+            {
+                "type": kind,
+                "position": tuple(m.translation),
+                "direction": tuple(z),  # a sun shines along its -Z: towards it is +Z
+                "color": tuple(data.color),
+                "energy": data.energy,
+                "spot_direction": tuple(-z),
+                "spot_size": getattr(data, "spot_size", 3.14159),
+            }
+        )
+    world = scene.world.color if scene.world else (0.05, 0.05, 0.05)
+    return {"scene_lights": lights, "ambient": tuple(world)}
+
+
 def object_effects(props, state):
     return effects.select(
         **state,
@@ -110,7 +135,7 @@ def _matrix(m):
     return np.array([list(row) for row in m], float)
 
 
-def block_data(surface, key, props, object_matrix, view, projection, output_distance=False):
+def block_data(surface, key, props, object_matrix, view, projection, output_distance=False, lighting=None):
     world_from_q = _matrix(object_matrix) @ np.diag([surface.radius] * 3 + [1.0])
     return uniforms.pack(
         surface,
@@ -125,17 +150,20 @@ def block_data(surface, key, props, object_matrix, view, projection, output_dist
         glow_scale=props.glow_scale,
         cap_color=tuple(props.cap_color),
         curvature_scale=props.curvature_scale,
+        layer_alpha=props.front_color[3] if props.front_color[3] < 1 else 0.5,
+        **(lighting or {}),
     )
 
 
-def draw_surface(ident, surface, props, object_matrix, view, projection, effect_set, output_distance=False):
+def draw_surface(ident, surface, props, object_matrix, view, projection, effect_set, output_distance=False,
+                 lighting=None):  # fmt: skip
     """Draw one surface instance; GPU state is set here and restored after."""
     import gpu
 
     st = state()
     key = shader_key(props, surface.degree, effect_set)
     shader, batch = st.cache.get(key)
-    data = block_data(surface, key, props, object_matrix, view, projection, output_distance)
+    data = block_data(surface, key, props, object_matrix, view, projection, output_distance, lighting)
     ubo = st.ubos.get(ident)
     if ubo is None or ubo[0] != data.nbytes:
         ubo = (data.nbytes, gpu.types.GPUUniformBuf(data))
@@ -175,9 +203,10 @@ def surface_instances(depsgraph, viewport=None):
 
 
 def draw_scene(depsgraph, view, projection, viewport=None, output_distance=False, state_of_view=None,
-               effect_set=None):  # fmt: skip
+               effect_set=None, lighting=None):  # fmt: skip
     """Draw every visible surface of the depsgraph for the given view; returns the count.
-    The effects come from the view's state and each object's settings, unless given."""
+    The effects come from the view's state and each object's settings, unless given;
+    `lighting` (scene lights and world colour) replaces the camera rig when given."""
     st = state()
     count = 0
     for ident, obj, props, matrix in surface_instances(depsgraph, viewport):
@@ -190,7 +219,7 @@ def draw_scene(depsgraph, view, projection, viewport=None, output_distance=False
             chosen, reasons = effect_set, {name: "asked for explicitly" for name in effect_set}
         st.effect_reasons[obj.original.name] = reasons
         try:
-            draw_surface(ident, surface, props, matrix, view, projection, chosen, output_distance)
+            draw_surface(ident, surface, props, matrix, view, projection, chosen, output_distance, lighting)
             st.errors.pop(obj.original.name, None)
             count += 1
         except Exception as exc:  # a broken driver or shader must not break every redraw
@@ -212,4 +241,10 @@ def draw_handler():
         return
     depsgraph = context.evaluated_depsgraph_get()
     view, projection = region_data.view_matrix, region_data.window_matrix
-    draw_scene(depsgraph, view, projection, context.space_data, state_of_view=view_state(context))
+    state_of_view = view_state(context)
+    lighting = None
+    if state_of_view.get("shading") in ("MATERIAL", "RENDERED"):
+        lighting = scene_lighting(depsgraph, context.scene)
+        if not lighting["scene_lights"]:
+            lighting = None  # no lights: the camera rig, as in Solid mode
+    draw_scene(depsgraph, view, projection, context.space_data, state_of_view, lighting=lighting)

@@ -64,7 +64,7 @@ def select(shading="SOLID", light="STUDIO", show_shadows=False, scene_lights=0, 
     if shading == "SOLID" and light in ("STUDIO", "MATCAP"):
         reasons["lighting"] = f"Solid shading, {light.title()} lighting (a studio-like rig)"
     elif shading in ("MATERIAL", "RENDERED"):
-        reasons["lighting"] = f"{shading.title()} shading (the camera rig stands in for scene lights)"
+        reasons["lighting"] = f"{shading.title()} shading (the scene's lights, or the rig without any)"
     if show_shadows and shading == "SOLID" and "lighting" in reasons:
         reasons["shadows"] = "the viewport's Shadow option"
     elif shading == "RENDERED" and scene_lights:

@@ -16,6 +16,7 @@ TARGETS = ("moderngl", "blender")
 
 # The seed's literal unrolling grows like d^5 in code size (llvmpipe: ~10 s to compile at 12).
 SEED_MAX_DEGREE = 12
+MAX_SCENE_LIGHTS = 4
 BLOSSOMS = ("seed", "shared", "horner", "auto")
 UNROLL_MAX_DEGREE = 6
 
@@ -192,6 +193,7 @@ def surface_data_typedef(degree, domain):
         [
             _define("COEF_VEC4S", (coefficient_count(degree) + 3) // 4),
             _define("TETRAHEDRA", tetrahedron_count(domain)),
+            _define("MAX_SCENE_LIGHTS", MAX_SCENE_LIGHTS),
             read_shader("surface_data.glsl"),
         ]
     )

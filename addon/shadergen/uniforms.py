@@ -19,6 +19,34 @@ def camera_lights(view_matrix):
     return key / np.linalg.norm(key), fill / np.linalg.norm(fill)
 
 
+LIGHT_TYPES = {"SUN": 0.0, "POINT": 1.0, "SPOT": 2.0}
+
+
+def _scene_light_arrays(lights):
+    """Up to MAX_SCENE_LIGHTS dicts: type, position (or direction towards a sun), colour,
+    energy, spot direction and half angle; three vec4 arrays, padded."""
+    from .generator import MAX_SCENE_LIGHTS
+
+    lights = list(lights)[:MAX_SCENE_LIGHTS]
+    where, colour, direction = [], [], []
+    for light in lights:
+        kind = light.get("type", "SUN")
+        vec = np.asarray(light["direction" if kind == "SUN" else "position"], float)
+        if kind == "SUN":
+            vec = vec / np.linalg.norm(vec)
+        where.append([*vec, LIGHT_TYPES[kind]])
+        cutoff = np.cos(light.get("spot_size", np.pi) / 2)
+        colour.append([*(np.asarray(light.get("color", (1, 1, 1)), float) * light["energy"]), cutoff])
+        spot = np.asarray(light.get("spot_direction", (0, 0, -1)), float)
+        direction.append([*(spot / np.linalg.norm(spot)), 0.0])
+    pad = [[0.0] * 4] * (MAX_SCENE_LIGHTS - len(lights))
+    return [
+        np.array(where + pad).reshape(-1),
+        np.array(colour + pad).reshape(-1),
+        np.array(direction + pad).reshape(-1),
+    ]
+
+
 def pack(
     surface,
     domain,
@@ -34,6 +62,8 @@ def pack(
     key_light=None,
     curvature_scale=None,
     layer_alpha=None,
+    scene_lights=(),
+    ambient=(0.05, 0.05, 0.05),
 ):
     """float32 array of the block for one surface seen by one camera."""
     world_from_q = np.asarray(world_from_q, float)
@@ -67,6 +97,9 @@ def pack(
             [contour_spacing, glow_scale * surface.typical_gradient(active), curvature_scale, layer_alpha]
         ),
         np.asarray(cap_color, float),
+        np.array([float(len(scene_lights)), 0.0, 0.0, 0.0]),
+        np.array([*ambient[:3], 1.0]),
+        *_scene_light_arrays(scene_lights),
     ]
     matrices = list(surface.barycentric_matrices(active))
     blocks = list(surface.bernstein_blocks(active))

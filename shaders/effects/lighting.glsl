@@ -1,5 +1,8 @@
-/* Effect `lighting`: Blinn-Phong with a headlight and the view's key and fill lights (a
- * studio-like rig fixed to the camera). */
+/* Effect `lighting`. Solid shading: Blinn-Phong with a headlight and the view's key and fill
+ * lights (a studio-like rig fixed to the camera). Material Preview / Rendered: the scene's
+ * lights instead (scene_lights.x of them: sun, point, spot with colour times energy), Lambert
+ * (albedo / pi times irradiance) plus a Blinn highlight, and the world colour as ambient.
+ * The key light (the rig's, or the first scene light) is the one that casts shadows. */
 
 vec2 effect_blinn_phong(vec3 n, vec3 to_eye, vec3 to_light, float intensity)
 {
@@ -9,8 +12,33 @@ vec2 effect_blinn_phong(vec3 n, vec3 to_eye, vec3 to_light, float intensity)
   return intensity * vec2(diffuse, specular);
 }
 
+vec3 scene_lighting(Hit hit, vec3 base)
+{
+  vec3 rgb = base * surf.ambient.rgb;
+  for (int i = 0; i < MAX_SCENE_LIGHTS && i < int(surf.scene_lights.x); i++) {
+    vec4 where = surf.light_position[i];
+    vec3 to_light = normalize(where.xyz);
+    float irradiance = 1.0;
+    if (where.w > 0.5) { /* point or spot: inverse square */
+      vec3 offset = where.xyz - hit.world;
+      to_light = normalize(offset);
+      irradiance = 1.0 / (4.0 * 3.14159265 * dot(offset, offset));
+      if (where.w > 1.5 && dot(-to_light, surf.light_direction[i].xyz) < surf.light_color[i].w) {
+        irradiance = 0.0;
+      }
+    }
+    float visibility = (i == 0) ? KEY_VISIBILITY(hit) : 1.0;
+    vec2 lit = effect_blinn_phong(hit.normal, hit.to_eye, to_light, irradiance * visibility);
+    rgb += surf.light_color[i].rgb * (base * lit.x / 3.14159265 + 0.05 * vec3(lit.y));
+  }
+  return min(rgb, vec3(1.0));
+}
+
 vec3 effect_lighting(Hit hit, vec3 base)
 {
+  if (surf.scene_lights.x > 0.5) {
+    return scene_lighting(hit, base);
+  }
   vec2 light = effect_blinn_phong(hit.normal, hit.to_eye, hit.to_eye, 0.45);
   light += KEY_VISIBILITY(hit) * effect_blinn_phong(hit.normal, hit.to_eye, surf.light_key.xyz, surf.light_key.w);
   light += effect_blinn_phong(hit.normal, hit.to_eye, surf.light_fill.xyz, surf.light_fill.w);

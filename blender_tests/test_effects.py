@@ -267,3 +267,17 @@ def test_scene_lights_give_lambert_shading(gl_renderer, light):
     mask = hit & away_from_highlight
     assert mask.sum() > 500 and np.ptp(expected[mask]) > 0.3
     assert np.max(np.abs(color[..., 0][mask] / 255 - expected[mask])) < 0.02
+
+
+def test_contours_of_distance_are_circles_around_the_origin(gl_renderer):
+    s = Surface("x+y+z-0.3", radius=1.0, clip="box")
+    cam = Camera((3.0, -2.0, 2.0), width=96, height=96)
+    spacing = 0.25
+    key = generator.make_key(1, None, ("contours",))
+    color, depth, _ = gl_renderer.render(s, cam, key, contour_spacing=spacing, contour_axis="DISTANCE")
+    starts, dirs = cam.rays()
+    hit = np.isfinite(depth)
+    r = np.linalg.norm(starts + np.nan_to_num(depth)[..., None] * dirs, axis=-1)
+    phase = np.abs((r / spacing + 0.5) % 1.0 - 0.5)
+    dark = color[..., :3].sum(-1) < 0.6 * color[hit][:, :3].sum(-1).max()
+    assert np.mean(dark[hit & (phase < 0.03)]) > 0.95 and np.mean(dark[hit & (phase > 0.08)]) < 0.01

@@ -90,6 +90,7 @@ def view_state(context):
         "show_shadows": shading.show_shadows,
         "scene_lights": lights,
         "xray": shading.show_xray,
+        "xray_alpha": shading.xray_alpha if shading.show_xray else None,
     }
 
 
@@ -135,7 +136,8 @@ def _matrix(m):
     return np.array([list(row) for row in m], float)
 
 
-def block_data(surface, key, props, object_matrix, view, projection, output_distance=False, lighting=None):
+def block_data(surface, key, props, object_matrix, view, projection, output_distance=False, lighting=None,
+               xray_alpha=None):  # fmt: skip
     world_from_q = _matrix(object_matrix) @ np.diag([surface.radius] * 3 + [1.0])
     return uniforms.pack(
         surface,
@@ -150,20 +152,23 @@ def block_data(surface, key, props, object_matrix, view, projection, output_dist
         glow_scale=props.glow_scale,
         cap_color=tuple(props.cap_color),
         curvature_scale=props.curvature_scale,
-        layer_alpha=props.front_color[3] if props.front_color[3] < 1 else 0.5,
+        layer_alpha=props.front_color[3] if props.front_color[3] < 1 else (xray_alpha or 0.5),
+        contour_axis=props.contour_axis,
         **(lighting or {}),
     )
 
 
 def draw_surface(ident, surface, props, object_matrix, view, projection, effect_set, output_distance=False,
-                 lighting=None):  # fmt: skip
+                 lighting=None, xray_alpha=None):  # fmt: skip
     """Draw one surface instance; GPU state is set here and restored after."""
     import gpu
 
     st = state()
     key = shader_key(props, surface.degree, effect_set)
     shader, batch = st.cache.get(key)
-    data = block_data(surface, key, props, object_matrix, view, projection, output_distance, lighting)
+    data = block_data(
+        surface, key, props, object_matrix, view, projection, output_distance, lighting, xray_alpha
+    )
     ubo = st.ubos.get(ident)
     if ubo is None or ubo[0] != data.nbytes:
         ubo = (data.nbytes, gpu.types.GPUUniformBuf(data))
@@ -214,12 +219,17 @@ def draw_scene(depsgraph, view, projection, viewport=None, output_distance=False
         if surface is None:
             continue
         if effect_set is None:
-            chosen, reasons = object_effects(props, state_of_view or {})
+            chosen, reasons = object_effects(
+                props, {k: v for k, v in (state_of_view or {}).items() if k != "xray_alpha"}
+            )
         else:
             chosen, reasons = effect_set, {name: "asked for explicitly" for name in effect_set}
         st.effect_reasons[obj.original.name] = reasons
         try:
-            draw_surface(ident, surface, props, matrix, view, projection, chosen, output_distance, lighting)
+            xray_alpha = (state_of_view or {}).get("xray_alpha")
+            draw_surface(
+                ident, surface, props, matrix, view, projection, chosen, output_distance, lighting, xray_alpha
+            )
             st.errors.pop(obj.original.name, None)
             count += 1
         except Exception as exc:  # a broken driver or shader must not break every redraw

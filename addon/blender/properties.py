@@ -221,6 +221,13 @@ class AlgebraicSurfaceProps(bpy.types.PropertyGroup):
     two_sided: BoolProperty(name="Two-Sided", description="Front and back colours", default=True,
                             update=_on_look)  # fmt: skip
     show_contours: BoolProperty(name="Contours", description="Iso-lines of height", update=_on_look)
+    contour_axis: EnumProperty(
+        name="Contours Of",
+        items=[("X", "X", "world x"), ("Y", "Y", "world y"), ("Z", "Z", "world z (height)"),
+               ("DISTANCE", "Distance", "distance from the object's origin")],
+        default="Z",
+        update=_on_look,
+    )  # fmt: skip
     contour_spacing: FloatProperty(name="Spacing", default=0.25, min=1e-4, soft_max=10.0, update=_on_look)
     show_singular_glow: BoolProperty(
         name="Singular Glow", description="Highlight where the gradient vanishes (nodes)", update=_on_look

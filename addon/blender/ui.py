@@ -129,6 +129,7 @@ class VIEW3D_PT_algebraic_surface_effects(_Panel, bpy.types.Panel):
         row.prop(props, "antialias")
         row = layout.row()
         row.prop(props, "show_contours")
+        row.prop(props, "contour_axis", text="")
         row.prop(props, "contour_spacing")
         row = layout.row()
         row.prop(props, "show_singular_glow")

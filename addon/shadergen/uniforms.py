@@ -20,6 +20,12 @@ def camera_lights(view_matrix):
 
 
 LIGHT_TYPES = {"SUN": 0.0, "POINT": 1.0, "SPOT": 2.0}
+CONTOUR_AXES = {
+    "X": np.array([1.0, 0.0, 0.0, 0.0]),
+    "Y": np.array([0.0, 1.0, 0.0, 0.0]),
+    "Z": np.array([0.0, 0.0, 1.0, 0.0]),
+    "DISTANCE": np.array([0.0, 0.0, 0.0, 1.0]),
+}
 
 
 def _scene_light_arrays(lights):
@@ -64,6 +70,7 @@ def pack(
     layer_alpha=None,
     scene_lights=(),
     ambient=(0.05, 0.05, 0.05),
+    contour_axis="Z",
 ):
     """float32 array of the block for one surface seen by one camera."""
     world_from_q = np.asarray(world_from_q, float)
@@ -97,6 +104,7 @@ def pack(
             [contour_spacing, glow_scale * surface.typical_gradient(active), curvature_scale, layer_alpha]
         ),
         np.asarray(cap_color, float),
+        CONTOUR_AXES[contour_axis],
         np.array([float(len(scene_lights)), 0.0, 0.0, 0.0]),
         np.array([*ambient[:3], 1.0]),
         *_scene_light_arrays(scene_lights),

@@ -278,8 +278,8 @@ def effect_costs(renderer):
         "",
         f"`make bench` writes this file. Frame time at {SIZE}x{SIZE} (median of {FRAMES}) as a ratio to "
         "the minimal shader (flat colour, correct depth) measured right after it, median of 5 such "
-        "pairs, default view; `shadows` includes the `lighting` it needs; `all` includes `clip_cap`, which "
-        "stops rays that enter the solid (f < 0) at the cap, so it can cost less than `shadows` alone. "
+        "pairs, default view; `shadows` includes the `lighting` it needs; in `all`, shadows run per "
+        "transparent layer and aa multiplies silhouette pixels by five. "
         "llvmpipe times of a few ms are noisy: read differences under about 10% as none.",
         "",
         "| effect | " + " | ".join(f"{n} (d={presets.get(n).degree})" for n in EFFECT_SURFACES) + " |",

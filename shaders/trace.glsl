@@ -1,5 +1,24 @@
 /* Tracing a ray through the volume: the domain's pieces in order, blossom, first root. */
 
+/* Piece i of the ray's segment, [a, b] in cuts: false when it is empty or its tetrahedron's
+ * coefficients have one sign (f cannot vanish there: skipped, f_sign is that sign); else
+ * its univariate Bernstein coefficients c. */
+bool piece_coefficients(Ray ray, float cuts[6], int i, out float a, out float b, out float c[DEGREE + 1],
+                        out float f_sign)
+{
+  a = cuts[i];
+  b = cuts[i + 1];
+  int block = locate_tetrahedron(ray.start + (0.5 * (a + b)) * ray.dir);
+  f_sign = surf.block_info[block].y;
+  if (!(b > a) || surf.block_info[block].x < 0.5) {
+    return false;
+  }
+  ray_coefficients(block, barycentric(block, ray.start + a * ray.dir), barycentric(block, ray.start + b * ray.dir),
+                   c);
+  f_sign = c[0];
+  return true;
+}
+
 /* First root along the ray inside the volume; also reports f's sign where the ray enters. */
 bool first_hit_entry(Ray ray, out float t_hit, out float f_entry, out float t_entry)
 {
@@ -14,25 +33,20 @@ bool first_hit_entry(Ray ray, out float t_hit, out float f_entry, out float t_en
   float cuts[6];
   int count = domain_cuts(ray, t0, t1, cuts);
   for (int i = 0; i + 1 < count; i++) {
-    float a = cuts[i];
-    float b = cuts[i + 1];
-    int block = locate_tetrahedron(ray.start + (0.5 * (a + b)) * ray.dir);
-    /* Coefficients of one sign bound f away from zero on the whole tetrahedron: skip it. */
-    if (b > a && surf.block_info[block].x > 0.5) {
-      float c[DEGREE + 1];
-      ray_coefficients(block, barycentric(block, ray.start + a * ray.dir),
-                       barycentric(block, ray.start + b * ray.dir), c);
-      if (i == 0) {
-        f_entry = c[0];
-      }
+    float a;
+    float b;
+    float c[DEGREE + 1];
+    float f_sign;
+    bool searched = piece_coefficients(ray, cuts, i, a, b, c, f_sign);
+    if (i == 0) {
+      f_entry = f_sign;
+    }
+    if (searched) {
       float s = first_root(c);
       if (s >= 0.0) {
         t_hit = mix(a, b, s);
         return true;
       }
-    }
-    else if (i == 0 && b > a) {
-      f_entry = surf.block_info[block].y;
     }
   }
   return false;

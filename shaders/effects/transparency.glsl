@@ -16,13 +16,11 @@ bool effect_transparency(Ray ray, out vec4 color, out float t_front)
   float layers[TRANSPARENCY_LAYERS];
   int n = 0;
   for (int i = 0; i + 1 < count && n < TRANSPARENCY_LAYERS; i++) {
-    float a = cuts[i];
-    float b = cuts[i + 1];
-    int block = locate_tetrahedron(ray.start + (0.5 * (a + b)) * ray.dir);
-    if (b > a && surf.block_info[block].x > 0.5) {
-      float c[DEGREE + 1];
-      ray_coefficients(block, barycentric(block, ray.start + a * ray.dir),
-                       barycentric(block, ray.start + b * ray.dir), c);
+    float a;
+    float b;
+    float c[DEGREE + 1];
+    float f_sign;
+    if (piece_coefficients(ray, cuts, i, a, b, c, f_sign)) {
       float lo = 0.0; /* c covers [lo, 1] of this segment */
       for (int k = 0; k < TRANSPARENCY_LAYERS && n < TRANSPARENCY_LAYERS; k++) {
         float s = first_root(c);

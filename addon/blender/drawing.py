@@ -28,7 +28,6 @@ _CUBE_TRIS = [
 class _State:
     def __init__(self):
         self.cache = generator.ProgramCache(compile_shader)
-        self.batches = {}
         self.ubos = {}
         self.reported = set()
         self.errors = {}
@@ -90,8 +89,13 @@ def view_state(context):
         "show_shadows": shading.show_shadows,
         "scene_lights": lights,
         "xray": shading.show_xray,
-        "xray_alpha": shading.xray_alpha if shading.show_xray else None,
     }
+
+
+def xray_alpha(context):
+    """The viewport's X-ray opacity when X-ray is on: each transparent layer's opacity."""
+    shading = getattr(context.space_data, "shading", None)
+    return shading.xray_alpha if shading is not None and shading.show_xray else None
 
 
 def scene_lighting(depsgraph, scene):
@@ -137,7 +141,7 @@ def _matrix(m):
 
 
 def block_data(surface, key, props, object_matrix, view, projection, output_distance=False, lighting=None,
-               xray_alpha=None):  # fmt: skip
+               layer_alpha=None):  # fmt: skip
     world_from_q = _matrix(object_matrix) @ np.diag([surface.radius] * 3 + [1.0])
     return uniforms.pack(
         surface,
@@ -152,14 +156,14 @@ def block_data(surface, key, props, object_matrix, view, projection, output_dist
         glow_scale=props.glow_scale,
         cap_color=tuple(props.cap_color),
         curvature_scale=props.curvature_scale,
-        layer_alpha=props.front_color[3] if props.front_color[3] < 1 else (xray_alpha or 0.5),
+        layer_alpha=layer_alpha,
         contour_axis=props.contour_axis,
         **(lighting or {}),
     )
 
 
 def draw_surface(ident, surface, props, object_matrix, view, projection, effect_set, output_distance=False,
-                 lighting=None, xray_alpha=None):  # fmt: skip
+                 lighting=None, layer_alpha=None):  # fmt: skip
     """Draw one surface instance; GPU state is set here and restored after."""
     import gpu
 
@@ -167,7 +171,7 @@ def draw_surface(ident, surface, props, object_matrix, view, projection, effect_
     key = shader_key(props, surface.degree, effect_set)
     shader, batch = st.cache.get(key)
     data = block_data(
-        surface, key, props, object_matrix, view, projection, output_distance, lighting, xray_alpha
+        surface, key, props, object_matrix, view, projection, output_distance, lighting, layer_alpha
     )
     ubo = st.ubos.get(ident)
     if ubo is None or ubo[0] != data.nbytes:
@@ -208,10 +212,11 @@ def surface_instances(depsgraph, viewport=None):
 
 
 def draw_scene(depsgraph, view, projection, viewport=None, output_distance=False, state_of_view=None,
-               effect_set=None, lighting=None):  # fmt: skip
+               effect_set=None, lighting=None, layer_alpha=None):  # fmt: skip
     """Draw every visible surface of the depsgraph for the given view; returns the count.
     The effects come from the view's state and each object's settings, unless given;
-    `lighting` (scene lights and world colour) replaces the camera rig when given."""
+    `lighting` (scene lights and world colour) replaces the camera rig when given;
+    `layer_alpha` (X-ray's) is the opacity of transparent layers."""
     st = state()
     count = 0
     for ident, obj, props, matrix in surface_instances(depsgraph, viewport):
@@ -219,16 +224,22 @@ def draw_scene(depsgraph, view, projection, viewport=None, output_distance=False
         if surface is None:
             continue
         if effect_set is None:
-            chosen, reasons = object_effects(
-                props, {k: v for k, v in (state_of_view or {}).items() if k != "xray_alpha"}
-            )
+            chosen, reasons = object_effects(props, state_of_view or {})
         else:
             chosen, reasons = effect_set, {name: "asked for explicitly" for name in effect_set}
         st.effect_reasons[obj.original.name] = reasons
         try:
-            xray_alpha = (state_of_view or {}).get("xray_alpha")
             draw_surface(
-                ident, surface, props, matrix, view, projection, chosen, output_distance, lighting, xray_alpha
+                ident,
+                surface,
+                props,
+                matrix,
+                view,
+                projection,
+                chosen,
+                output_distance,
+                lighting,
+                layer_alpha,
             )
             st.errors.pop(obj.original.name, None)
             count += 1
@@ -257,4 +268,7 @@ def draw_handler():
         lighting = scene_lighting(depsgraph, context.scene)
         if not lighting["scene_lights"]:
             lighting = None  # no lights: the camera rig, as in Solid mode
-    draw_scene(depsgraph, view, projection, context.space_data, state_of_view, lighting=lighting)
+    draw_scene(
+        depsgraph, view, projection, context.space_data, state_of_view, lighting=lighting,
+        layer_alpha=xray_alpha(context),
+    )  # fmt: skip

@@ -2,7 +2,7 @@
 
 import tomllib
 from dataclasses import dataclass, field
-from functools import lru_cache
+from functools import cached_property, lru_cache
 from pathlib import Path
 
 from .surface import Surface
@@ -39,8 +39,9 @@ class Preset:
         values.update(params or {})
         return Surface(self.equation, values, self.radius, self.clip)
 
-    @property
+    @cached_property
     def degree(self):
+        """Expanded once: the Shift+A menu shows every preset's degree on each redraw."""
         return self.surface().degree
 
     def as_json(self):

@@ -55,19 +55,26 @@ class Surface:
         i, j, k = np.indices((d + 1,) * 3)
         return self.monomials * float(self.radius) ** (i + j + k)
 
+    def memo(self, name, compute):
+        """compute() once per (name, clip, radius): clip and radius may be changed in place."""
+        cache = self.__dict__.setdefault("_memo", {})
+        key = (name, self.clip, self.radius)
+        if key not in cache:
+            cache[key] = compute()
+        return cache[key]
+
     def amplification(self):
         """max |b| over the enclosing tetrahedron / max |f| in the volume (sampled): how much
         larger the seed's Bernstein coefficients are than the values float32 must resolve."""
-        if "_amplification" not in self.__dict__:
-            rng = np.random.default_rng(7)
-            q = rng.uniform(-1, 1, (4000, 3))
+
+        def compute():
+            q = np.random.default_rng(7).uniform(-1, 1, (4000, 3))
             if self.clip == "sphere":
                 q = q[np.sum(q * q, axis=1) <= 1]
-            mono = self.normalized_monomials()
-            peak_f = float(np.max(np.abs(evaluate(mono, q))))
-            peak_b = float(np.max(np.abs(monomial_to_bernstein(mono, enclosing_tetrahedron(1.0, self.clip)))))
-            self._amplification = peak_b / peak_f if peak_f > 0 else np.inf
-        return self._amplification
+            peak_f = float(np.max(np.abs(evaluate(self.normalized_monomials(), q))))
+            return self._blocks("tetrahedron")[1] / peak_f if peak_f > 0 else np.inf
+
+        return self.memo("amplification", compute)
 
     def best_domain(self):
         """One tetrahedron while it costs float32 little (amplification x degree <= 200, about
@@ -80,31 +87,39 @@ class Surface:
             return cube_tetrahedra()
         return enclosing_tetrahedron(1.0, self.clip)[None]
 
+    def _blocks(self, domain):
+        """(Bernstein coefficients on each tetrahedron of the domain, their largest |b|)."""
+
+        def compute():
+            mono = self.normalized_monomials()
+            blocks = [monomial_to_bernstein(mono, t, self.degree) for t in self.domain_tetrahedra(domain)]
+            return blocks, max(float(np.max(np.abs(b))) for b in blocks)
+
+        return self.memo(("blocks", domain), compute)
+
     def bernstein_blocks(self, domain="tetrahedron"):
         """Bernstein coefficients on each tetrahedron of the domain, one common scale so that
         max |b| = 1 (a positive factor keeps the zero set and keeps float32 far from overflow,
         whatever R and the coefficients are)."""
-        cache = self.__dict__.setdefault("_bernstein", {})
-        key = (domain, self.clip, self.radius)
-        if key not in cache:
-            mono = self.normalized_monomials()
-            blocks = [monomial_to_bernstein(mono, t, self.degree) for t in self.domain_tetrahedra(domain)]
-            peak = max(float(np.max(np.abs(b))) for b in blocks)
-            self.__dict__.setdefault("_peaks", {})[key] = peak if peak > 0 else 1.0
-            cache[key] = [b / peak if peak > 0 else b for b in blocks]
-        return cache[key]
+
+        def compute():
+            blocks, peak = self._blocks(domain)
+            return [b / peak if peak > 0 else b for b in blocks]
+
+        return self.memo(("normalized blocks", domain), compute)
 
     def typical_gradient(self, domain="tetrahedron"):
         """Median |grad f| in q over the volume, in the units of bernstein_blocks(domain): what
         "small" means for the singular glow."""
-        self.bernstein_blocks(domain)
-        peak = self._peaks[(domain, self.clip, self.radius)]
-        if "_typical_gradient" not in self.__dict__:
+
+        def compute():
             q = np.random.default_rng(3).uniform(-1, 1, (2000, 3))
             mono, h = self.normalized_monomials(), 1e-6
             grad = [(evaluate(mono, q + h * e) - evaluate(mono, q - h * e)) / (2 * h) for e in np.eye(3)]
-            self._typical_gradient = float(np.median(np.linalg.norm(grad, axis=0)))
-        return self._typical_gradient / peak
+            return float(np.median(np.linalg.norm(grad, axis=0)))
+
+        peak = self._blocks(domain)[1]
+        return self.memo("typical gradient", compute) / (peak if peak > 0 else 1.0)
 
     def bernstein(self):
         """Bernstein coefficients over the enclosing tetrahedron in q = p / R."""

@@ -78,8 +78,10 @@ def pack(
         contour_spacing = surface.radius / 8
     if curvature_scale is None:
         curvature_scale = 4.0 / surface.radius**2
-    if layer_alpha is None:
-        layer_alpha = front[3] if front[3] < 1.0 else 0.5
+    if front[3] < 1.0:  # a see-through front colour sets each layer's opacity
+        layer_alpha = front[3]
+    elif layer_alpha is None:
+        layer_alpha = 0.5
     degree = surface.degree
     clip = surface.clip
     clip_from_q = projection_matrix @ view_matrix @ world_from_q
@@ -109,16 +111,23 @@ def pack(
         np.array([*ambient[:3], 1.0]),
         *_scene_light_arrays(scene_lights),
     ]
+    slots = tetrahedron_count(domain)
+    parts.append(surface.memo(("packed domain", active, slots), lambda: _domain_part(surface, active, slots)))
+    return np.concatenate(parts).astype(np.float32)
+
+
+def _domain_part(surface, active, slots):
+    """Barycentric matrices, block signs and packed coefficients: they change only with the
+    surface, so the draw loop packs them once."""
     matrices = list(surface.barycentric_matrices(active))
     blocks = list(surface.bernstein_blocks(active))
-    slots = tetrahedron_count(domain)
     matrices += [np.eye(4)] * (slots - len(matrices))  # unused slots keep the block's size
     blocks += [np.zeros_like(blocks[0])] * (slots - len(blocks))
-    parts += [m.T.reshape(-1) for m in matrices]
+    parts = [m.T.reshape(-1) for m in matrices]
     for block in blocks:
         may_vanish = np.min(block) <= 0 <= np.max(block)
         parts.append(np.array([1.0 if may_vanish else 0.0, np.sign(np.max(block)), 0.0, 0.0]))
     for block in blocks:
         coef = packed_coefficients(block)
         parts.append(np.concatenate([coef, np.zeros((-len(coef)) % 4)]))
-    return np.concatenate(parts).astype(np.float32)
+    return np.concatenate(parts)

@@ -64,6 +64,20 @@ def _param(text):
     return name.strip(), number
 
 
+def _setting(text):
+    """A root finder's knob, e.g. ISOLATE_MAX_LEVEL=14 (names: `shader` prints them)."""
+    name, sep, value = text.partition("=")
+    if not sep or not name.strip():
+        raise argparse.ArgumentTypeError(f"expected NAME=VALUE, got {text!r}")
+    try:
+        number = float(value)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"setting {name}: not a number: {value!r}") from None
+    if not math.isfinite(number):
+        raise argparse.ArgumentTypeError(f"setting {name}: not finite")
+    return name.strip().upper(), number
+
+
 def _positive(text):
     try:
         value = float(text)
@@ -85,6 +99,8 @@ def _surface_args(p, with_volume=True):
         p.add_argument("--radius", type=_positive)
         p.add_argument("--clip", choices=("sphere", "box"))
     p.add_argument("--root-finder", default=generator.DEFAULT_ROOT_FINDER)
+    p.add_argument("--set", action="append", type=_setting, default=[], metavar="NAME=VALUE",
+                   help="a root finder setting, e.g. ISOLATE_MAX_LEVEL=14")  # fmt: skip
     p.add_argument("--effects")
 
 
@@ -155,7 +171,15 @@ class Scene:
         target = getattr(args, "target", "moderngl") if args.verb == "shader" else "moderngl"
         if args.verb == "render" and args.engine == "blender":
             target = "blender"
-        self.key = generator.make_key(self.surface.degree, args.root_finder, effect_set, target)
+        settings = dict(args.set)
+        if target == "blender":
+            knob = generator.QUALITY_SETTING.get(args.root_finder, ("",))[0]
+            others = sorted(set(settings) - {knob})
+            if others:
+                raise BadInput(
+                    f"the blender engine takes only the quality setting {knob}, not {', '.join(others)}"
+                )
+        self.key = generator.make_key(self.surface.degree, args.root_finder, effect_set, target, **settings)
 
     def camera(self, args):
         w, h = args.size

@@ -50,8 +50,9 @@ class ModernglRenderer:
             self._targets[(width, height)] = fb
         return fb
 
-    def render(self, surface, camera, key, frames=1, front=None, back=None, **block_options):
-        """Colour (H, W, 4) uint8, distance (H, W) float32 with NaN on a miss, and timings."""
+    def render(self, surface, camera, key, frames=1, front=None, back=None, matcap=None, **block_options):
+        """Colour (H, W, 4) uint8, distance (H, W) float32 with NaN on a miss, and timings.
+        matcap: the image (H, W, 3 or 4) the `matcap` effect looks up, else default_matcap()."""
         if key.degree != surface.degree:
             raise ValueError(f"shader for degree {key.degree}, surface of degree {surface.degree}")
         program, vao = self.cache.get(key)
@@ -64,6 +65,7 @@ class ModernglRenderer:
             camera.projection_matrix(near, far),
             front or uniforms.DEFAULT_FRONT,
             back or uniforms.DEFAULT_BACK,
+            weighted=generator.weighted_coefficients(key),
             **block_options,
         )
         if self._ubo is None or self._ubo.size < data.nbytes:
@@ -71,6 +73,8 @@ class ModernglRenderer:
         self._ubo.write(data.tobytes())
         self._ubo.bind_to_uniform_block(0)
         program["SurfaceBlock"].binding = 0
+        if "matcap" in key.effects:
+            self._bind_matcap(program, default_matcap() if matcap is None else matcap)
         fb = self._framebuffer(camera.width, camera.height)
         times = []
         for frame in range(frames + 1):
@@ -87,8 +91,32 @@ class ModernglRenderer:
         dist[color[..., 3] == 0] = np.nan  # cleared alpha 0: no fragment was written
         return color.copy(), dist, times
 
+    def _bind_matcap(self, program, image):
+        image = np.asarray(image)
+        if image.dtype != np.uint8:
+            image = (np.clip(image, 0.0, 1.0) * 255 + 0.5).astype(np.uint8)
+        image = np.ascontiguousarray(image[::-1, :, :3])  # rows bottom-up, as GL samples them
+        texture = self.ctx.texture((image.shape[1], image.shape[0]), 3, image.tobytes())
+        texture.filter = (self.moderngl.LINEAR, self.moderngl.LINEAR)
+        texture.repeat_x = texture.repeat_y = False
+        texture.use(location=0)
+        program["matcap_image"].value = 0
+        if getattr(self, "_matcap", None) is not None:
+            self._matcap.release()
+        self._matcap = texture
+
     def _draw(self, fb, vao):
         fb.use()
         self.ctx.enable(self.moderngl.DEPTH_TEST)
         fb.clear(1.0, 1.0, 1.0, 0.0, depth=1.0)
         vao.render(self.moderngl.TRIANGLE_STRIP)
+
+
+def default_matcap(size=128):
+    """A plain white-clay MatCap (a lit sphere seen head on) for renders outside Blender."""
+    v, u = np.mgrid[1 : -1 : size * 1j, -1 : 1 : size * 1j]
+    nz = np.sqrt(np.clip(1 - u * u - v * v, 0, 1))
+    light = np.array([-0.4, 0.5, 0.77]) / np.linalg.norm([-0.4, 0.5, 0.77])
+    diffuse = np.clip(u * light[0] + v * light[1] + nz * light[2], 0, 1)
+    shade = 0.25 + 0.75 * diffuse
+    return np.repeat(shade[..., None], 3, axis=2)

@@ -28,6 +28,7 @@ from addon.shadergen import effects, generator  # noqa: E402
 OUT = Path(__file__).resolve().parent
 SIZE = 128
 FRAMES = 3
+ROUNDS = 7  # paired timings: candidate and baseline frame by frame, median of the ratios
 
 SURFACES = ["sphere", "cayley_cubic", "kummer", "dervish", "barth_sextic", "labs_septic",
             "endrass_octic", "barth_decic", "sarti_dodecic", "chmutov_14", "chmutov_16"]  # fmt: skip
@@ -36,7 +37,7 @@ SETTINGS = {
     "seed": [{"SEED_MAX_LEVEL": n} for n in (12, 16, 18, 22)],
     "subdiv": [{"SEED_MAX_LEVEL": n} for n in (12, 16, 18, 22)],
     "isolate": [{"ISOLATE_MAX_LEVEL": n} for n in (10, 14, 20)]
-    + [{"ISOLATE_MAX_LEVEL": 20, "ISOLATE_TOLERANCE": 1e-4}],
+    + [{"ISOLATE_MAX_LEVEL": 20, "ISOLATE_TOLERANCE": 1e-4}, {"ISOLATE_MAX_LEVEL": 20, "ISOLATE_CUBE": 1}],
     "march": [{"MARCH_STEPS": n} for n in (16, 64, 256)],
 }
 DEFAULTS = {name: dict(f.settings) for name, f in generator.ROOT_FINDERS.items()}
@@ -50,6 +51,19 @@ def camera_for(surface):
 def timed_render(renderer, surface, camera, key):
     _, depth, times = renderer.render(surface, camera, key, frames=FRAMES)
     return depth, statistics.median(times)
+
+
+def paired_ratio(renderer, surface, camera, key, baseline_key):
+    """Frame time of key over baseline_key's: ROUNDS rounds of one candidate and one baseline
+    measurement (each the best of two frames) back to back, median of the per-round ratios,
+    so that drift and other load on a shared machine cancel. Also the candidate's median ms."""
+    ratios, ms = [], []
+    for _ in range(ROUNDS):
+        candidate = min(renderer.render(surface, camera, key, frames=2)[2])
+        baseline = min(renderer.render(surface, camera, baseline_key, frames=2)[2])
+        ratios.append(candidate / baseline)
+        ms.append(candidate)
+    return statistics.median(ratios), statistics.median(ms)
 
 
 def accuracy(depth, ref, radius):
@@ -76,24 +90,23 @@ def accuracy_time(renderer, names):
         ref = reference.render(surface.monomials, camera, surface.radius, surface.clip)
         baseline_name = "seed" if surface.degree <= generator.SEED_MAX_DEGREE else "isolate"
         baseline_key = generator.make_key(surface.degree, baseline_name)
-        _, baseline_ms = timed_render(renderer, surface, camera, baseline_key)
+        timed_render(renderer, surface, camera, baseline_key)  # compile and warm up
         for finder, settings_list in SETTINGS.items():
             if surface.degree > generator.ROOT_FINDERS[finder].max_degree:
                 continue
             for settings in settings_list:
                 key = generator.make_key(surface.degree, finder, **settings)
-                depth, ms = timed_render(renderer, surface, camera, key)
-                # the baseline again, right after, against drift on a shared machine
-                _, again = timed_render(renderer, surface, camera, baseline_key)
+                depth, _ = timed_render(renderer, surface, camera, key)
+                ratio, ms = paired_ratio(renderer, surface, camera, key, baseline_key)
                 row = {
                     "surface": name,
                     "degree": surface.degree,
                     "finder": finder,
                     "settings": settings,
-                    "default": settings == DEFAULTS[finder],
+                    "default": all(DEFAULTS[finder][k] == v for k, v in settings.items()),
                     "frame_ms": ms,
                     "baseline": baseline_name,
-                    "time_ratio": ms / statistics.mean([baseline_ms, again]),
+                    "time_ratio": ratio,
                     **accuracy(depth, ref, surface.radius),
                 }
                 rows.append(row)
@@ -124,9 +137,8 @@ def compile_times(renderer, degrees):
             source = generator.fragment_source(key)
             row[f"{finder}_generate_ms"] = (time.perf_counter() - start) * 1000
             row[f"{finder}_lines"] = source.count("\n")
-            _, ms = timed_render(renderer, surface, camera, key)
+            renderer.render(surface, camera, key)
             row[f"{finder}_compile_ms"] = renderer.cache.compile_ms[key]
-            row[f"{finder}_frame_ms"] = ms
         rows.append(row)
         print(
             f"degree {d:2d}: " + ", ".join(f"{k} {v:.0f}" for k, v in row.items() if k != "degree"),
@@ -140,13 +152,14 @@ def write_compile_md(rows):
         "# Generation and compile time per degree (llvmpipe)",
         "",
         "`make bench` writes this file. Compile = program creation plus the first draw (drivers",
-        f"finish compiling there), Mesa's shader cache disabled; frame = median of {FRAMES} at "
-        f"{SIZE}x{SIZE}. `seed`: literal unrolled blossom; `subdiv`: shared-prefix unrolled",
-        "blossom; `isolate` (default): Horner blossom in loops, five tetrahedra.",
+        "finish compiling there), Mesa's shader cache disabled (frame times: accuracy_time.md).",
+        "`seed`: literal unrolled blossom; `subdiv`: shared-prefix unrolled",
+        "blossom; `isolate` (default): shared unrolled blossom to degree 6, Horner loops above; one",
+        "tetrahedron a ray (the fan through the eye) where the single tetrahedron would lose digits.",
         "",
         "| degree | seed lines | seed compile ms | subdiv compile ms | isolate lines | isolate generate ms "
-        "| isolate compile ms | isolate/seed compile | isolate/seed frame |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| isolate compile ms | isolate/seed compile |",
+        "|---|---|---|---|---|---|---|---|",
     ]
     columns = [
         ("seed_lines", "{:.0f}"),
@@ -158,7 +171,7 @@ def write_compile_md(rows):
     ]
     for r in rows:
         cells = [str(r["degree"])] + [fmt.format(r[k]) if k in r else "—" for k, fmt in columns]
-        cells += [get_ratio(r, "compile"), get_ratio(r, "frame")]
+        cells += [get_ratio(r, "compile")]
         lines.append("| " + " | ".join(cells) + " |")
     (OUT / "compile_time.md").write_text("\n".join(lines) + "\n")
 
@@ -173,8 +186,8 @@ def write_accuracy(rows):
     lines = [
         "# What accuracy costs: root finders against the float64 reference (llvmpipe)",
         "",
-        f"`make bench` writes this file. {SIZE}x{SIZE} pixels, default view; time = median frame "
-        "time as a ratio to `seed` (default settings) measured in the same run (above degree 12, "
+        f"`make bench` writes this file. {SIZE}x{SIZE} pixels, default view; time = frame time as a "
+        f"ratio to `seed` (default settings), median of {ROUNDS} back-to-back pairs (above degree 12, "
         "where `seed` refuses, to `isolate`). Agreement: share of non-ambiguous pixels where hit/miss "
         "matches the reference; depth errors relative to the radius; isolated = wrong pixels with 8 "
         "right neighbours (white dots). **bold** = default setting.",

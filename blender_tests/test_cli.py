@@ -93,6 +93,23 @@ def test_equation_starting_with_minus_is_accepted(tmp_path):
         (["render", "--jsurf", "/no/such/file.jsurf", "--out", "x.png"], "--jsurf"),
         (["shader", "--equation", "(x+y+z)^400"], "exceeds the maximum"),
         (["frobnicate"], "invalid choice"),
+        (["shader", "--preset", "kummer", "--set", "NO_SUCH_KNOB=3"], "no setting"),
+        (["shader", "--preset", "kummer", "--set", "ISOLATE_MAX_LEVEL=2.5"], "whole number"),
+        (["shader", "--preset", "kummer", "--set", "ISOLATE_MAX_LEVEL"], "NAME=VALUE"),
+        (
+            [
+                "render",
+                "--preset",
+                "kummer",
+                "--engine",
+                "blender",
+                "--set",
+                "ISOLATE_CUBE=1",
+                "--out",
+                "x.png",
+            ],
+            "quality setting",
+        ),
     ],
 )
 def test_bad_input_exits_2_with_one_error_line(args, fragment):
@@ -101,6 +118,12 @@ def test_bad_input_exits_2_with_one_error_line(args, fragment):
     lines = run.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("error:") and fragment in lines[0], lines
     assert "Traceback" not in run.stderr
+
+
+def test_set_changes_a_root_finder_knob_in_the_generated_source():
+    run = cli("shader", "--preset", "kummer", "--root-finder", "march", "--set", "MARCH_STEPS=200")
+    assert run.returncode == 0, run.stderr
+    assert "#define MARCH_STEPS 200\n" in run.stdout
 
 
 def test_shader_prints_the_generated_source_with_its_header():

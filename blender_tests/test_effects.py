@@ -58,6 +58,10 @@ def test_selection_follows_the_viewport_and_the_object():
     assert "transparency" in effects.select("SOLID", "STUDIO", alpha=0.4)[0]
     chosen, why = effects.select("SOLID", "FLAT", two_sided=False, contours=True, clip_cap=True)
     assert chosen == ("clip_cap", "contours") and "Contours" in why["contours"]
+    chosen, why = effects.select("SOLID", "MATCAP", two_sided=False, show_shadows=True, matcap="/m/clay.exr")
+    assert chosen == ("matcap",) and "clay.exr" in why["matcap"]
+    chosen, why = effects.select("SOLID", "MATCAP", two_sided=False, matcap=None)
+    assert chosen == ("lighting",) and "not reachable" in why["lighting"]
 
 
 def test_effects_are_parsed_and_unknown_ones_refused():
@@ -154,13 +158,53 @@ def test_gaussian_curvature_of_a_sphere_is_one_over_r_squared(gl_renderer):
     assert np.max(np.abs(k - 1 / r**2)) < 0.05
 
 
-def test_torus_curvature_is_positive_outside_negative_inside_with_the_right_values(gl_renderer):
-    """K = cos(v) / (r (R0 + r cos(v))): 4/3 on the outer equator, -4 on the inner one."""
+def test_mean_curvature_of_a_sphere_is_one_over_r(gl_renderer):
+    r = 0.8
+    s = Surface(f"x^2+y^2+z^2-{r * r}", radius=1.2)
+    cam = Camera((3.0, -2.0, 2.0), width=64, height=64)
+    scale = 2.0
+    color, depth, _ = gl_renderer.render(s, cam, generator.make_key(2, None, ("curvature",)),
+                                         curvature_scale=scale, curvature_kind="MEAN")  # fmt: skip
+    h = _decoded_curvature(color, scale)[np.isfinite(depth)]
+    assert np.isfinite(depth).sum() > 500
+    assert np.max(np.abs(h - 1 / r)) < 0.03
+
+
+def test_matcap_image_is_looked_up_by_the_view_space_normal(gl_renderer):
+    """An image red on its left half and green on its right: the sphere's left side (normals
+    towards -x in view space) takes red, its right side green, times the front colour."""
+    image = np.zeros((64, 64, 3))
+    image[:, :32, 0] = 1.0
+    image[:, 32:, 1] = 1.0
+    s = Surface("x^2+y^2+z^2-0.64", radius=1.0)
+    cam = Camera((3.0, -2.0, 2.0), width=64, height=64)
+    front = (0.9, 0.8, 0.7, 1.0)
+    color, depth, _ = gl_renderer.render(s, cam, generator.make_key(2, None, ("matcap",)), front=front,
+                                         matcap=image)  # fmt: skip
+    hit = np.isfinite(depth)
+    columns = np.nonzero(hit.any(axis=0))[0]
+    middle = 0.5 * (columns.min() + columns.max())
+    x = np.arange(64)[None, :].repeat(64, axis=0)
+    left = hit & (x < middle - 4)
+    right = hit & (x > middle + 4)
+    assert left.sum() > 100 and right.sum() > 100
+    rgb = color[..., :3].astype(float) / 255
+    assert np.all(np.abs(rgb[left] - [0.9, 0.0, 0.0]) < 0.02)
+    assert np.all(np.abs(rgb[right] - [0.0, 0.8, 0.0]) < 0.02)
+
+
+@pytest.mark.parametrize(
+    "kind, scale, outer_value, inner_value, tolerance",
+    [("GAUSSIAN", 8.0, 4 / 3, -4.0, (0.1, 0.3)), ("MEAN", 4.0, 4 / 3, 0.0, (0.06, 0.1))],
+)
+def test_torus_curvature_on_the_outer_and_inner_equator(gl_renderer, kind, scale, outer_value, inner_value,
+                                                         tolerance):  # fmt: skip
+    """R0 = 1, r = 1/2. Gaussian K = cos v / (r (R0 + r cos v)): 4/3 outside, -4 inside; mean
+    H = (R0 + 2 r cos v) / (2 r (R0 + r cos v)): 4/3 outside, 0 inside."""
     s = presets.get("torus").surface()
     cam = Camera((0.0, -6.0, 2.5), width=128, height=128)
-    scale = 8.0
     color, depth, _ = gl_renderer.render(s, cam, generator.make_key(4, None, ("curvature",)),
-                                         curvature_scale=scale)  # fmt: skip
+                                         curvature_scale=scale, curvature_kind=kind)  # fmt: skip
     starts, dirs = cam.rays()
     hit = np.isfinite(depth)
     p = starts + np.nan_to_num(depth)[..., None] * dirs
@@ -169,8 +213,8 @@ def test_torus_curvature_is_positive_outside_negative_inside_with_the_right_valu
     outer = hit & (np.abs(p[..., 2]) < 0.05) & (rho > 1.45)
     inner = hit & (np.abs(p[..., 2]) < 0.05) & (rho < 0.55)
     assert outer.sum() > 10 and inner.sum() > 3
-    assert np.median(np.abs(k[outer] - 4 / 3)) < 0.1
-    assert np.median(np.abs(k[inner] + 4)) < 0.3
+    assert np.median(np.abs(k[outer] - outer_value)) < tolerance[0]
+    assert np.median(np.abs(k[inner] - inner_value)) < tolerance[1]
 
 
 def test_transparency_reveals_the_sphere_inside_the_sphere(gl_renderer):

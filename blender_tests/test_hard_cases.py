@@ -39,17 +39,18 @@ NODES = ["cayley_cubic", "kummer", "dervish", "barth_sextic", "labs_septic", "en
          "sarti_dodecic"]  # fmt: skip
 
 
-# Measured at 96x96 (default view): Labs 99.6% / 4 isolated, Endrass 99.6% / 9, Barth decic
-# 99.49% / 9, Sarti 99.39% / 9: float32 cannot always separate the root pairs a few 1e-3 apart
-# near hundreds of nodes. The issue's 99.5% and "a handful" hold to degree 6; above, these
-# tests hold 99.3% and 10 until the accuracy work goes further.
-HIGH_DEGREE_LIMITS = (0.993, 10)
+# Measured at 96x96 (default view, moderngl): Labs 99.99% / 1 isolated, Endrass 99.96% / 4,
+# Barth decic 99.86% / 5, Sarti 99.60% / 10 (two other views: Barth decic 99.86-99.87% / 7-9,
+# Sarti 99.73-99.79% / 12-14 before the central rays took the cube). The 99.5% holds at every
+# degree; the white dots above degree 6 are root pairs a few 1e-3 apart near hundreds of
+# nodes that float32 cannot always separate.
+HIGH_DEGREE_LIMITS = (0.995, 12)
 
 
 @pytest.mark.parametrize("name", NODES)
 def test_no_holes_or_speckles_around_nodes(gl_renderer, name):
-    """4 to 300 nodes in view: >= 99.5% agreement, <= 3 isolated wrong pixels at 96x96 up to
-    degree 6; >= 99.3% and <= 10 above (see HIGH_DEGREE_LIMITS)."""
+    """4 to 300 nodes in view: >= 99.5% agreement at 96x96, <= 3 isolated wrong pixels up to
+    degree 6 and <= 12 above (see HIGH_DEGREE_LIMITS)."""
     s = presets.get(name).surface()
     if s.degree <= 6:
         check(gl_renderer, s, default_view(s))

@@ -42,17 +42,7 @@ def test_claimed_singular_point_count_is_found_numerically(name):
     assert len(found) == p.facts["singular_points"]
 
 
-# Barth's decic at 48x48: 99.39% here (root pairs a few 1e-3 apart on its spikes, which float32
-# cannot always separate): the 99.5% is not met for it yet.
-DRAW_CASES = [
-    pytest.param(n, marks=[pytest.mark.xfail(strict=False, reason="float32: 99.4%")])
-    if n == "barth_decic"
-    else n
-    for n in ALL
-]
-
-
-@pytest.mark.parametrize("name", DRAW_CASES)
+@pytest.mark.parametrize("name", ALL)
 def test_every_preset_draws_like_the_reference(gl_renderer, name):
     p = presets.get(name)
     s = p.surface()

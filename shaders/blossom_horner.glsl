@@ -54,13 +54,13 @@ void ray_coefficients(int block, vec4 alpha, vec4 gamma, out float c[DEGREE + 1]
       int row = plane + (n1 + 1) * (n1 + 2) / 2 - (n2 + 1) * (n2 + 2) / 2;
       /* inner = sum_a3 b_a multinomial(a) L3^a3 L4^(n2-a3), Horner over a3 */
       float choose3 = 1.0; /* C(n2, a3) */
-      form_set_constant(inner, bernstein_coefficient(block, row + n2) * choose1 * choose2);
+      form_set_constant(inner, weighted_coefficient(block, row + n2, choose1 * choose2));
       form_set_constant(power4, 1.0);
       for (int a3 = n2 - 1; a3 >= 0; a3--) {
         form_times_linear(inner, alpha.z, gamma.z);
         form_times_linear(power4, alpha.w, gamma.w);
         choose3 = choose3 * float(a3 + 1) / float(n2 - a3);
-        form_add_scaled(inner, bernstein_coefficient(block, row + a3) * choose1 * choose2 * choose3, power4);
+        form_add_scaled(inner, weighted_coefficient(block, row + a3, choose1 * choose2 * choose3), power4);
       }
       /* mid = mid * L2 + inner */
       if (a2 == n1) {

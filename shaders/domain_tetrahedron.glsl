@@ -1,13 +1,24 @@
 /* Domain: one tetrahedron enclosing the view volume (the seed's). */
 
+#define MAX_PIECES 1
+
+int ray_route(Ray ray)
+{
+  return 0;
+}
+
+int route_block(int route, vec3 q)
+{
+  return 0;
+}
+
 int locate_tetrahedron(vec3 q)
 {
   return 0;
 }
 
-int domain_cuts(Ray ray, float t0, float t1, out float cuts[6])
+/* No inner planes: the segment is one piece. */
+float next_cut(Ray ray, int route, float t, float t1)
 {
-  cuts[0] = t0;
-  cuts[1] = t1;
-  return 2;
+  return t1;
 }

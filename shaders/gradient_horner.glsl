@@ -27,13 +27,13 @@ vec3 gradient_q(vec3 q)
       int n2 = n1 - a2;
       int row = plane + (n1 + 1) * (n1 + 2) / 2 - (n2 + 1) * (n2 + 2) / 2;
       float choose3 = 1.0;
-      vec4 inner = vec4(bernstein_coefficient(block, row + n2) * choose1 * choose2, 0.0, 0.0, 0.0);
+      vec4 inner = vec4(weighted_coefficient(block, row + n2, choose1 * choose2), 0.0, 0.0, 0.0);
       vec4 power4 = vec4(1.0, 0.0, 0.0, 0.0);
       for (int a3 = n2 - 1; a3 >= 0; a3--) {
         inner = dual_times(inner, beta.z, grad3);
         power4 = dual_times(power4, beta.w, grad4);
         choose3 = choose3 * float(a3 + 1) / float(n2 - a3);
-        inner += (bernstein_coefficient(block, row + a3) * choose1 * choose2 * choose3) * power4;
+        inner += (weighted_coefficient(block, row + a3, choose1 * choose2 * choose3)) * power4;
       }
       mid = dual_times(mid, beta.y, grad2) + inner;
       choose2 = choose2 * float(a2) / float(n1 - a2 + 1);

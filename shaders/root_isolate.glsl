@@ -1,45 +1,51 @@
 /* Root finder `isolate`: subdivide (depth first, left half first) only until an interval's
  * control polygon has exactly one sign change — then, by the Bernstein form of Descartes'
- * rule, it holds exactly one root — and solve that bracket by Illinois regula falsi to
+ * rule, it holds exactly one root — and solve that bracket by safeguarded Newton to
  * ISOLATE_TOLERANCE. Intervals still ambiguous at ISOLATE_MAX_LEVEL (tangencies) report
  * their midpoint. */
 
+/* f and f' at s by de Casteljau: the last level's two points give f' = d (w1 - w0). */
+float eval_with_slope(float c[DEGREE + 1], float s, out float slope)
+{
+  float w[DEGREE + 1] = c;
+  for (int level = 1; level < DEGREE; level++) {
+    for (int k = 0; k <= DEGREE - level; k++) {
+      w[k] = mix(w[k], w[k + 1], s);
+    }
+  }
+  slope = float(DEGREE) * (w[1] - w[0]);
+  return mix(w[0], w[1], s);
+}
+
+/* The one root in (0, 1): Newton from the chord's zero, kept inside the bracket [a, b] that
+ * the signs of f maintain; a step that would leave it bisects instead (so it converges
+ * quadratically near the root and never worse than bisection). */
 float solve_bracket(float c[DEGREE + 1], float tolerance)
 {
   float a = 0.0;
   float b = 1.0;
-  float fa = c[0];
-  float fb = c[DEGREE];
-  float s = 0.5;
-  int side = 0;
+  bool negative_at_a = c[0] < 0.0;
+  float s = c[0] / (c[0] - c[DEGREE]);
   for (int iter = 0; iter < ISOLATE_ITERATIONS; iter++) {
-    s = (a * fb - b * fa) / (fb - fa);
-    if (!(s > a && s < b)) {
-      s = 0.5 * (a + b);
-    }
-    float fs = eval_bernstein(c, s);
-    if (fs == 0.0) {
+    float slope;
+    float value = eval_with_slope(c, s, slope);
+    if (value == 0.0) {
       return s;
     }
-    if ((fs < 0.0) == (fa < 0.0)) {
+    if ((value < 0.0) == negative_at_a) {
       a = s;
-      fa = fs;
-      if (side == -1) {
-        fb *= 0.5;
-      }
-      side = -1;
     }
     else {
       b = s;
-      fb = fs;
-      if (side == 1) {
-        fa *= 0.5;
-      }
-      side = 1;
     }
-    if (b - a < tolerance) {
-      break;
+    float next = s - value / slope;
+    if (!(next > a && next < b)) {
+      next = 0.5 * (a + b);
     }
+    if (abs(next - s) < tolerance || b - a < tolerance) {
+      return next;
+    }
+    s = next;
   }
   return s;
 }

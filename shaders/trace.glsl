@@ -1,14 +1,11 @@
 /* Tracing a ray through the volume: the domain's pieces in order, blossom, first root. */
 
-/* Piece i of the ray's segment, [a, b] in cuts: false when it is empty or its tetrahedron's
- * coefficients have one sign (f cannot vanish there: skipped, f_sign is that sign); else
- * its univariate Bernstein coefficients c. */
-bool piece_coefficients(Ray ray, float cuts[6], int i, out float a, out float b, out float c[DEGREE + 1],
-                        out float f_sign)
+/* The piece [a, b] of the ray's segment (inside one tetrahedron): false when it is empty or
+ * its tetrahedron's coefficients have one sign (f cannot vanish there: skipped, f_sign is that
+ * sign); else its univariate Bernstein coefficients c. */
+bool piece_coefficients(Ray ray, int route, float a, float b, out float c[DEGREE + 1], out float f_sign)
 {
-  a = cuts[i];
-  b = cuts[i + 1];
-  int block = locate_tetrahedron(ray.start + (0.5 * (a + b)) * ray.dir);
+  int block = route_block(route, ray.start + (0.5 * (a + b)) * ray.dir);
   f_sign = surf.block_info[block].y;
   if (!(b > a) || surf.block_info[block].x < 0.5) {
     return false;
@@ -30,14 +27,13 @@ bool first_hit_entry(Ray ray, out float t_hit, out float f_entry, out float t_en
     return false;
   }
   t_entry = t0;
-  float cuts[6];
-  int count = domain_cuts(ray, t0, t1, cuts);
-  for (int i = 0; i + 1 < count; i++) {
-    float a;
-    float b;
+  int route = ray_route(ray);
+  float a = t0;
+  for (int i = 0; i < MAX_PIECES && a < t1; i++) {
+    float b = next_cut(ray, route, a, t1);
     float c[DEGREE + 1];
     float f_sign;
-    bool searched = piece_coefficients(ray, cuts, i, a, b, c, f_sign);
+    bool searched = piece_coefficients(ray, route, a, b, c, f_sign);
     if (i == 0) {
       f_entry = f_sign;
     }
@@ -48,6 +44,7 @@ bool first_hit_entry(Ray ray, out float t_hit, out float f_entry, out float t_en
         return true;
       }
     }
+    a = b;
   }
   return false;
 }

@@ -32,6 +32,7 @@ class _State:
         self.reported = set()
         self.errors = {}
         self.effect_reasons = {}  # object name -> {effect: why}, for the panel
+        self.matcaps = {}  # image path -> GPU texture
 
 
 _state = None
@@ -62,6 +63,8 @@ def compile_shader(key):
     iface.smooth("VEC4", "v_clip")
     info.vertex_out(iface)
     info.fragment_out(0, "VEC4", "frag_color")
+    if "matcap" in key.effects:
+        info.sampler(0, "FLOAT_2D", "matcap_image")
     if hasattr(info, "depth_write"):
         info.depth_write("ANY")
     info.vertex_source(generator.read_shader("vertex_blender.glsl"))
@@ -89,7 +92,61 @@ def view_state(context):
         "show_shadows": shading.show_shadows,
         "scene_lights": lights,
         "xray": shading.show_xray,
+        "matcap": matcap_path(shading.studio_light) if shading.light == "MATCAP" else None,
     }
+
+
+def matcap_path(name):
+    """The file of the MatCap studio light `name`, or None where Blender has none it can read
+    (the PyPI bpy reads no EXR, the format of the bundled MatCaps; user PNGs work)."""
+    import os
+
+    import bpy
+
+    light = bpy.context.preferences.studio_lights.get(name)
+    if light is None or light.type != "MATCAP" or not os.path.isfile(light.path):
+        return None
+    return light.path if matcap_texture(light.path) is not None else None
+
+
+def any_matcap_path():
+    """A readable MatCap among the studio lights, for `matcap` asked for explicitly."""
+    import bpy
+
+    for light in bpy.context.preferences.studio_lights:
+        path = matcap_path(light.name)
+        if path:
+            return path
+    raise RuntimeError("no MatCap image Blender can read among the studio lights")
+
+
+def matcap_texture(path):
+    """The MatCap image as a GPU texture (None if unreadable), read once per file. The image
+    datablock is removed again: nothing is added to the user's file."""
+    st = state()
+    if path not in st.matcaps:
+        st.matcaps[path] = _read_matcap(path)
+    return st.matcaps[path]
+
+
+def _read_matcap(path):
+    import bpy
+    import gpu
+
+    try:
+        image = bpy.data.images.load(path, check_existing=False)
+    except RuntimeError:
+        return None
+    try:
+        width, height = image.size
+        if not width or not height:
+            return None
+        pixels = np.empty(width * height * 4, np.float32)
+        image.pixels.foreach_get(pixels)
+    finally:
+        bpy.data.images.remove(image)
+    data = gpu.types.Buffer("FLOAT", len(pixels), pixels)
+    return gpu.types.GPUTexture((width, height), format="RGBA16F", data=data)
 
 
 def xray_alpha(context):
@@ -156,15 +213,18 @@ def block_data(surface, key, props, object_matrix, view, projection, output_dist
         glow_scale=props.glow_scale,
         cap_color=tuple(props.cap_color),
         curvature_scale=props.curvature_scale,
+        curvature_kind=props.curvature_kind,
         layer_alpha=layer_alpha,
         contour_axis=props.contour_axis,
+        weighted=generator.weighted_coefficients(key),
         **(lighting or {}),
     )
 
 
 def draw_surface(ident, surface, props, object_matrix, view, projection, effect_set, output_distance=False,
-                 lighting=None, layer_alpha=None):  # fmt: skip
-    """Draw one surface instance; GPU state is set here and restored after."""
+                 lighting=None, layer_alpha=None, matcap=None):  # fmt: skip
+    """Draw one surface instance; GPU state is set here and restored after. matcap: the
+    MatCap image's path, for the `matcap` effect."""
     import gpu
 
     st = state()
@@ -181,6 +241,8 @@ def draw_surface(ident, surface, props, object_matrix, view, projection, effect_
         ubo[1].update(data)
     shader.bind()
     shader.uniform_block("surf", ubo[1])
+    if "matcap" in effect_set:
+        shader.uniform_sampler("matcap_image", matcap_texture(matcap or any_matcap_path()))
     previous = (gpu.state.depth_test_get(), gpu.state.depth_mask_get(), gpu.state.blend_get())
     gpu.state.depth_test_set("LESS_EQUAL")
     gpu.state.depth_mask_set(True)
@@ -212,12 +274,14 @@ def surface_instances(depsgraph, viewport=None):
 
 
 def draw_scene(depsgraph, view, projection, viewport=None, output_distance=False, state_of_view=None,
-               effect_set=None, lighting=None, layer_alpha=None):  # fmt: skip
+               effect_set=None, lighting=None, layer_alpha=None, matcap=None):  # fmt: skip
     """Draw every visible surface of the depsgraph for the given view; returns the count.
     The effects come from the view's state and each object's settings, unless given;
     `lighting` (scene lights and world colour) replaces the camera rig when given;
-    `layer_alpha` (X-ray's) is the opacity of transparent layers."""
+    `layer_alpha` (X-ray's) is the opacity of transparent layers; `matcap` the MatCap image
+    (else the view state's)."""
     st = state()
+    matcap = matcap or (state_of_view or {}).get("matcap")
     count = 0
     for ident, obj, props, matrix in surface_instances(depsgraph, viewport):
         surface = props.surface()
@@ -240,6 +304,7 @@ def draw_scene(depsgraph, view, projection, viewport=None, output_distance=False
                 output_distance,
                 lighting,
                 layer_alpha,
+                matcap,
             )
             st.errors.pop(obj.original.name, None)
             count += 1
@@ -253,13 +318,21 @@ def draw_scene(depsgraph, view, projection, viewport=None, output_distance=False
 
 
 def draw_handler():
-    """SpaceView3D POST_VIEW callback: the drawing viewport's own matrices."""
+    """SpaceView3D POST_VIEW callback."""
     import bpy
 
-    context = bpy.context
+    draw_view(bpy.context)
+
+
+def draw_view(context):
+    """Everything a 3D viewport shows of the surfaces: the drawing viewport's own matrices,
+    shading, lights and visibility (hidden collections, local view: visible_get(viewport));
+    returns the count drawn."""
+    import bpy
+
     region_data = context.region_data
     if region_data is None:
-        return
+        return 0
     depsgraph = context.evaluated_depsgraph_get()
     view, projection = region_data.view_matrix, region_data.window_matrix
     state_of_view = view_state(context)
@@ -268,7 +341,8 @@ def draw_handler():
         lighting = scene_lighting(depsgraph, context.scene)
         if not lighting["scene_lights"]:
             lighting = None  # no lights: the camera rig, as in Solid mode
-    draw_scene(
-        depsgraph, view, projection, context.space_data, state_of_view, lighting=lighting,
+    viewport = context.space_data if isinstance(context.space_data, bpy.types.SpaceView3D) else None
+    return draw_scene(
+        depsgraph, view, projection, viewport, state_of_view=state_of_view, lighting=lighting,
         layer_alpha=xray_alpha(context),
     )  # fmt: skip

@@ -87,9 +87,10 @@ def _read(fb, width, height):
     return np.array(buf.to_list(), np.float32).reshape(height, width, 4)[::-1]
 
 
-def render_scene(camera, frames=1, radius=1.0, clip="sphere", effect_set=None, lighting=None):
+def render_scene(camera, frames=1, radius=1.0, clip="sphere", effect_set=None, lighting=None, matcap=None):
     """Colour (H, W, 4) uint8, distance (H, W) float32 (NaN on a miss), frame times (ms).
-    Without an explicit effect set, the view is treated as Solid shading, Studio lighting."""
+    Without an explicit effect set, the view is treated as Solid shading, Studio lighting;
+    matcap: the MatCap image's path for the `matcap` effect."""
     if effect_set is None:
         from ..shadergen import effects
 
@@ -111,14 +112,22 @@ def render_scene(camera, frames=1, radius=1.0, clip="sphere", effect_set=None, l
             for frame in range(frames + 1):
                 start = time.perf_counter()
                 fb.clear(color=(1.0, 1.0, 1.0, 0.0), depth=1.0)
-                drawing.draw_scene(depsgraph, view, proj, effect_set=effect_set, lighting=lighting)
+                drawing.draw_scene(
+                    depsgraph, view, proj, effect_set=effect_set, lighting=lighting, matcap=matcap
+                )
                 fb.read_color(0, 0, 1, 1, 4, 0, "FLOAT")  # waits for the GPU
                 if frame:
                     times.append((time.perf_counter() - start) * 1000)
             color = _read(fb, w, h)
             fb.clear(color=(0.0, 0.0, 0.0, 0.0), depth=1.0)
             drawing.draw_scene(
-                depsgraph, view, proj, output_distance=True, effect_set=effect_set, lighting=lighting
+                depsgraph,
+                view,
+                proj,
+                output_distance=True,
+                effect_set=effect_set,
+                lighting=lighting,
+                matcap=matcap,
             )
             data = _read(fb, w, h)
     finally:

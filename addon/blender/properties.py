@@ -241,11 +241,21 @@ class AlgebraicSurfaceProps(bpy.types.PropertyGroup):
         update=_on_look,
     )
     show_curvature: BoolProperty(
-        name="Curvature", description="Gaussian curvature as colour", update=_on_look
+        name="Curvature", description="Gaussian or mean curvature as colour", update=_on_look
+    )
+    curvature_kind: EnumProperty(
+        name="Curvature",
+        description="Which curvature the Curvature effect shows",
+        items=[
+            ("GAUSSIAN", "Gaussian", "Gaussian curvature K (1/r^2 on a sphere of radius r)"),
+            ("MEAN", "Mean", "Mean curvature H (1/r on a sphere of radius r)"),
+        ],
+        default="GAUSSIAN",
+        update=_on_look,
     )
     curvature_scale: FloatProperty(
         name="Full Colour At",
-        description="Gaussian curvature shown at full red or blue",
+        description="Curvature shown at full red or blue",
         default=4.0,
         min=1e-6,
         soft_max=100.0,

@@ -136,6 +136,7 @@ class VIEW3D_PT_algebraic_surface_effects(_Panel, bpy.types.Panel):
         row.prop(props, "glow_scale")
         row = layout.row()
         row.prop(props, "show_curvature")
+        row.prop(props, "curvature_kind", text="")
         row.prop(props, "curvature_scale")
         row = layout.row()
         row.prop(props, "show_clip_cap")

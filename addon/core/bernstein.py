@@ -5,9 +5,12 @@ Bernstein coefficients of degree d are stored in a dense array ``b[a1, a2, a3]``
 a1 + a2 + a3 > d are unused. Barycentric coordinates are (beta1, beta2, beta3, beta4).
 """
 
+import functools
 import math
 
 import numpy as np
+
+from .polynomial import evaluate
 
 # Unit directions of a regular tetrahedron's vertices; the face opposite u_n has outward
 # normal -u_n and the tetrahedron's inradius is a third of its circumradius.
@@ -110,6 +113,47 @@ def monomial_to_bernstein(c, vertices, degree=None):
     with np.errstate(invalid="ignore", divide="ignore"):
         b = np.where(multinomials(d) > 0, h / np.where(multinomials(d) > 0, multinomials(d), 1), 0.0)
     return b
+
+
+# Above this degree the collocation matrix is too ill-conditioned for float64 (cond ~1e6
+# at 16, ~1e9 at 24): monomial_to_bernstein is used instead.
+COLLOCATION_MAX_DEGREE = 16
+
+
+@functools.cache
+def _collocation(d):
+    """Domain points (barycentric a/d) and the inverse of B_a(domain point) for degree d."""
+    idx = np.array(index_list(d))
+    a = np.column_stack([idx, d - idx.sum(axis=1)])
+    beta = a / d
+    log_f = [math.lgamma(k + 1) for k in range(d + 1)]
+    mult = np.array([math.exp(log_f[d] - sum(log_f[x] for x in row)) for row in a])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        powers = np.where(a[None] == 0, 1.0, beta[:, None, :] ** a[None])
+    return beta, np.linalg.inv(mult[None, :] * np.prod(powers, axis=2))
+
+
+def monomials_to_bernstein_many(c, tetrahedra, degree):
+    """Bernstein coefficients (n, d+1, d+1, d+1) over each tetrahedron (n, 4, 3).
+
+    A Bernstein form is fixed by its values at the domain points (the interpolation matrix
+    does not depend on the tetrahedron's shape), so each tetrahedron costs one evaluation of
+    f at C(d+3, 3) points and one matrix product: a millisecond at degree 12, where the
+    Horner composition takes 15.
+    """
+    if degree > COLLOCATION_MAX_DEGREE:
+        return np.array([monomial_to_bernstein(c, t, degree) for t in tetrahedra])
+    beta, inverse = _collocation(degree)
+    idx = np.array(index_list(degree))
+    out = np.zeros((len(tetrahedra),) + (degree + 1,) * 3)
+    for n, t in enumerate(tetrahedra):
+        out[n][idx[:, 0], idx[:, 1], idx[:, 2]] = inverse @ evaluate(c, beta @ np.asarray(t, float))
+    return out
+
+
+def index_list(d):
+    """(a1, a2, a3) in the packed order: a1, then a2, then a3 (a4 implied)."""
+    return [(a1, a2, a3) for a1 in range(d + 1) for a2 in range(d + 1 - a1) for a3 in range(d + 1 - a1 - a2)]
 
 
 def _step(b, beta):

@@ -5,18 +5,24 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .bernstein import (
+    COLLOCATION_MAX_DEGREE,
     barycentric_matrix,
     cube_tetrahedra,
     enclosing_tetrahedron,
+    index_list,
     monomial_to_bernstein,
+    monomials_to_bernstein_many,
 )
+from .fan import fan_tetrahedra, frame
 from .multiplicity import repeated_factor_degree
 from .parser import EquationError
 from .polynomial import evaluate, expand
 
 CLIPS = ("sphere", "box")
-DOMAINS = ("tetrahedron", "cube")  # one enclosing tetrahedron (the seed's) or the cube's five
+DOMAINS = ("tetrahedron", "cube", "fan")  # the seed's one enclosing tetrahedron, the cube's five, the fan
 SINGLE_TETRAHEDRON_LIMIT = 200.0
+FAN_MAX_DEGREE = COLLOCATION_MAX_DEGREE  # fan blocks are converted per view: fast conversion only
+FAN_CACHE = 8  # views whose fan blocks are kept
 
 
 @dataclass
@@ -78,8 +84,25 @@ class Surface:
 
     def best_domain(self):
         """One tetrahedron while it costs float32 little (amplification x degree <= 200, about
-        two of its seven digits), else the cube's five: they cost a ray 2-3 blossoms."""
-        return "tetrahedron" if self.amplification() * self.degree <= SINGLE_TETRAHEDRON_LIMIT else "cube"
+        two of its seven digits); else, in a sphere, the fan through the eye (one blossom a
+        ray, coefficients converted per view); else the cube's five (2-3 blossoms a ray)."""
+        if self.amplification() * self.degree <= SINGLE_TETRAHEDRON_LIMIT:
+            return "tetrahedron"
+        return "fan" if self.clip == "sphere" and self.degree <= FAN_MAX_DEGREE else "cube"
+
+    def fan_blocks(self, axis):
+        """(vertices, Bernstein blocks, equator frame (u, v)) of the fan around axis, scaled
+        like the cube's blocks (a view-independent scale); the last FAN_CACHE axes are kept."""
+        cache = self.memo("fan blocks", dict)
+        key = tuple(np.round(np.asarray(axis, float) / np.linalg.norm(axis), 12))
+        if key not in cache:
+            while len(cache) >= FAN_CACHE:
+                cache.pop(next(iter(cache)))
+            tets = fan_tetrahedra(key)
+            blocks = monomials_to_bernstein_many(self.normalized_monomials(), tets, self.degree)
+            peak = self._blocks("cube")[1]
+            cache[key] = (tets, blocks / peak if peak > 0 else blocks, frame(key)[:2])
+        return cache[key]
 
     def domain_tetrahedra(self, domain="tetrahedron"):
         """Vertices (n, 4, 3) in q of the tetrahedra the Bernstein form lives on."""
@@ -152,4 +175,4 @@ def packed_coefficients(b):
 
 
 def bernstein_indices(d):
-    return [(a1, a2, a3) for a1 in range(d + 1) for a2 in range(d + 1 - a1) for a3 in range(d + 1 - a1 - a2)]
+    return index_list(d)

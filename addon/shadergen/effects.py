@@ -6,6 +6,7 @@ shader holds no code of an effect it does not use. :func:`select` is the one pla
 derives the set from the viewport's state and the object's settings, with the reason for each.
 """
 
+import os
 from dataclasses import dataclass
 
 from ..core.parser import EquationError
@@ -25,9 +26,10 @@ EFFECTS = {
     for e in (  # in source order: shadows defines what lighting calls
         Effect("shadows", "self-shadowing: a second root search towards the key light", ("lighting",)),
         Effect("lighting", "Blinn-Phong with a headlight and a key and fill light on the camera"),
+        Effect("matcap", "Solid shading's MatCap image, looked up by the view-space normal"),
         Effect("two_sided", "front and back colours by the side the ray meets"),
         Effect("contours", "iso-lines of world height"),
-        Effect("curvature", "Gaussian curvature as colour (second derivatives: the costliest)"),
+        Effect("curvature", "Gaussian or mean curvature as colour (second derivatives: the costliest)"),
         Effect("singular_glow", "glow where |grad f| is small: the nodes"),
         Effect("clip_cap", "the cut where the volume boundary meets the solid f < 0"),
         Effect("transparency", "every root up to a limit, blended back to front", after_shading=True),
@@ -58,11 +60,16 @@ def normalise(names):
 
 def select(shading="SOLID", light="STUDIO", show_shadows=False, scene_lights=0, two_sided=True,
            contours=False, singular_glow=False, clip_cap=False, curvature=False, xray=False,
-           alpha=1.0, antialias=False):  # fmt: skip
-    """(effects, reasons) from the viewport's shading and the object's settings."""
+           alpha=1.0, antialias=False, matcap=None):  # fmt: skip
+    """(effects, reasons) from the viewport's shading and the object's settings; matcap: the
+    selected MatCap image's path, where Blender has one on disk."""
     reasons = {}
-    if shading == "SOLID" and light in ("STUDIO", "MATCAP"):
-        reasons["lighting"] = f"Solid shading, {light.title()} lighting (a studio-like rig)"
+    if shading == "SOLID" and light == "MATCAP" and matcap:
+        reasons["matcap"] = f"Solid shading, MatCap lighting ({os.path.basename(matcap)})"
+    elif shading == "SOLID" and light == "MATCAP":
+        reasons["lighting"] = "Solid shading, MatCap lighting: its image is not reachable, a studio-like rig"
+    elif shading == "SOLID" and light == "STUDIO":
+        reasons["lighting"] = "Solid shading, Studio lighting (a studio-like rig)"
     elif shading in ("MATERIAL", "RENDERED"):
         reasons["lighting"] = f"{shading.title()} shading (the scene's lights, or the rig without any)"
     if show_shadows and shading == "SOLID" and "lighting" in reasons:
@@ -131,6 +138,8 @@ def shade_source(effects):
         lines.append("  color = hit.cap ? surf.cap_color.rgb : color;")
     if "lighting" in effects:
         lines.append("  color = effect_lighting(hit, color);")
+    if "matcap" in effects:
+        lines.append("  color = effect_matcap(hit, color);")
     if "contours" in effects:
         lines.append("  color = effect_contours(hit, color);")
     if "singular_glow" in effects:

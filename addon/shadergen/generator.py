@@ -9,7 +9,9 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from ..core import fan
 from ..core.parser import MAX_DEGREE
+from ..core.surface import FAN_MAX_DEGREE
 from . import blossom, effects
 
 TARGETS = ("moderngl", "blender")
@@ -30,7 +32,7 @@ class RootFinder:
     name: str
     source: str
     blossom: str  # one of BLOSSOMS
-    domain: str  # "tetrahedron" (one, the seed's) or "cube" (five inside the volume's cube)
+    domain: str  # "tetrahedron" (one, the seed's) or "adaptive" (one, the cube's five or the fan)
     settings: dict = field(default_factory=dict)
     max_degree: int = MAX_DEGREE
     summary: str = ""
@@ -50,10 +52,11 @@ ROOT_FINDERS = {
         "isolate",
         "root_isolate.glsl",
         "auto",
-        "cube",
-        {"ISOLATE_MAX_LEVEL": 20, "ISOLATE_ITERATIONS": 40, "ISOLATE_TOLERANCE": 2e-7},
+        "adaptive",
+        {"ISOLATE_MAX_LEVEL": 20, "ISOLATE_ITERATIONS": 40, "ISOLATE_TOLERANCE": 2e-7, "ISOLATE_CUBE": 0},
         MAX_DEGREE,
-        "subdivide until one sign change, then Illinois regula falsi; five tetrahedra",
+        "subdivide until one sign change, then Illinois regula falsi; one tetrahedron a ray "
+        "(the fan through the eye) or the cube's five",
     ),
     "subdiv": RootFinder(
         "subdiv",
@@ -68,7 +71,7 @@ ROOT_FINDERS = {
         "march",
         "root_march.glsl",
         "horner",
-        "cube",
+        "adaptive",
         {"MARCH_STEPS": 64, "MARCH_BISECTIONS": 20},
         MAX_DEGREE,
         "fixed steps, then bisection (the usual shader demo); Horner blossom",
@@ -123,7 +126,9 @@ def make_key(degree, root_finder=None, effect_set=effects.DEFAULT, target="moder
     for k, v in settings.items():
         if k not in merged:
             raise GenerationError(f"root finder {finder.name!r} has no setting {k!r}")
-        merged[k] = v
+        if isinstance(merged[k], int) and float(v) != int(v):
+            raise GenerationError(f"setting {k!r} takes a whole number, not {v!r}")
+        merged[k] = type(merged[k])(v)  # ints stay ints, floats floats: the GLSL defines need it
     effect_set = effects.normalise(effect_set)
     return ShaderKey(degree, finder.name, effect_set, target, tuple(sorted(merged.items())))
 
@@ -148,6 +153,7 @@ def fragment_source(key):
     defines = [
         _define("DEGREE", d),
         _define("COEF_COUNT", coefficient_count(d)),
+        _define("WEIGHTED_COEFFICIENTS", weighted_coefficients(key)),
     ]
     defines += [_define(k, v) for k, v in key.settings]
     if finder.source == "root_seed.glsl":
@@ -161,6 +167,8 @@ def fragment_source(key):
     parts += ["\n".join(header), "\n".join(defines)]
     if key.target == "moderngl":
         parts += [surface_data_typedef(d, finder.domain), read_shader("host_moderngl.glsl")]
+        if "matcap" in key.effects:  # Blender declares it through the create info
+            parts.append("uniform sampler2D matcap_image;")
     parts += [
         read_shader("ray.glsl"),
         read_shader(f"domain_{finder.domain}.glsl"),
@@ -183,8 +191,12 @@ def fragment_source(key):
     return "\n\n".join(parts) + "\n"
 
 
-def tetrahedron_count(domain):
-    return 5 if domain == "cube" else 1
+def tetrahedron_count(domain, degree):
+    """Block slots the uniform block holds: the fan's wedges and the cube's five where the fan
+    may be used (domain_adaptive.glsl), else the cube's five."""
+    if domain == "tetrahedron":
+        return 1
+    return fan.WEDGES + 5 if degree <= FAN_MAX_DEGREE else 5
 
 
 def surface_data_typedef(degree, domain):
@@ -192,7 +204,7 @@ def surface_data_typedef(degree, domain):
     return "\n".join(
         [
             _define("COEF_VEC4S", (coefficient_count(degree) + 3) // 4),
-            _define("TETRAHEDRA", tetrahedron_count(domain)),
+            _define("TETRAHEDRA", tetrahedron_count(domain, degree)),
             _define("MAX_SCENE_LIGHTS", MAX_SCENE_LIGHTS),
             read_shader("surface_data.glsl"),
         ]
@@ -200,7 +212,17 @@ def surface_data_typedef(degree, domain):
 
 
 def domain_of(key):
+    """The domain uniforms.pack fills: ISOLATE_CUBE = 1 asks for the cube's five tetrahedra
+    (2-3 blossoms a ray, the fewest wrong pixels at nodes) instead of the adaptive choice."""
+    if dict(key.settings).get("ISOLATE_CUBE"):
+        return "cube"
     return ROOT_FINDERS[key.root_finder].domain
+
+
+def weighted_coefficients(key):
+    """Whether the shader reads b_a d!/a! (packed premultiplied for the Horner loops, which
+    then need no multinomials of their own) rather than b_a (the unrolled blossoms)."""
+    return blossom_style(ROOT_FINDERS[key.root_finder], key.degree) == "horner"
 
 
 class ProgramCache:

@@ -2,6 +2,8 @@
 
 import numpy as np
 
+from ..core import fan
+from ..core.bernstein import barycentric_matrix, multinomials
 from ..core.surface import packed_coefficients
 from .generator import tetrahedron_count
 
@@ -20,6 +22,7 @@ def camera_lights(view_matrix):
 
 
 LIGHT_TYPES = {"SUN": 0.0, "POINT": 1.0, "SPOT": 2.0}
+CURVATURES = {"GAUSSIAN": 0.0, "MEAN": 1.0}  # options.w of the block (effects/curvature.glsl)
 CONTOUR_AXES = {
     "X": np.array([1.0, 0.0, 0.0, 0.0]),
     "Y": np.array([0.0, 1.0, 0.0, 0.0]),
@@ -71,13 +74,17 @@ def pack(
     scene_lights=(),
     ambient=(0.05, 0.05, 0.05),
     contour_axis="Z",
+    weighted=False,
+    curvature_kind="GAUSSIAN",
 ):
     """float32 array of the block for one surface seen by one camera."""
     world_from_q = np.asarray(world_from_q, float)
     if contour_spacing is None:
         contour_spacing = surface.radius / 8
+    if curvature_kind not in CURVATURES:
+        raise ValueError(f"curvature_kind must be one of {', '.join(CURVATURES)}, not {curvature_kind!r}")
     if curvature_scale is None:
-        curvature_scale = 4.0 / surface.radius**2
+        curvature_scale = 4.0 / surface.radius**2 if curvature_kind == "GAUSSIAN" else 2.0 / surface.radius
     if front[3] < 1.0:  # a see-through front colour sets each layer's opacity
         layer_alpha = front[3]
     elif layer_alpha is None:
@@ -91,7 +98,20 @@ def pack(
     key, fill = camera_lights(view_matrix)
     if key_light is not None:
         key = np.asarray(key_light, float) / np.linalg.norm(key_light)
-    active = surface.best_domain() if domain == "cube" else domain
+    active = surface.best_domain() if domain == "adaptive" else domain
+    slots = tetrahedron_count(domain, degree)
+    fan_u = fan_v = np.zeros(3)
+    if active == "fan":
+        view_dir_q = (q_from_view @ np.array([0.0, 0.0, -1.0, 0.0]))[:3]
+        orthographic = abs(projection_matrix[3][3] - 1.0) < 1e-9
+        axis = fan.view_axis(eye_q[:3] / eye_q[3], view_dir_q, orthographic)
+        domain_part, (fan_u, fan_v) = _fan_part(surface, axis, slots, weighted)
+        domain_info = [float(fan.WEDGES), 1.0, fan.central_radius(degree), 0.0]
+    else:
+        memo_key = ("packed domain", active, slots, weighted)
+        domain_part = surface.memo(memo_key, lambda: _domain_part(surface, active, slots, weighted))
+        domain_info = [float(len(surface.domain_tetrahedra(active))), 0.0, 0.0, 0.0]
+    glow_unit = surface.typical_gradient("cube" if active == "fan" else active)  # fan: cube's scale
     mats = [clip_from_q, q_from_view, np.asarray(projection_matrix, float), world_from_q]
     parts = [m.T.reshape(-1) for m in mats]  # std140 mat4: column-major
     parts += [
@@ -100,27 +120,52 @@ def pack(
         np.asarray(back, float),
         np.array([*key, 0.55]),
         np.array([*fill, 0.3]),
-        np.array([1.0 if clip == "box" else 0.0, 1.0 if output_distance else 0.0, degree, 0.0]),
-        np.array([float(tetrahedron_count(active)), 0.0, 0.0, 0.0]),
         np.array(
-            [contour_spacing, glow_scale * surface.typical_gradient(active), curvature_scale, layer_alpha]
+            [
+                1.0 if clip == "box" else 0.0,
+                1.0 if output_distance else 0.0,
+                degree,
+                CURVATURES[curvature_kind],
+            ]
         ),
+        np.array(domain_info),
+        np.array([*fan_u, 0.0]),
+        np.array([*fan_v, 0.0]),
+        np.array([contour_spacing, glow_scale * glow_unit, curvature_scale, layer_alpha]),
         np.asarray(cap_color, float),
         CONTOUR_AXES[contour_axis],
         np.array([float(len(scene_lights)), 0.0, 0.0, 0.0]),
         np.array([*ambient[:3], 1.0]),
         *_scene_light_arrays(scene_lights),
     ]
-    slots = tetrahedron_count(domain)
-    parts.append(surface.memo(("packed domain", active, slots), lambda: _domain_part(surface, active, slots)))
+    parts.append(domain_part)
     return np.concatenate(parts).astype(np.float32)
 
 
-def _domain_part(surface, active, slots):
+def _domain_part(surface, active, slots, weighted):
     """Barycentric matrices, block signs and packed coefficients: they change only with the
     surface, so the draw loop packs them once."""
-    matrices = list(surface.barycentric_matrices(active))
-    blocks = list(surface.bernstein_blocks(active))
+    blocks = surface.bernstein_blocks(active)
+    return _pack_blocks(surface.barycentric_matrices(active), blocks, slots, weighted)
+
+
+def _fan_part(surface, axis, slots, weighted):
+    """The fan's domain part for one view axis, and its equator frame; kept while the fan
+    blocks are (Surface.fan_blocks)."""
+    tets, blocks, frame = surface.fan_blocks(axis)
+    cache = surface.memo(("packed fan", slots, weighted), dict)
+    if id(blocks) not in cache:
+        cache.clear()  # one packed view at a time; the blocks themselves stay cached
+        matrices = [barycentric_matrix(t) for t in tets] + list(surface.barycentric_matrices("cube"))
+        both = list(blocks) + list(surface.bernstein_blocks("cube"))  # one scale (fan_blocks)
+        cache[id(blocks)] = (blocks, _pack_blocks(matrices, both, slots, weighted))
+    return cache[id(blocks)][1], frame
+
+
+def _pack_blocks(matrices, blocks, slots, weighted):
+    """weighted: each b_a times d!/a! (generator.weighted_coefficients)."""
+    matrices = list(matrices)
+    blocks = [b * multinomials(b.shape[0] - 1) if weighted else b for b in blocks]
     matrices += [np.eye(4)] * (slots - len(matrices))  # unused slots keep the block's size
     blocks += [np.zeros_like(blocks[0])] * (slots - len(blocks))
     parts = [m.T.reshape(-1) for m in matrices]

@@ -1,8 +1,12 @@
-/* Effect `curvature`: Gaussian curvature as colour. The Hessian comes from the Horner scheme
- * of gradient_q run on second-order jets (value, gradient, Hessian in q); then
- *   K = (grad f)^T adj(H) grad f / |grad f|^4        (Goldman, CAGD 22, 2005)
- * in q, divided by the square of the object's scale for world units (uniform scale assumed).
- * Colour: red for K > 0, blue for K < 0, linear in K / effect_params.z, clamped at +-1. */
+/* Effect `curvature`: Gaussian or mean curvature as colour (options.w = 1: mean). The Hessian
+ * comes from the Horner scheme of gradient_q run on second-order jets (value, gradient,
+ * Hessian in q); then (Goldman, CAGD 22, 2005)
+ *   K = (grad f)^T adj(H) grad f / |grad f|^4,
+ *   H = (|grad f|^2 trace(H) - (grad f)^T H grad f) / (2 |grad f|^3)
+ * in q (H > 0 where the surface bends away from grad f, as a sphere |p|^2 - r^2 does: 1/r),
+ * divided by the object's scale (squared for K) for world units (uniform scale assumed).
+ * Colour: red for positive, blue for negative, linear in the value / effect_params.z,
+ * clamped at +-1. */
 
 struct Jet {
   float v;
@@ -58,13 +62,13 @@ Jet hessian_jet(vec3 q)
       int n2 = n1 - a2;
       int row = plane + (n1 + 1) * (n1 + 2) / 2 - (n2 + 1) * (n2 + 2) / 2;
       float choose3 = 1.0;
-      Jet inner = jet_constant(bernstein_coefficient(block, row + n2) * choose1 * choose2);
+      Jet inner = jet_constant(weighted_coefficient(block, row + n2, choose1 * choose2));
       Jet power4 = jet_constant(1.0);
       for (int a3 = n2 - 1; a3 >= 0; a3--) {
         inner = jet_times(inner, beta.z, grad3);
         power4 = jet_times(power4, beta.w, grad4);
         choose3 = choose3 * float(a3 + 1) / float(n2 - a3);
-        inner = jet_add(inner, power4, bernstein_coefficient(block, row + a3) * choose1 * choose2 * choose3);
+        inner = jet_add(inner, power4, weighted_coefficient(block, row + a3, choose1 * choose2 * choose3));
       }
       mid = jet_add(jet_times(mid, beta.y, grad2), inner, 1.0);
       choose2 = choose2 * float(a2) / float(n1 - a2 + 1);
@@ -75,7 +79,7 @@ Jet hessian_jet(vec3 q)
   return outer;
 }
 
-float gaussian_curvature(vec3 q)
+float curvature(vec3 q)
 {
   Jet j = hessian_jet(q);
   vec3 g = j.g;
@@ -88,7 +92,14 @@ float gaussian_curvature(vec3 q)
                   h[0][0] * h[1][1] - h[0][1] * h[1][0]);
   float len2 = dot(g, g);
   float scale = length(surf.world_from_q[0].xyz);
-  return (len2 > 0.0) ? dot(g, adj * g) / (len2 * len2) / (scale * scale) : 0.0;
+  if (!(len2 > 0.0)) {
+    return 0.0;
+  }
+  if (surf.options.w > 0.5) {
+    float trace = h[0][0] + h[1][1] + h[2][2];
+    return (len2 * trace - dot(g, h * g)) / (2.0 * len2 * sqrt(len2)) / scale;
+  }
+  return dot(g, adj * g) / (len2 * len2) / (scale * scale);
 }
 
 vec3 effect_curvature(Hit hit, vec3 color)
@@ -96,6 +107,6 @@ vec3 effect_curvature(Hit hit, vec3 color)
   if (hit.cap) {
     return color;
   }
-  float k = clamp(gaussian_curvature(hit.q) / surf.effect_params.z, -1.0, 1.0);
+  float k = clamp(curvature(hit.q) / surf.effect_params.z, -1.0, 1.0);
   return vec3(0.5 + 0.5 * k, 0.5, 0.5 - 0.5 * k);
 }

@@ -11,16 +11,15 @@ bool effect_transparency(Ray ray, out vec4 color, out float t_front)
   if (!clip_to_volume(ray, t0, t1)) {
     return false;
   }
-  float cuts[6];
-  int count = domain_cuts(ray, t0, t1, cuts);
   float layers[TRANSPARENCY_LAYERS];
   int n = 0;
-  for (int i = 0; i + 1 < count && n < TRANSPARENCY_LAYERS; i++) {
-    float a;
-    float b;
+  int route = ray_route(ray);
+  float a = t0;
+  for (int i = 0; i < MAX_PIECES && a < t1 && n < TRANSPARENCY_LAYERS; i++) {
+    float b = next_cut(ray, route, a, t1);
     float c[DEGREE + 1];
     float f_sign;
-    if (piece_coefficients(ray, cuts, i, a, b, c, f_sign)) {
+    if (piece_coefficients(ray, route, a, b, c, f_sign)) {
       float lo = 0.0; /* c covers [lo, 1] of this segment */
       for (int k = 0; k < TRANSPARENCY_LAYERS && n < TRANSPARENCY_LAYERS; k++) {
         float s = first_root(c);
@@ -40,6 +39,7 @@ bool effect_transparency(Ray ray, out vec4 color, out float t_front)
         lo = lo + (1.0 - lo) * next;
       }
     }
+    a = b;
   }
   if (n == 0) {
     return false;

@@ -1,0 +1,71 @@
+"""A view-dependent domain: a bipyramid around the unit ball cut into tetrahedra by planes
+through one axis, chosen through the eye.
+
+Every ray from a point on the axis lies in a plane that contains the axis, so it stays in one
+wedge of the fan: one tetrahedron, one blossom per ray (the cube's five cost a ray 2-3). With
+W wedges the bipyramid has apexes at +-h on the axis and a regular W-gon of circumradius h
+around the equator; its faces touch the ball when h cos(pi/W) / sqrt(1 + cos^2(pi/W)) = 1,
+so h = sqrt(1 + c^2) / c with c = cos(pi/W): 1.528 for W = 6, against sqrt(3) = 1.732 for
+the cube's corners and 3 for one regular tetrahedron. The Bernstein coefficients grow like
+that reach to the d-th power relative to f in the ball (see cube_tetrahedra), so at degree 12
+the fan leaves float32 (1.732/1.528)^12 = 4.5 times more room than the cube.
+"""
+
+import math
+
+import numpy as np
+
+WEDGES = 8  # even: opposite wedge boundaries share a plane, a ray crosses at most W/2 of them
+SAFETY = 1.001  # the ball strictly inside
+# From this degree on, rays passing closer than CENTRAL_RADIUS to the centre take the cube's
+# five tetrahedra instead: near the axis the wedges are thinnest and float32 kept the fewest
+# digits there (Barth's decic and Sarti's dodecic: 1.5x the cube's wrong depths within a
+# third of the radius, none beyond; below degree 9 no difference was measured).
+CENTRAL_RADIUS = 0.3
+CENTRAL_MIN_DEGREE = 9
+
+
+def central_radius(degree):
+    return CENTRAL_RADIUS if degree >= CENTRAL_MIN_DEGREE else 0.0
+
+
+def reach(wedges=WEDGES):
+    c = math.cos(math.pi / wedges)
+    return SAFETY * math.sqrt(1.0 + c * c) / c
+
+
+def frame(axis):
+    """Orthonormal (u, v, w) with w along axis; u, v span the equator (any fixed choice)."""
+    w = np.asarray(axis, float)
+    w = w / np.linalg.norm(w)
+    helper = np.eye(3)[int(np.argmin(np.abs(w)))]
+    u = np.cross(w, helper)
+    u /= np.linalg.norm(u)
+    return u, np.cross(w, u), w
+
+
+def fan_tetrahedra(axis, wedges=WEDGES):
+    """Vertices (wedges, 4, 3): wedge i is (apex +h w, apex -h w, P_i, P_i+1), P_i at angle
+    2 pi i / wedges from u in the equator."""
+    u, v, w = frame(axis)
+    h = reach(wedges)
+    angles = 2 * np.pi * np.arange(wedges + 1) / wedges
+    ring = h * (np.cos(angles)[:, None] * u + np.sin(angles)[:, None] * v)
+    return np.array([[h * w, -h * w, ring[i], ring[i + 1]] for i in range(wedges)])
+
+
+def wedge_of(points, axis, wedges=WEDGES):
+    """Index of the wedge holding each point (..., 3) (the shader's locate_tetrahedron)."""
+    u, v, _ = frame(axis)
+    points = np.asarray(points, float)
+    angle = np.arctan2(points @ v, points @ u) % (2 * np.pi)
+    return np.minimum((angle / (2 * np.pi / wedges)).astype(int), wedges - 1)
+
+
+def view_axis(eye_q, view_dir_q, orthographic):
+    """The fan's axis for one camera: through the eye (perspective) or along the view
+    direction (orthographic); the view direction when the eye is at the centre."""
+    eye_q = np.asarray(eye_q, float)
+    if orthographic or np.linalg.norm(eye_q) < 1e-9:
+        return np.asarray(view_dir_q, float)
+    return -eye_q

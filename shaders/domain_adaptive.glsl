@@ -1,0 +1,99 @@
+/* Domain: the tetrahedra holding the Bernstein form, chosen per surface and per view by
+ * addon/shadergen/uniforms.py and told by surf.domain:
+ *   x = 1          one enclosing tetrahedron (block 0);
+ *   x = 5, y = 0   the cube max|q_i| <= 1 as five: a regular one on the even corners (block 4)
+ *                  and four corner ones (corner m where dot(CUBE_CORNERS[m], q) >= 1);
+ *   y = 1          the fan (addon/core/fan.py): x wedges of a bipyramid around an axis through
+ *                  the eye (blocks 0 .. x-1), cut by x/2 planes through it; u, v span its
+ *                  equator. A ray from the eye stays in one wedge. The cube's five follow
+ *                  (blocks x .. x+4): rays passing closer than z to the centre, where the
+ *                  wedges are thinnest, take them instead.
+ * A route is how one ray (or point) is cut into pieces; each piece lies in one tetrahedron.
+ * A ray crosses at most four inner planes, so it has at most five pieces. */
+
+const vec3 CUBE_CORNERS[4] = vec3[4](vec3(-1.0, -1.0, -1.0), vec3(-1.0, 1.0, 1.0), vec3(1.0, -1.0, 1.0),
+                                     vec3(1.0, 1.0, -1.0));
+const float TWO_PI = 6.28318530718;
+#define MAX_PIECES 5
+#define ROUTE_ONE 0
+#define ROUTE_CUBE 1
+#define ROUTE_FAN 2
+
+bool fan_domain()
+{
+  return surf.domain.y > 0.5;
+}
+
+int fan_wedges()
+{
+  return int(surf.domain.x + 0.5);
+}
+
+int point_route()
+{
+  return fan_domain() ? ROUTE_FAN : (surf.domain.x < 1.5 ? ROUTE_ONE : ROUTE_CUBE);
+}
+
+int ray_route(Ray ray)
+{
+  if (fan_domain() && length(cross(ray.start, ray.dir)) < surf.domain.z) {
+    return ROUTE_CUBE;
+  }
+  return point_route();
+}
+
+int route_block(int route, vec3 q)
+{
+  if (route == ROUTE_ONE) {
+    return 0;
+  }
+  if (route == ROUTE_FAN) {
+    int wedges = fan_wedges();
+    float x = dot(q, surf.fan_u.xyz);
+    float y = dot(q, surf.fan_v.xyz);
+    float angle = (x == 0.0 && y == 0.0) ? 0.0 : atan(y, x);
+    angle += angle < 0.0 ? TWO_PI : 0.0;
+    return min(int(angle * float(wedges) / TWO_PI), wedges - 1);
+  }
+  int first = fan_domain() ? fan_wedges() : 0;
+  for (int m = 0; m < 4; m++) {
+    if (dot(CUBE_CORNERS[m], q) > 1.0) {
+      return first + m;
+    }
+  }
+  return first + 4;
+}
+
+int locate_tetrahedron(vec3 q)
+{
+  return route_block(point_route(), q);
+}
+
+/* Inner plane m of a route as dot(normal, q) = offset: the cube's four corner planes, or the
+ * fan's planes through its axis at angles 2 pi m / wedges. */
+vec4 route_plane(int route, int m)
+{
+  if (route == ROUTE_FAN) {
+    float angle = TWO_PI * float(m) / float(fan_wedges());
+    return vec4(cos(angle) * surf.fan_v.xyz - sin(angle) * surf.fan_u.xyz, 0.0);
+  }
+  return vec4(CUBE_CORNERS[m], 1.0);
+}
+
+/* Where the ray next crosses an inner plane after t, or t1: a piece ends there. */
+float next_cut(Ray ray, int route, float t, float t1)
+{
+  float cut = t1;
+  int planes = route == ROUTE_ONE ? 0 : (route == ROUTE_FAN ? fan_wedges() / 2 : 4);
+  for (int m = 0; m < 4 && m < planes; m++) {
+    vec4 plane = route_plane(route, m);
+    float rate = dot(plane.xyz, ray.dir);
+    if (rate != 0.0) {
+      float crossing = (plane.w - dot(plane.xyz, ray.start)) / rate;
+      if (crossing > t && crossing < cut) {
+        cut = crossing;
+      }
+    }
+  }
+  return cut;
+}

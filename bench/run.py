@@ -249,7 +249,12 @@ def _plot(rows):
             xs.append(np.exp(np.mean(np.log([r["time_ratio"] for r in items]))))
             ys.append(max(float(np.mean([1 - r["agreement"] for r in items])), 1e-6))
         order = np.argsort(xs)
-        ax.plot(np.array(xs)[order], np.array(ys)[order], "o-", label=finder)
+        (line,) = ax.plot(np.array(xs)[order], np.array(ys)[order], "o-", label=finder)
+        default = [i for i, items in enumerate(points.values()) if items[0]["default"]]
+        if default:
+            i = default[0]
+            ax.plot(xs[i], ys[i], "*", color=line.get_color(), markersize=16, markeredgecolor="black")
+    ax.plot([], [], "*", color="grey", markersize=12, markeredgecolor="black", label="default setting")
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("frame time / seed frame time (geometric mean, degrees 2-12)")

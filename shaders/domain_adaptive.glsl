@@ -4,8 +4,8 @@
  *   x = 5, y = 0   the cube max|q_i| <= 1 as five: a regular one on the even corners (block 4)
  *                  and four corner ones (corner m where dot(CUBE_CORNERS[m], q) >= 1);
  *   y = 1          the fan (addon/core/fan.py): x wedges of a bipyramid around an axis through
- *                  the eye (blocks 0 .. x-1), cut by x/2 planes through it; u, v span its
- *                  equator. A ray from the eye stays in one wedge. The cube's five follow
+ *                  the eye (blocks 0 .. x-1), cut by the x/2 planes through it whose normals
+ *                  are fan_planes. A ray from the eye stays in one wedge. The cube's five follow
  *                  (blocks x .. x+4): rays passing closer than z to the centre, where the
  *                  wedges are thinnest, take them instead.
  * A route is how one ray (or point) is cut into pieces; each piece lies in one tetrahedron.
@@ -13,7 +13,6 @@
 
 const vec3 CUBE_CORNERS[4] = vec3[4](vec3(-1.0, -1.0, -1.0), vec3(-1.0, 1.0, 1.0), vec3(1.0, -1.0, 1.0),
                                      vec3(1.0, 1.0, -1.0));
-const float TWO_PI = 6.28318530718;
 #define MAX_PIECES 5
 #define ROUTE_ONE 0
 #define ROUTE_CUBE 1
@@ -48,12 +47,14 @@ int route_block(int route, vec3 q)
     return 0;
   }
   if (route == ROUTE_FAN) {
-    int wedges = fan_wedges();
-    float x = dot(q, surf.fan_u.xyz);
-    float y = dot(q, surf.fan_v.xyz);
-    float angle = (x == 0.0 && y == 0.0) ? 0.0 : atan(y, x);
-    angle += angle < 0.0 ? TWO_PI : 0.0;
-    return min(int(angle * float(wedges) / TWO_PI), wedges - 1);
+    /* Plane m is at angle pi m / P (P = wedges / 2) and dot(q, normal m) = r sin(angle - pi m / P):
+     * with c of them non-negative, wedge c - 1 in the half where plane 0's is, else 2P - 1 - c. */
+    int planes = fan_wedges() / 2;
+    int c = 0;
+    for (int m = 0; m < 4 && m < planes; m++) {
+      c += dot(q, surf.fan_planes[m].xyz) >= 0.0 ? 1 : 0;
+    }
+    return dot(q, surf.fan_planes[0].xyz) >= 0.0 ? c - 1 : 2 * planes - 1 - c;
   }
   int first = fan_domain() ? fan_wedges() : 0;
   for (int m = 0; m < 4; m++) {
@@ -74,8 +75,7 @@ int locate_tetrahedron(vec3 q)
 vec4 route_plane(int route, int m)
 {
   if (route == ROUTE_FAN) {
-    float angle = TWO_PI * float(m) / float(fan_wedges());
-    return vec4(cos(angle) * surf.fan_v.xyz - sin(angle) * surf.fan_u.xyz, 0.0);
+    return vec4(surf.fan_planes[m].xyz, 0.0);
   }
   return vec4(CUBE_CORNERS[m], 1.0);
 }

@@ -15,7 +15,7 @@ import math
 
 import numpy as np
 
-WEDGES = 8  # even: opposite wedge boundaries share a plane, a ray crosses at most W/2 of them
+WEDGES = 8  # even (opposite wedge boundaries share a plane: a ray crosses at most W/2 of them), <= 8
 SAFETY = 1.001  # the ball strictly inside
 # From this degree on, rays passing closer than CENTRAL_RADIUS to the centre take the cube's
 # five tetrahedra instead: near the axis the wedges are thinnest and float32 kept the fewest
@@ -54,12 +54,20 @@ def fan_tetrahedra(axis, wedges=WEDGES):
     return np.array([[h * w, -h * w, ring[i], ring[i + 1]] for i in range(wedges)])
 
 
+def plane_normals(u, v, wedges=WEDGES):
+    """(wedges/2, 3): normals of the planes through the axis at angles 2 pi m / wedges from u,
+    so that dot(q, normal m) = r sin(angle of q - that angle)."""
+    angles = 2 * np.pi * np.arange(wedges // 2) / wedges
+    return np.cos(angles)[:, None] * v - np.sin(angles)[:, None] * u
+
+
 def wedge_of(points, axis, wedges=WEDGES):
-    """Index of the wedge holding each point (..., 3) (the shader's locate_tetrahedron)."""
+    """Index of the wedge holding each point (..., 3), as the shader finds it (route_block):
+    with c of the plane products non-negative, wedge c - 1 where plane 0's is, else W - 1 - c."""
     u, v, _ = frame(axis)
-    points = np.asarray(points, float)
-    angle = np.arctan2(points @ v, points @ u) % (2 * np.pi)
-    return np.minimum((angle / (2 * np.pi / wedges)).astype(int), wedges - 1)
+    sides = np.asarray(points, float) @ plane_normals(u, v, wedges).T >= 0
+    c = sides.sum(axis=-1)
+    return np.where(sides[..., 0], c - 1, wedges - 1 - c)
 
 
 def view_axis(eye_q, view_dir_q, orthographic):

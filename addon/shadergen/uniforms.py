@@ -100,12 +100,13 @@ def pack(
         key = np.asarray(key_light, float) / np.linalg.norm(key_light)
     active = surface.best_domain() if domain == "adaptive" else domain
     slots = tetrahedron_count(domain, degree)
-    fan_u = fan_v = np.zeros(3)
+    fan_planes = np.zeros((4, 4))
     if active == "fan":
         view_dir_q = (q_from_view @ np.array([0.0, 0.0, -1.0, 0.0]))[:3]
         orthographic = abs(projection_matrix[3][3] - 1.0) < 1e-9
         axis = fan.view_axis(eye_q[:3] / eye_q[3], view_dir_q, orthographic)
-        domain_part, (fan_u, fan_v) = _fan_part(surface, axis, slots, weighted)
+        domain_part, frame = _fan_part(surface, axis, slots, weighted)
+        fan_planes[: fan.WEDGES // 2, :3] = fan.plane_normals(*frame)
         domain_info = [float(fan.WEDGES), 1.0, fan.central_radius(degree), 0.0]
     else:
         memo_key = ("packed domain", active, slots, weighted)
@@ -129,8 +130,7 @@ def pack(
             ]
         ),
         np.array(domain_info),
-        np.array([*fan_u, 0.0]),
-        np.array([*fan_v, 0.0]),
+        fan_planes.reshape(-1),
         np.array([contour_spacing, glow_scale * glow_unit, curvature_scale, layer_alpha]),
         np.asarray(cap_color, float),
         CONTOUR_AXES[contour_axis],

@@ -108,6 +108,8 @@ class Surface:
         """Vertices (n, 4, 3) in q of the tetrahedra the Bernstein form lives on."""
         if domain == "cube":
             return cube_tetrahedra()
+        if domain == "fan":
+            raise ValueError("the fan depends on the view: use fan_blocks(axis)")
         return enclosing_tetrahedron(1.0, self.clip)[None]
 
     def _blocks(self, domain):

@@ -5,10 +5,11 @@ Every ray from a point on the axis lies in a plane that contains the axis, so it
 wedge of the fan: one tetrahedron, one blossom per ray (the cube's five cost a ray 2-3). With
 W wedges the bipyramid has apexes at +-h on the axis and a regular W-gon of circumradius h
 around the equator; its faces touch the ball when h cos(pi/W) / sqrt(1 + cos^2(pi/W)) = 1,
-so h = sqrt(1 + c^2) / c with c = cos(pi/W): 1.528 for W = 6, against sqrt(3) = 1.732 for
+so h = sqrt(1 + c^2) / c with c = cos(pi/W): 1.474 for W = 8, against sqrt(3) = 1.732 for
 the cube's corners and 3 for one regular tetrahedron. The Bernstein coefficients grow like
 that reach to the d-th power relative to f in the ball (see cube_tetrahedra), so at degree 12
-the fan leaves float32 (1.732/1.528)^12 = 4.5 times more room than the cube.
+the fan leaves float32 up to (1.732/1.474)^12 = 7 times more room than the cube (measured on
+the record surfaces: their largest coefficient is 0.14-0.9 of the cube's).
 """
 
 import math

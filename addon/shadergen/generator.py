@@ -55,7 +55,7 @@ ROOT_FINDERS = {
         "adaptive",
         {"ISOLATE_MAX_LEVEL": 20, "ISOLATE_ITERATIONS": 40, "ISOLATE_TOLERANCE": 2e-7, "ISOLATE_CUBE": 0},
         MAX_DEGREE,
-        "subdivide until one sign change, then Illinois regula falsi; one tetrahedron a ray "
+        "subdivide until one sign change, then safeguarded Newton; one tetrahedron a ray "
         "(the fan through the eye) or the cube's five",
     ),
     "subdiv": RootFinder(
@@ -213,7 +213,8 @@ def surface_data_typedef(degree, domain):
 
 def domain_of(key):
     """The domain uniforms.pack fills: ISOLATE_CUBE = 1 asks for the cube's five tetrahedra
-    (2-3 blossoms a ray, the fewest wrong pixels at nodes) instead of the adaptive choice."""
+    (2-3 blossoms a ray; the previous default, kept for comparison) instead of the adaptive
+    choice."""
     if dict(key.settings).get("ISOLATE_CUBE"):
         return "cube"
     return ROOT_FINDERS[key.root_finder].domain

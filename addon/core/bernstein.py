@@ -87,14 +87,17 @@ def _compose(c, d, forms):
     return h
 
 
+@functools.cache
 def multinomials(d):
-    """d! / (a1! a2! a3! a4!) on the index cube (0 where a1 + a2 + a3 > d)."""
+    """d! / (a1! a2! a3! a4!) on the index cube (0 where a1 + a2 + a3 > d); computed once per
+    degree and read-only."""
     out = np.zeros((d + 1,) * 3)
     f = [math.factorial(k) for k in range(d + 1)]
     for a1 in range(d + 1):
         for a2 in range(d + 1 - a1):
             for a3 in range(d + 1 - a1 - a2):
                 out[a1, a2, a3] = f[d] / (f[a1] * f[a2] * f[a3] * f[d - a1 - a2 - a3])
+    out.flags.writeable = False
     return out
 
 
@@ -110,8 +113,9 @@ def monomial_to_bernstein(c, vertices, degree=None):
     v = np.asarray(vertices, float)
     forms = [v[:, 0], v[:, 1], v[:, 2], np.ones(4)]
     h = _compose(c, d, forms)
+    weights = multinomials(d)
     with np.errstate(invalid="ignore", divide="ignore"):
-        b = np.where(multinomials(d) > 0, h / np.where(multinomials(d) > 0, multinomials(d), 1), 0.0)
+        b = np.where(weights > 0, h / np.where(weights > 0, weights, 1), 0.0)
     return b
 
 
@@ -123,7 +127,7 @@ COLLOCATION_MAX_DEGREE = 16
 @functools.cache
 def _collocation(d):
     """Domain points (barycentric a/d) and the inverse of B_a(domain point) for degree d."""
-    idx = np.array(index_list(d))
+    idx = packed_index(d)
     a = np.column_stack([idx, d - idx.sum(axis=1)])
     beta = a / d
     log_f = [math.lgamma(k + 1) for k in range(d + 1)]
@@ -144,16 +148,24 @@ def monomials_to_bernstein_many(c, tetrahedra, degree):
     if degree > COLLOCATION_MAX_DEGREE:
         return np.array([monomial_to_bernstein(c, t, degree) for t in tetrahedra])
     beta, inverse = _collocation(degree)
-    idx = np.array(index_list(degree))
+    idx = packed_index(degree)
     out = np.zeros((len(tetrahedra),) + (degree + 1,) * 3)
     for n, t in enumerate(tetrahedra):
         out[n][idx[:, 0], idx[:, 1], idx[:, 2]] = inverse @ evaluate(c, beta @ np.asarray(t, float))
     return out
 
 
-def index_list(d):
+def bernstein_indices(d):
     """(a1, a2, a3) in the packed order: a1, then a2, then a3 (a4 implied)."""
     return [(a1, a2, a3) for a1 in range(d + 1) for a2 in range(d + 1 - a1) for a3 in range(d + 1 - a1 - a2)]
+
+
+@functools.cache
+def packed_index(d):
+    """bernstein_indices(d) as a read-only (N, 3) array, for fancy indexing."""
+    idx = np.array(bernstein_indices(d))
+    idx.flags.writeable = False
+    return idx
 
 
 def _step(b, beta):

@@ -9,9 +9,9 @@ from .bernstein import (
     barycentric_matrix,
     cube_tetrahedra,
     enclosing_tetrahedron,
-    index_list,
     monomial_to_bernstein,
     monomials_to_bernstein_many,
+    packed_index,
 )
 from .fan import fan_tetrahedra, frame
 from .multiplicity import repeated_factor_degree
@@ -172,9 +172,5 @@ def _trim(c):
 
 def packed_coefficients(b):
     """Bernstein coefficients in the generator's order: a1, then a2, then a3 (a4 implied)."""
-    d = b.shape[0] - 1
-    return np.array([b[a1, a2, a3] for a1, a2, a3 in bernstein_indices(d)])
-
-
-def bernstein_indices(d):
-    return index_list(d)
+    idx = packed_index(b.shape[0] - 1)
+    return b[idx[:, 0], idx[:, 1], idx[:, 2]]

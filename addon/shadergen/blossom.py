@@ -4,10 +4,10 @@ The loop-based alternative is shaders/blossom_horner.glsl. Both variants fill ``
 with the univariate Bernstein coefficients of f along the
 segment from barycentric point ``alpha`` (entry) to ``gamma`` (exit): c_k = B(f)(alpha^(d-k),
 gamma^k). Coefficients b_(a1,a2,a3) (a4 implied) are read from ``surf.coef`` in the packed order
-of :func:`addon.core.surface.bernstein_indices`.
+of :func:`addon.core.bernstein.bernstein_indices`.
 """
 
-from ..core.surface import bernstein_indices
+from ..core.bernstein import bernstein_indices
 
 COMPONENTS = "xyzw"
 

@@ -165,7 +165,10 @@ def _fan_part(surface, axis, slots, weighted):
 def _pack_blocks(matrices, blocks, slots, weighted):
     """weighted: each b_a times d!/a! (generator.weighted_coefficients)."""
     matrices = list(matrices)
-    blocks = [b * multinomials(b.shape[0] - 1) if weighted else b for b in blocks]
+    blocks = list(blocks)  # the caller's (memoized) list stays as it is
+    if weighted:
+        weights = multinomials(blocks[0].shape[0] - 1)
+        blocks = [b * weights for b in blocks]
     matrices += [np.eye(4)] * (slots - len(matrices))  # unused slots keep the block's size
     blocks += [np.zeros_like(blocks[0])] * (slots - len(blocks))
     parts = [m.T.reshape(-1) for m in matrices]

@@ -48,10 +48,15 @@ def _size(text):
     return w, h
 
 
-def _param(text):
+def _name_value(text):
     name, sep, value = text.partition("=")
     if not sep or not name.strip():
         raise argparse.ArgumentTypeError(f"expected NAME=VALUE, got {text!r}")
+    return name.strip(), value
+
+
+def _param(text):
+    name, value = _name_value(text)
     try:
         number = Fraction(value.strip())
     except (ValueError, ZeroDivisionError):
@@ -61,21 +66,19 @@ def _param(text):
             raise argparse.ArgumentTypeError(f"parameter {name}: not a number: {value!r}") from None
     if isinstance(number, float) and not math.isfinite(number):
         raise argparse.ArgumentTypeError(f"parameter {name}: not finite")
-    return name.strip(), number
+    return name, number
 
 
 def _setting(text):
     """A root finder's knob, e.g. ISOLATE_MAX_LEVEL=14 (names: `shader` prints them)."""
-    name, sep, value = text.partition("=")
-    if not sep or not name.strip():
-        raise argparse.ArgumentTypeError(f"expected NAME=VALUE, got {text!r}")
+    name, value = _name_value(text)
     try:
         number = float(value)
     except ValueError:
         raise argparse.ArgumentTypeError(f"setting {name}: not a number: {value!r}") from None
     if not math.isfinite(number):
         raise argparse.ArgumentTypeError(f"setting {name}: not finite")
-    return name.strip().upper(), number
+    return name.upper(), number
 
 
 def _positive(text):

@@ -146,28 +146,19 @@ def _decoded_curvature(color, scale):
     return (rgb[..., 0] - rgb[..., 2]) * scale
 
 
-def test_gaussian_curvature_of_a_sphere_is_one_over_r_squared(gl_renderer):
+@pytest.mark.parametrize(
+    "kind, scale, power, tolerance", [("GAUSSIAN", 4.0, 2, 0.05), ("MEAN", 2.0, 1, 0.03)]
+)
+def test_curvature_of_a_sphere_is_one_over_r_squared_gaussian_one_over_r_mean(gl_renderer, kind, scale,
+                                                                               power, tolerance):  # fmt: skip
     r = 0.8
     s = Surface(f"x^2+y^2+z^2-{r * r}", radius=1.2)
     cam = Camera((3.0, -2.0, 2.0), width=64, height=64)
-    scale = 4.0
     color, depth, _ = gl_renderer.render(s, cam, generator.make_key(2, None, ("curvature",)),
-                                         curvature_scale=scale)  # fmt: skip
+                                         curvature_scale=scale, curvature_kind=kind)  # fmt: skip
     k = _decoded_curvature(color, scale)[np.isfinite(depth)]
     assert np.isfinite(depth).sum() > 500
-    assert np.max(np.abs(k - 1 / r**2)) < 0.05
-
-
-def test_mean_curvature_of_a_sphere_is_one_over_r(gl_renderer):
-    r = 0.8
-    s = Surface(f"x^2+y^2+z^2-{r * r}", radius=1.2)
-    cam = Camera((3.0, -2.0, 2.0), width=64, height=64)
-    scale = 2.0
-    color, depth, _ = gl_renderer.render(s, cam, generator.make_key(2, None, ("curvature",)),
-                                         curvature_scale=scale, curvature_kind="MEAN")  # fmt: skip
-    h = _decoded_curvature(color, scale)[np.isfinite(depth)]
-    assert np.isfinite(depth).sum() > 500
-    assert np.max(np.abs(h - 1 / r)) < 0.03
+    assert np.max(np.abs(k - 1 / r**power)) < tolerance
 
 
 def test_matcap_image_is_looked_up_by_the_view_space_normal(gl_renderer):

@@ -37,7 +37,11 @@ SETTINGS = {
     "seed": [{"SEED_MAX_LEVEL": n} for n in (12, 16, 18, 22)],
     "subdiv": [{"SEED_MAX_LEVEL": n} for n in (12, 16, 18, 22)],
     "isolate": [{"ISOLATE_MAX_LEVEL": n} for n in (10, 14, 20)]
-    + [{"ISOLATE_MAX_LEVEL": 20, "ISOLATE_TOLERANCE": 1e-4}, {"ISOLATE_MAX_LEVEL": 20, "ISOLATE_CUBE": 1}],
+    + [
+        {"ISOLATE_MAX_LEVEL": 20, "ISOLATE_TOLERANCE": 1e-4},
+        {"ISOLATE_MAX_LEVEL": 20, "ISOLATE_CUBE": 1},
+        {"ISOLATE_MAX_LEVEL": 20, "ISOLATE_INNER": 0},
+    ],
     "march": [{"MARCH_STEPS": n} for n in (16, 64, 256)],
 }
 DEFAULTS = {name: dict(f.settings) for name, f in generator.ROOT_FINDERS.items()}

@@ -14,24 +14,12 @@ DEGREE_4_TO_12 = ["kummer", "dervish", "barth_sextic", "labs_septic", "endrass_o
                   "sarti_dodecic"]  # fmt: skip
 
 
-def cross_host_thresholds(degree):
-    """(hit agreement, share of depths within 1e-3 relative). The issue's 99.9% holds up to
-    degree 7. Above it, float32-sensitive pixels near the nodes (root pairs a few 1e-3
-    apart) differ between compilers. Measured at 128x128, llvmpipe GL against lavapipe
-    Vulkan: hits Labs 99.98%, Endrass 99.87%, Barth decic 99.77%, Sarti 99.71%; depths within
-    1e-3: Endrass 99.0%, Barth decic 96.2%, Sarti 96.3% -- no worse than each engine against
-    the float64 reference there (96.4-96.7%: the pixels whose first root is one of such a
-    pair)."""
-    if degree <= 7:
-        return (0.999, 0.999)
-    return (0.997, 0.955)
-
-
 @pytest.mark.parametrize("name", DEGREE_4_TO_12)
 def test_offscreen_draw_matches_moderngl_renderer(clean_scene, name):
     """Same generated core, two hosts: hit maps agree on >= 99.9% of pixels, and depths
     agree within 1e-3 relative on >= 99.9% of the pixels both hit (a few pixels at nodes and
-    tangencies may pick another root: the compilers round differently)."""
+    tangencies may pick another root: the compilers round differently). Measured at 128x128,
+    llvmpipe GL against lavapipe Vulkan: hits >= 99.98%, depths >= 99.92% (Barth's decic)."""
     moderngl = pytest.importorskip("moderngl")  # noqa: F841 (absent from the bpy 4.2 venv)
     from addon.shadergen import generator
 
@@ -42,11 +30,10 @@ def test_offscreen_draw_matches_moderngl_renderer(clean_scene, name):
     _, depth, _ = render(cam, preset.radius, preset.clip)
     surface = preset.surface()
     _, gl_depth, _ = _renderer().render(surface, cam, generator.make_key(surface.degree))
-    hits, depths = cross_host_thresholds(surface.degree)
-    assert hit_agreement(depth, gl_depth) >= hits
+    assert hit_agreement(depth, gl_depth) >= 0.999
     both = np.isfinite(depth) & np.isfinite(gl_depth)
     close = np.abs(depth[both] - gl_depth[both]) / gl_depth[both] < 1e-3
-    assert np.mean(close) >= depths
+    assert np.mean(close) >= 0.999
 
 
 _gl = []
@@ -162,7 +149,7 @@ def test_every_preset_draws_like_the_reference_in_blender(clean_scene, name):
                                   "endrass_octic", "barth_decic", "sarti_dodecic"])  # fmt: skip
 def test_nodes_leave_no_holes_or_speckles_in_blender_either(clean_scene, name):
     """The hard-case suite's node test (test_hard_cases.py, same limits) on the Blender engine."""
-    from test_hard_cases import HIGH_DEGREE_LIMITS, SIZE
+    from test_hard_cases import NODE_LIMITS, SIZE
 
     from addon.core.compare import isolated_wrong, wrong_pixels
 
@@ -173,7 +160,7 @@ def test_nodes_leave_no_holes_or_speckles_in_blender_either(clean_scene, name):
     _, depth, _ = render(cam, preset.radius, preset.clip)
     ref = reference.render(preset.surface().monomials, cam, preset.radius, preset.clip)
     wrong = wrong_pixels(depth, ref)
-    min_agree, max_isolated = (0.995, 3) if preset.degree <= 6 else HIGH_DEGREE_LIMITS
+    min_agree, max_isolated = NODE_LIMITS
     assert 1 - wrong[~ref.ambiguous].mean() >= min_agree
     assert isolated_wrong(wrong) <= max_isolated
 

@@ -161,6 +161,21 @@ def test_curvature_of_a_sphere_is_one_over_r_squared_gaussian_one_over_r_mean(gl
     assert np.max(np.abs(k - 1 / r**power)) < tolerance
 
 
+@pytest.mark.parametrize("kind, scale, power", [("GAUSSIAN", 40.0, 2), ("MEAN", 8.0, 1)])
+def test_curvature_inside_the_inner_ball_comes_out_exact(gl_renderer, kind, scale, power):
+    """A sphere of radius 0.3 times a steep positive factor (degree 10): its curvature is read
+    from the inner ball's monomial block (core/inner.py) and is 1/r^2 (Gaussian), 1/r (mean)
+    to the colour's 8 bits (without the ball the Gaussian is off by up to 0.29)."""
+    r = 0.3
+    s = Surface(f"(x^2+y^2+z^2-{r * r})*(1+100*(x^2+y^2+z^2)^4)", radius=1.0)
+    cam = Camera((3.0, -2.0, 2.0), width=64, height=64, fov=12)
+    color, depth, _ = gl_renderer.render(s, cam, generator.make_key(10, None, ("curvature",)),
+                                         curvature_scale=scale, curvature_kind=kind)  # fmt: skip
+    k = _decoded_curvature(color, scale)[np.isfinite(depth)]
+    assert np.isfinite(depth).sum() > 1000
+    assert np.max(np.abs(k - 1 / r**power)) < 0.05
+
+
 def test_matcap_image_is_looked_up_by_the_view_space_normal(gl_renderer):
     """An image red on its left half and green on its right: the sphere's left side (normals
     towards -x in view space) takes red, its right side green, times the front colour."""

@@ -39,23 +39,17 @@ NODES = ["cayley_cubic", "kummer", "dervish", "barth_sextic", "labs_septic", "en
          "sarti_dodecic"]  # fmt: skip
 
 
-# Measured at 96x96 (default view, moderngl): Labs 99.99% / 1 isolated, Endrass 99.96% / 4,
-# Barth decic 99.86% / 5, Sarti 99.60% / 10 (two other views: Barth decic 99.86-99.87% / 7-9,
-# Sarti 99.73-99.79% / 12-14 before the central rays took the cube). The 99.5% holds at every
-# degree; the white dots above degree 6 are root pairs a few 1e-3 apart near hundreds of
-# nodes that float32 cannot always separate.
-HIGH_DEGREE_LIMITS = (0.995, 12)
+# Measured at 96x96 (moderngl), the default view and two others: 100% / 0 isolated on all
+# eight but one view of Sarti's (99.989% / 1). Above degree 6 this needs the inner ball
+# (core/inner.py); without it Barth's decic gave 99.86% / 5 and Sarti's 99.60% / 10.
+NODE_LIMITS = (0.999, 2)
 
 
 @pytest.mark.parametrize("name", NODES)
 def test_no_holes_or_speckles_around_nodes(gl_renderer, name):
-    """4 to 300 nodes in view: >= 99.5% agreement at 96x96, <= 3 isolated wrong pixels up to
-    degree 6 and <= 12 above (see HIGH_DEGREE_LIMITS)."""
+    """4 to 300 nodes in view: >= 99.9% agreement at 96x96, <= 2 isolated wrong pixels."""
     s = presets.get(name).surface()
-    if s.degree <= 6:
-        check(gl_renderer, s, default_view(s))
-    else:
-        check(gl_renderer, s, default_view(s), *HIGH_DEGREE_LIMITS)
+    check(gl_renderer, s, default_view(s), *NODE_LIMITS)
 
 
 @pytest.mark.parametrize("name", ["sphere", "torus", "seed_quartic"])

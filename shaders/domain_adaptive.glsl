@@ -5,15 +5,20 @@
  *                  and four corner ones (corner m where dot(CUBE_CORNERS[m], q) >= 1);
  *   y = 1          the fan (addon/core/fan.py): x wedges of a bipyramid around an axis through
  *                  the eye (blocks 0 .. x-1), cut by the x/2 planes through it whose normals
- *                  are fan_planes. A ray from the eye stays in one wedge. The cube's five follow
- *                  (blocks x .. x+4): rays passing closer than z to the centre, where the
- *                  wedges are thinnest, take them instead.
- * A route is how one ray (or point) is cut into pieces; each piece lies in one tetrahedron.
- * A ray crosses at most four inner planes, so it has at most five pieces. */
+ *                  are fan_planes. A ray from the eye stays in one wedge.
+ *   w > 0          inside the ball |q| < w the surface is read from its monomial form instead
+ *                  (addon/core/inner.py: better conditioned there), the last block.
+ * A route is how one ray (or point) is cut into pieces; each piece lies in one tetrahedron
+ * (or the inner ball). A ray crosses at most four inner planes and the inner sphere twice, so
+ * it has at most seven pieces. */
 
 const vec3 CUBE_CORNERS[4] = vec3[4](vec3(-1.0, -1.0, -1.0), vec3(-1.0, 1.0, 1.0), vec3(1.0, -1.0, 1.0),
                                      vec3(1.0, 1.0, -1.0));
-#define MAX_PIECES 5
+#define MAX_PIECES 7
+#define INNER_BLOCK (TETRAHEDRA - 1)
+#ifndef ISOLATE_INNER
+#define ISOLATE_INNER 1 /* isolate's knob (0: no inner ball, for comparison); on elsewhere */
+#endif
 #define ROUTE_ONE 0
 #define ROUTE_CUBE 1
 #define ROUTE_FAN 2
@@ -35,14 +40,19 @@ int point_route()
 
 int ray_route(Ray ray)
 {
-  if (fan_domain() && length(cross(ray.start, ray.dir)) < surf.domain.z) {
-    return ROUTE_CUBE;
-  }
   return point_route();
+}
+
+float inner_radius()
+{
+  return ISOLATE_INNER != 0 ? surf.domain.w : 0.0;
 }
 
 int route_block(int route, vec3 q)
 {
+  if (dot(q, q) < inner_radius() * inner_radius()) {
+    return INNER_BLOCK;
+  }
   if (route == ROUTE_ONE) {
     return 0;
   }
@@ -56,13 +66,12 @@ int route_block(int route, vec3 q)
     }
     return dot(q, surf.fan_planes[0].xyz) >= 0.0 ? c - 1 : 2 * planes - 1 - c;
   }
-  int first = fan_domain() ? fan_wedges() : 0;
   for (int m = 0; m < 4; m++) {
     if (dot(CUBE_CORNERS[m], q) > 1.0) {
-      return first + m;
+      return m;
     }
   }
-  return first + 4;
+  return 4;
 }
 
 int locate_tetrahedron(vec3 q)
@@ -80,10 +89,23 @@ vec4 route_plane(int route, int m)
   return vec4(CUBE_CORNERS[m], 1.0);
 }
 
-/* Where the ray next crosses an inner plane after t, or t1: a piece ends there. */
+/* Where the ray next crosses an inner plane or the inner sphere after t, or t1: a piece ends
+ * there. */
 float next_cut(Ray ray, int route, float t, float t1)
 {
   float cut = t1;
+  float rho = inner_radius();
+  if (rho > 0.0) {
+    float a = dot(ray.dir, ray.dir);
+    float half_b = dot(ray.start, ray.dir);
+    float disc = half_b * half_b - a * (dot(ray.start, ray.start) - rho * rho);
+    if (disc > 0.0) {
+      float root = sqrt(disc);
+      float enter = (-half_b - root) / a;
+      float leave = (-half_b + root) / a;
+      cut = enter > t ? min(cut, enter) : (leave > t ? min(cut, leave) : cut);
+    }
+  }
   int planes = route == ROUTE_ONE ? 0 : (route == ROUTE_FAN ? fan_wedges() / 2 : 4);
   for (int m = 0; m < 4 && m < planes; m++) {
     vec4 plane = route_plane(route, m);

@@ -13,7 +13,8 @@ struct SurfaceData {
   vec4 light_fill;    /* world direction towards the fill light, w: intensity */
   vec4 options;       /* x: box clip (1) or sphere (0), y: output (0 colour, 1 distance), z: degree,
                        * w: curvature shown (0 Gaussian, 1 mean) */
-  vec4 domain;        /* x: tetrahedra in use, y: 1 for the fan (domain_adaptive.glsl) */
+  vec4 domain;        /* x: tetrahedra in use, y: 1 for the fan, w: inner ball radius
+                       * (domain_adaptive.glsl) */
   vec4 fan_planes[4]; /* xyz: normals of the fan's planes through its axis (domain_adaptive.glsl) */
   vec4 effect_params; /* x: contour spacing (world), y: |grad f| at which the glow fades (1/e),
                        * z: |Gaussian curvature| (world) shown at full colour,

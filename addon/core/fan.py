@@ -18,16 +18,6 @@ import numpy as np
 
 WEDGES = 8  # even (opposite wedge boundaries share a plane: a ray crosses at most W/2 of them), <= 8
 SAFETY = 1.001  # the ball strictly inside
-# From this degree on, rays passing closer than CENTRAL_RADIUS to the centre take the cube's
-# five tetrahedra instead: near the axis the wedges are thinnest and float32 kept the fewest
-# digits there (Barth's decic and Sarti's dodecic: 1.5x the cube's wrong depths within a
-# third of the radius, none beyond; below degree 9 no difference was measured).
-CENTRAL_RADIUS = 0.3
-CENTRAL_MIN_DEGREE = 9
-
-
-def central_radius(degree):
-    return CENTRAL_RADIUS if degree >= CENTRAL_MIN_DEGREE else 0.0
 
 
 def reach(wedges=WEDGES):

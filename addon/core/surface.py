@@ -93,6 +93,16 @@ class Surface:
     def fan_blocks(self, axis):
         """(vertices, Bernstein blocks, equator frame (u, v)) of the fan around axis, scaled
         like the cube's blocks (a view-independent scale); the last FAN_CACHE axes are kept."""
+        return self._fan_view(axis)[:3]
+
+    def fan_memo(self, axis, name, compute):
+        """compute() once per fan axis and name, kept and dropped with that axis's blocks."""
+        derived = self._fan_view(axis)[3]
+        if name not in derived:
+            derived[name] = compute()
+        return derived[name]
+
+    def _fan_view(self, axis):
         cache = self.memo("fan blocks", dict)
         key = tuple(np.round(np.asarray(axis, float) / np.linalg.norm(axis), 12))
         if key not in cache:
@@ -100,9 +110,13 @@ class Surface:
                 cache.pop(next(iter(cache)))
             tets = fan_tetrahedra(key)
             blocks = monomials_to_bernstein_many(self.normalized_monomials(), tets, self.degree)
-            peak = self._blocks("cube")[1]
-            cache[key] = (tets, blocks / peak if peak > 0 else blocks, frame(key)[:2])
+            peak = self.cube_peak()
+            cache[key] = (tets, blocks / peak if peak > 0 else blocks, frame(key)[:2], {})
         return cache[key]
+
+    def cube_peak(self):
+        """Largest |b| on the cube's five: the scale the fan's and cube's blocks share."""
+        return self._blocks("cube")[1]
 
     def domain_tetrahedra(self, domain="tetrahedron"):
         """Vertices (n, 4, 3) in q of the tetrahedra the Bernstein form lives on."""

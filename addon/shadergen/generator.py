@@ -5,6 +5,8 @@ coefficients, matrices and colours live in the SurfaceData uniform block.
 """
 
 import math
+import re
+import string
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -53,7 +55,13 @@ ROOT_FINDERS = {
         "root_isolate.glsl",
         "auto",
         "adaptive",
-        {"ISOLATE_MAX_LEVEL": 20, "ISOLATE_ITERATIONS": 40, "ISOLATE_TOLERANCE": 2e-7, "ISOLATE_CUBE": 0},
+        {
+            "ISOLATE_MAX_LEVEL": 20,
+            "ISOLATE_ITERATIONS": 40,
+            "ISOLATE_TOLERANCE": 2e-7,
+            "ISOLATE_CUBE": 0,
+            "ISOLATE_INNER": 1,
+        },
         MAX_DEGREE,
         "subdivide until one sign change, then safeguarded Newton; one tetrahedron a ray "
         "(the fan through the eye) or the cube's five",
@@ -95,8 +103,21 @@ def shader_dir():
     raise FileNotFoundError("shaders/ not found beside the add-on")
 
 
+TEMPLATE_LINE = re.compile(r"^/\* @template (\S+)((?: \w+=\w+)+) \*/$", re.MULTILINE)
+
+
 def read_shader(name):
-    return (shader_dir() / name).read_text()
+    """A source from shaders/, with its template lines instantiated: `/* @template FILE
+    KEY=NAME ... */` becomes FILE with each $KEY replaced by NAME (one loop, several number
+    types: GLSL has no generics)."""
+    return TEMPLATE_LINE.sub(_instantiate, (shader_dir() / name).read_text())
+
+
+def _instantiate(match):
+    names = dict(pair.split("=") for pair in match.group(2).split())
+    body = string.Template((shader_dir() / match.group(1)).read_text()).substitute(names)
+    listed = ", ".join(f"{k} = {v}" for k, v in names.items())
+    return f"/* {match.group(1)} with {listed} */\n{body.rstrip()}"
 
 
 def coefficient_count(degree):
@@ -191,12 +212,33 @@ def fragment_source(key):
     return "\n\n".join(parts) + "\n"
 
 
+UNIFORM_BLOCK_LIMIT = 65536  # bytes: what OpenGL drivers, Vulkan and Metal GPUs commonly allow
+BLOCK_FIXED_BYTES = 704  # SurfaceData before its per-tetrahedron arrays (surface_data.glsl)
+
+
+def block_bytes(degree, slots):
+    """std140 size of SurfaceData with this many blocks: a mat4, a vec4 and the coefficients
+    each."""
+    return BLOCK_FIXED_BYTES + slots * (64 + 16 + 16 * ((coefficient_count(degree) + 3) // 4))
+
+
+def _outer_slots(degree):
+    """Room for the fan's wedges where the fan may be used (domain_adaptive.glsl), else for
+    the cube's five."""
+    return max(fan.WEDGES, 5) if degree <= FAN_MAX_DEGREE else 5
+
+
+def has_inner_slot(domain, degree):
+    """Whether the inner ball's block (core/inner.py) fits after the others: not at degrees
+    23-24, where the cube's five alone take 59 KB."""
+    return domain != "tetrahedron" and block_bytes(degree, _outer_slots(degree) + 1) <= UNIFORM_BLOCK_LIMIT
+
+
 def tetrahedron_count(domain, degree):
-    """Block slots the uniform block holds: the fan's wedges and the cube's five where the fan
-    may be used (domain_adaptive.glsl), else the cube's five."""
+    """Block slots the uniform block holds; the inner ball's, where there is one, is the last."""
     if domain == "tetrahedron":
         return 1
-    return fan.WEDGES + 5 if degree <= FAN_MAX_DEGREE else 5
+    return _outer_slots(degree) + int(has_inner_slot(domain, degree))
 
 
 def surface_data_typedef(degree, domain):

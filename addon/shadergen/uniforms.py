@@ -2,10 +2,10 @@
 
 import numpy as np
 
-from ..core import fan
+from ..core import fan, inner
 from ..core.bernstein import barycentric_matrix, multinomials
 from ..core.surface import packed_coefficients
-from .generator import tetrahedron_count
+from .generator import has_inner_slot, tetrahedron_count
 
 DEFAULT_FRONT = (0.95, 0.62, 0.18, 1.0)
 DEFAULT_BACK = (0.25, 0.45, 0.85, 1.0)
@@ -105,13 +105,15 @@ def pack(
         view_dir_q = (q_from_view @ np.array([0.0, 0.0, -1.0, 0.0]))[:3]
         orthographic = abs(projection_matrix[3][3] - 1.0) < 1e-9
         axis = fan.view_axis(eye_q[:3] / eye_q[3], view_dir_q, orthographic)
-        domain_part, frame = _fan_part(surface, axis, slots, weighted)
+        domain_part, frame, inner_radius = _fan_part(surface, axis, slots, weighted)
         fan_planes[: fan.WEDGES // 2, :3] = fan.plane_normals(*frame)
-        domain_info = [float(fan.WEDGES), 1.0, fan.central_radius(degree), 0.0]
+        domain_info = [float(fan.WEDGES), 1.0, 0.0, inner_radius]
     else:
         memo_key = ("packed domain", active, slots, weighted)
-        domain_part = surface.memo(memo_key, lambda: _domain_part(surface, active, slots, weighted))
-        domain_info = [float(len(surface.domain_tetrahedra(active))), 0.0, 0.0, 0.0]
+        domain_part, inner_radius = surface.memo(
+            memo_key, lambda: _domain_part(surface, active, slots, weighted)
+        )
+        domain_info = [float(len(surface.domain_tetrahedra(active))), 0.0, 0.0, inner_radius]
     glow_unit = surface.typical_gradient("cube" if active == "fan" else active)  # fan: cube's scale
     mats = [clip_from_q, q_from_view, np.asarray(projection_matrix, float), world_from_q]
     parts = [m.T.reshape(-1) for m in mats]  # std140 mat4: column-major
@@ -146,34 +148,52 @@ def _domain_part(surface, active, slots, weighted):
     """Barycentric matrices, block signs and packed coefficients: they change only with the
     surface, so the draw loop packs them once."""
     blocks = surface.bernstein_blocks(active)
-    return _pack_blocks(surface.barycentric_matrices(active), blocks, slots, weighted)
+    radius, ball = _inner_ball(surface, blocks) if has_inner_slot(active, surface.degree) else (0.0, None)
+    return _pack_blocks(surface.barycentric_matrices(active), blocks, slots, weighted, ball), radius
+
+
+def _inner_ball(surface, blocks):
+    """(radius, homogeneous block) of the inner ball beside these blocks (core/inner.py), in
+    their scale; radius 0 (and no block) where it would not gain."""
+    scaled = surface.normalized_monomials() / surface.cube_peak()
+
+    def typical(c, rho):
+        return surface.memo(("inner typical", rho), lambda: inner.typical_value(c, rho))
+
+    radius = inner.inner_radius(scaled, max(float(np.max(np.abs(b))) for b in blocks), typical)
+    return radius, (inner.homogeneous_block(scaled) if radius > 0 else None)
 
 
 def _fan_part(surface, axis, slots, weighted):
-    """The fan's domain part for one view axis, and its equator frame; kept while the fan
-    blocks are (Surface.fan_blocks)."""
+    """The fan's domain part for one view axis, its equator frame and the inner ball's radius;
+    packed once per axis (Surface.fan_memo)."""
     tets, blocks, frame = surface.fan_blocks(axis)
-    cache = surface.memo(("packed fan", slots, weighted), dict)
-    if id(blocks) not in cache:
-        cache.clear()  # one packed view at a time; the blocks themselves stay cached
-        matrices = [barycentric_matrix(t) for t in tets] + list(surface.barycentric_matrices("cube"))
-        both = list(blocks) + list(surface.bernstein_blocks("cube"))  # one scale (fan_blocks)
-        cache[id(blocks)] = (blocks, _pack_blocks(matrices, both, slots, weighted))
-    return cache[id(blocks)][1], frame
+
+    def compute():
+        matrices = [barycentric_matrix(t) for t in tets]
+        radius, ball = _inner_ball(surface, blocks)  # the fan's degrees always have the slot
+        return _pack_blocks(matrices, blocks, slots, weighted, ball), radius
+
+    part, radius = surface.fan_memo(axis, ("packed", slots, weighted), compute)
+    return part, frame, radius
 
 
-def _pack_blocks(matrices, blocks, slots, weighted):
-    """weighted: each b_a times d!/a! (generator.weighted_coefficients)."""
+def _pack_blocks(matrices, blocks, slots, weighted, ball=None):
+    """weighted: each b_a times d!/a! (generator.weighted_coefficients). The last slot holds
+    the inner ball's block where there is one; its matrix, beta = (q, 1), is the identity."""
     matrices = list(matrices)
     blocks = list(blocks)  # the caller's (memoized) list stays as it is
+    matrices += [np.eye(4)] * (slots - len(matrices))  # unused slots keep the block's size
+    blocks += [np.zeros_like(blocks[0])] * (slots - len(blocks))
+    if ball is not None:
+        blocks[-1] = ball
     if weighted:
         weights = multinomials(blocks[0].shape[0] - 1)
         blocks = [b * weights for b in blocks]
-    matrices += [np.eye(4)] * (slots - len(matrices))  # unused slots keep the block's size
-    blocks += [np.zeros_like(blocks[0])] * (slots - len(blocks))
     parts = [m.T.reshape(-1) for m in matrices]
-    for block in blocks:
-        may_vanish = np.min(block) <= 0 <= np.max(block)
+    for n, block in enumerate(blocks):
+        # A monomial form of one sign may still vanish: the ball is always searched.
+        may_vanish = np.min(block) <= 0 <= np.max(block) or (ball is not None and n == slots - 1)
         parts.append(np.array([1.0 if may_vanish else 0.0, np.sign(np.max(block)), 0.0, 0.0]))
     for block in blocks:
         coef = packed_coefficients(block)

@@ -64,7 +64,7 @@ ROOT_FINDERS = {
         },
         MAX_DEGREE,
         "subdivide until one sign change, then safeguarded Newton; one tetrahedron a ray "
-        "(the fan through the eye) or the cube's five",
+        "(the fan through the eye) or the cube's five, and monomials near the centre (the inner ball)",
     ),
     "subdiv": RootFinder(
         "subdiv",

@@ -36,6 +36,21 @@ def test_seed_finder_compiles_and_draws_to_degree_12(gl_renderer, degree):
     assert hits > 10 and agree >= 0.97
 
 
+@pytest.mark.parametrize("degree, domain", [(2, "tetrahedron"), (12, "adaptive"), (22, "adaptive"),
+                                            (24, "adaptive")])  # fmt: skip
+def test_the_uniform_block_the_generator_budgets_is_the_one_packed(degree, domain):
+    """block_bytes, which decides whether the inner ball's slot fits in 64 KB, counts what
+    uniforms.pack writes (std140 floats)."""
+    from addon.shadergen import uniforms
+
+    s = surface_of_degree(degree)
+    cam = Camera((3.0, -2.0, 2.0), width=8, height=8)
+    near, far = cam.clip_range(1.0)
+    data = uniforms.pack(s, domain, np.eye(4), cam.view_matrix(), cam.projection_matrix(near, far))
+    assert data.nbytes == generator.block_bytes(degree, generator.tetrahedron_count(domain, degree))
+    assert data.nbytes <= generator.UNIFORM_BLOCK_LIMIT
+
+
 def test_seed_refuses_above_its_degree_with_a_clear_message():
     with pytest.raises(generator.GenerationError, match="supports degrees 1 to 12"):
         generator.make_key(13, "seed")

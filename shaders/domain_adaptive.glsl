@@ -33,14 +33,10 @@ int fan_wedges()
   return int(surf.domain.x + 0.5);
 }
 
-int point_route()
+/* The route of every ray and point: it depends on the surface and the view only. */
+int domain_route()
 {
   return fan_domain() ? ROUTE_FAN : (surf.domain.x < 1.5 ? ROUTE_ONE : ROUTE_CUBE);
-}
-
-int ray_route(Ray ray)
-{
-  return point_route();
 }
 
 float inner_radius()
@@ -76,7 +72,7 @@ int route_block(int route, vec3 q)
 
 int locate_tetrahedron(vec3 q)
 {
-  return route_block(point_route(), q);
+  return route_block(domain_route(), q);
 }
 
 /* Inner plane m of a route as dot(normal, q) = offset: the cube's four corner planes, or the
@@ -94,17 +90,10 @@ vec4 route_plane(int route, int m)
 float next_cut(Ray ray, int route, float t, float t1)
 {
   float cut = t1;
-  float rho = inner_radius();
-  if (rho > 0.0) {
-    float a = dot(ray.dir, ray.dir);
-    float half_b = dot(ray.start, ray.dir);
-    float disc = half_b * half_b - a * (dot(ray.start, ray.start) - rho * rho);
-    if (disc > 0.0) {
-      float root = sqrt(disc);
-      float enter = (-half_b - root) / a;
-      float leave = (-half_b + root) / a;
-      cut = enter > t ? min(cut, enter) : (leave > t ? min(cut, leave) : cut);
-    }
+  float enter;
+  float leave;
+  if (inner_radius() > 0.0 && sphere_crossings(ray, inner_radius(), enter, leave)) {
+    cut = enter > t ? min(cut, enter) : (leave > t ? min(cut, leave) : cut);
   }
   int planes = route == ROUTE_ONE ? 0 : (route == ROUTE_FAN ? fan_wedges() / 2 : 4);
   for (int m = 0; m < 4 && m < planes; m++) {

@@ -2,7 +2,7 @@
 
 #define MAX_PIECES 1
 
-int ray_route(Ray ray)
+int domain_route()
 {
   return 0;
 }

@@ -34,6 +34,29 @@ Ray fragment_ray(vec4 clip)
   return ray;
 }
 
+/* Where the ray crosses the sphere |q| = radius, t0 < t1; false when it misses or touches. */
+bool sphere_crossings(Ray ray, float radius, out float t0, out float t1)
+{
+  float b = dot(ray.start, ray.dir);
+  float c = dot(ray.start, ray.start) - radius * radius;
+  float disc = b * b - c;
+  if (disc <= 0.0) {
+    return false;
+  }
+  float root = sqrt(disc);
+  /* Stable form of the two roots of t^2 + 2bt + c (no cancellation when b*b >> c). */
+  if (b == 0.0) {
+    t0 = -root;
+    t1 = root;
+  }
+  else {
+    float q = -(b + sign(b) * root);
+    t0 = (b > 0.0) ? q : c / q;
+    t1 = (b > 0.0) ? c / q : q;
+  }
+  return true;
+}
+
 /* Entry and exit distances of the ray in the view volume; false when it misses. */
 bool clip_to_volume(Ray ray, out float t0, out float t1)
 {
@@ -46,24 +69,8 @@ bool clip_to_volume(Ray ray, out float t0, out float t1)
     t0 = max(max(tmin.x, tmin.y), tmin.z);
     t1 = min(min(tmax.x, tmax.y), tmax.z);
   }
-  else {
-    float b = dot(ray.start, ray.dir);
-    float c = dot(ray.start, ray.start) - 1.0;
-    float disc = b * b - c;
-    if (disc <= 0.0) {
-      return false;
-    }
-    float root = sqrt(disc);
-    /* Stable form of the two roots of t^2 + 2bt + c (no cancellation when b*b >> c). */
-    if (b == 0.0) {
-      t0 = -root;
-      t1 = root;
-    }
-    else {
-      float q = -(b + sign(b) * root);
-      t0 = (b > 0.0) ? q : c / q;
-      t1 = (b > 0.0) ? c / q : q;
-    }
+  else if (!sphere_crossings(ray, 1.0, t0, t1)) {
+    return false;
   }
   t0 = max(t0, ray.t_near);
   return t1 > t0;

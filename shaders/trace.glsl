@@ -27,7 +27,7 @@ bool first_hit_entry(Ray ray, out float t_hit, out float f_entry, out float t_en
     return false;
   }
   t_entry = t0;
-  int route = ray_route(ray);
+  int route = domain_route();
   float a = t0;
   for (int i = 0; i < MAX_PIECES && a < t1; i++) {
     float b = next_cut(ray, route, a, t1);

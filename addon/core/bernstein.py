@@ -112,11 +112,14 @@ def monomial_to_bernstein(c, vertices, degree=None):
     d = c.shape[0] - 1 if degree is None else degree
     v = np.asarray(vertices, float)
     forms = [v[:, 0], v[:, 1], v[:, 2], np.ones(4)]
-    h = _compose(c, d, forms)
-    weights = multinomials(d)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        b = np.where(weights > 0, h / np.where(weights > 0, weights, 1), 0.0)
-    return b
+    return from_homogeneous(_compose(c, d, forms))
+
+
+def from_homogeneous(h):
+    """b_a = h_a a!/d! for the homogeneous form sum_a h_a beta^a of degree d (seed eq. 1):
+    its coefficients in the blocks' format."""
+    weights = multinomials(h.shape[0] - 1)
+    return np.where(weights > 0, h / np.where(weights > 0, weights, 1.0), 0.0)
 
 
 # Above this degree the collocation matrix is too ill-conditioned for float64 (cond ~1e6

@@ -18,7 +18,7 @@ it unchanged, and give the univariate Bernstein coefficients of f on each inner 
 
 import numpy as np
 
-from .bernstein import multinomials
+from .bernstein import from_homogeneous
 from .polynomial import evaluate
 
 GAIN = 16.0  # the ball's error bound must be this many times below the domain's
@@ -30,9 +30,9 @@ AMPLIFICATION = 1e4
 
 
 def homogeneous_block(c):
-    """Monomials c[i, j, k] (degree d) as a block: b_a = c_a a! / d!, a4 = d - |a|."""
-    weights = multinomials(c.shape[0] - 1)
-    return np.where(weights > 0, c / np.where(weights > 0, weights, 1.0), 0.0)
+    """Monomials c[i, j, k] (degree d) as a block: they are already the homogeneous form's
+    coefficients in x, y, z, w with a4 = d - |a|."""
+    return from_homogeneous(np.asarray(c, float))
 
 
 def error_bound(c, rho):

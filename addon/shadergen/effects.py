@@ -76,18 +76,17 @@ def select(shading="SOLID", light="STUDIO", show_shadows=False, scene_lights=0, 
         reasons["shadows"] = "the viewport's Shadow option"
     elif shading == "RENDERED" and scene_lights:
         reasons["shadows"] = "Rendered shading with lights in the scene"
-    if two_sided:
-        reasons["two_sided"] = "the object's Two-Sided setting"
-    if contours:
-        reasons["contours"] = "the object's Contours setting"
-    if curvature:
-        reasons["curvature"] = "the object's Curvature setting"
-    if singular_glow:
-        reasons["singular_glow"] = "the object's Singular Glow setting"
-    if clip_cap:
-        reasons["clip_cap"] = "the object's Clip Cap setting"
-    if antialias:
-        reasons["aa"] = "the object's Anti-Aliasing setting"
+    object_settings = [
+        ("two_sided", two_sided, "Two-Sided"),
+        ("contours", contours, "Contours"),
+        ("curvature", curvature, "Curvature"),
+        ("singular_glow", singular_glow, "Singular Glow"),
+        ("clip_cap", clip_cap, "Clip Cap"),
+        ("aa", antialias, "Anti-Aliasing"),
+    ]
+    for effect, chosen, label in object_settings:
+        if chosen:
+            reasons[effect] = f"the object's {label} setting"
     if xray:
         reasons["transparency"] = "the viewport's X-ray"
     elif alpha < 1.0:

@@ -13,7 +13,7 @@ bool effect_transparency(Ray ray, out vec4 color, out float t_front)
   }
   float layers[TRANSPARENCY_LAYERS];
   int n = 0;
-  int route = ray_route(ray);
+  int route = domain_route();
   float a = t0;
   for (int i = 0; i < MAX_PIECES && a < t1 && n < TRANSPARENCY_LAYERS; i++) {
     float b = next_cut(ray, route, a, t1);

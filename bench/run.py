@@ -235,6 +235,9 @@ def _geomean(values):
     return float(np.exp(np.mean(np.log(np.maximum(values, 1e-12)))))
 
 
+PLOT_ZERO = 1e-6  # a share of 0 wrong pixels is drawn here, on the log axis, and labelled 0
+
+
 def _plot(rows):
     import matplotlib
 
@@ -251,7 +254,7 @@ def _plot(rows):
         xs, ys = [], []
         for items in points.values():
             xs.append(np.exp(np.mean(np.log([r["time_ratio"] for r in items]))))
-            ys.append(max(float(np.mean([1 - r["agreement"] for r in items])), 1e-6))
+            ys.append(max(float(np.mean([1 - r["agreement"] for r in items])), PLOT_ZERO))
         order = np.argsort(xs)
         (line,) = ax.plot(np.array(xs)[order], np.array(ys)[order], "o-", label=finder)
         default = [i for i, items in enumerate(points.values()) if items[0]["default"]]
@@ -261,6 +264,8 @@ def _plot(rows):
     ax.plot([], [], "*", color="grey", markersize=12, markeredgecolor="black", label="default setting")
     ax.set_xscale("log")
     ax.set_yscale("log")
+    decades = range(int(np.log10(PLOT_ZERO)) + 1, 0)
+    ax.set_yticks([PLOT_ZERO, *(10.0**k for k in decades)], ["0", *(f"$10^{{{k}}}$" for k in decades)])
     ax.set_xlabel("frame time / seed frame time (geometric mean, degrees 2-12)")
     ax.set_ylabel("mean share of pixels disagreeing with the float64 reference")
     ax.set_title("What accuracy costs (llvmpipe, one run)")

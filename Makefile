@@ -10,9 +10,12 @@ VENV := .venv
 VENV42 := .venv-bpy42
 PY := $(VENV)/bin/python
 APT_PACKAGES := libegl1 libegl-mesa0 libgl1-mesa-dri mesa-vulkan-drivers
+# The real-window test (blender_tests/test_window.py): Debian's Blender under Xvfb; its own
+# Python needs numpy, which Debian's blender package does not pull in.
+WINDOW_PACKAGES := blender xvfb xauth python3-numpy
 VERSION := $(shell sed -n 's/^version = "\(.*\)"/\1/p' addon/blender_manifest.toml)
 
-.PHONY: help setup setup-bpy42 system-deps test test-fast test-bpy42 lint demo zip bench gallery clean
+.PHONY: help setup setup-bpy42 system-deps window-deps test test-fast test-bpy42 lint demo zip bench gallery clean
 
 help:
 	@echo "make demo    render the Dervish through headless Blender into out/dervish.png"
@@ -20,13 +23,22 @@ help:
 	@echo "make bench   accuracy/time and compile-time benchmarks into bench/"
 	@echo "make zip     build dist/algebraic_surfaces-$(VERSION).zip"
 
-system-deps:
-	@missing=""; for p in $(APT_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+# $(call apt_install,PACKAGES,APT_OPTIONS): install the Debian packages missing (as root), else warn.
+define apt_install
+	@missing=""; for p in $(1); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
 	if [ -n "$$missing" ]; then \
 	  if [ "$$(id -u)" = 0 ]; then \
-	    echo "installing$$missing"; apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null; \
+	    echo "installing$$missing"; apt-get update -qq && \
+	    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $(2) $$missing >/dev/null; \
 	  else echo "warning: missing Debian packages$$missing (run as root to install them)"; fi; \
 	fi
+endef
+
+system-deps:
+	$(call apt_install,$(APT_PACKAGES))
+
+window-deps:
+	$(call apt_install,$(WINDOW_PACKAGES),--no-install-recommends)
 
 $(VENV)/.stamp: requirements.txt
 	@test -n "$(PYTHON313)" || { echo "error: Python 3.13 not found (pyenv prefix 3.13.0, or python3.13 on PATH)"; exit 1; }
@@ -53,7 +65,7 @@ test-fast: setup
 test-bpy42: setup-bpy42 zip
 	$(VENV42)/bin/python -m pytest -q blender_tests/test_blender_*.py
 
-test: lint zip
+test: lint zip window-deps
 	$(PY) -m pytest -q blender_tests
 	$(MAKE) --no-print-directory test-bpy42
 

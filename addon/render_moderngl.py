@@ -4,6 +4,7 @@ import time
 
 import numpy as np
 
+from .core import colour
 from .shadergen import generator, uniforms
 
 
@@ -43,7 +44,7 @@ class ModernglRenderer:
     def _framebuffer(self, width, height):
         fb = self._targets.get((width, height))
         if fb is None:
-            color = self.ctx.texture((width, height), 4, dtype="f1")
+            color = self.ctx.texture((width, height), 4, dtype="f4")  # linear, encoded on read
             dist = self.ctx.texture((width, height), 1, dtype="f4")
             depth = self.ctx.depth_texture((width, height))
             fb = self.ctx.framebuffer(color_attachments=[color, dist], depth_attachment=depth)
@@ -51,7 +52,8 @@ class ModernglRenderer:
         return fb
 
     def render(self, surface, camera, key, frames=1, front=None, back=None, matcap=None, **block_options):
-        """Colour (H, W, 4) uint8, distance (H, W) float32 with NaN on a miss, and timings.
+        """Colour (H, W, 4) uint8 (sRGB, as Blender displays it), distance (H, W) float32 with NaN
+        on a miss, and timings.
         matcap: the image (H, W, 3 or 4) the `matcap` effect looks up, else default_matcap()."""
         if key.degree != surface.degree:
             raise ValueError(f"shader for degree {key.degree}, surface of degree {surface.degree}")
@@ -84,12 +86,12 @@ class ModernglRenderer:
             if frame:  # the first frame is the warm-up
                 times.append((time.perf_counter() - start) * 1000)
         self._check()
-        color = np.frombuffer(fb.color_attachments[0].read(), np.uint8)
-        color = color.reshape(camera.height, camera.width, 4)[::-1]
+        color = np.frombuffer(fb.color_attachments[0].read(), np.float32)
+        color = colour.display_rgba8(color.reshape(camera.height, camera.width, 4)[::-1])
         dist = np.frombuffer(fb.color_attachments[1].read(), np.float32)
         dist = dist.reshape(camera.height, camera.width)[::-1].copy()
         dist[color[..., 3] == 0] = np.nan  # cleared alpha 0: no fragment was written
-        return color.copy(), dist, times
+        return color, dist, times
 
     def _bind_matcap(self, program, image):
         image = np.asarray(image)

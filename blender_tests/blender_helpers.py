@@ -26,3 +26,13 @@ def add_surface(bpy, preset=None, equation=None):
     else:
         bpy.ops.object.algebraic_surface_add(equation=equation)
     return bpy.context.active_object
+
+
+def linear8(color):
+    """A rendered picture (sRGB, as Blender displays it) back in linear 0-255 values, alpha kept:
+    for tests that read quantities (curvature, light) out of the colour."""
+    from addon.core.colour import srgb_decode
+
+    out = np.array(color, copy=True)
+    out[..., :3] = (srgb_decode(out[..., :3] / 255.0) * 255 + 0.5).astype(np.uint8)
+    return out

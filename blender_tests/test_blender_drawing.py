@@ -4,7 +4,7 @@ import os
 
 import numpy as np
 import pytest
-from blender_helpers import add_surface, camera_for, hit_agreement, render
+from blender_helpers import add_surface, camera_for, hit_agreement, linear8, render
 
 from addon.core import presets, reference
 
@@ -207,6 +207,7 @@ def test_matcap_effect_shows_the_selected_blender_matcap_image(clean_scene, tmp_
         color, depth, _ = headless.render_scene(cam, 1, radius, "sphere", ("matcap",), matcap=path)
     finally:
         bpy.context.preferences.studio_lights.remove(light)
+    color = linear8(color)  # the picture is sRGB; the MatCap lookup is linear
     left, right = color[16, 16 - 6, :3] / 255, color[16, 16 + 6, :3] / 255
     assert np.isfinite(depth[16, 10]) and np.isfinite(depth[16, 22])
     assert np.all(np.abs(left - [0.9, 0.0, 0.0]) < 0.03), left

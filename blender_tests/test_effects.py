@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from blender_helpers import linear8
 
 from addon.core import presets, reference
 from addon.core.camera import Camera, intersect_volume
@@ -31,7 +32,8 @@ def test_minimal_shader_is_flat_colour_with_correct_depth(gl_renderer):
     cam = Camera((6.0, -4.0, 4.0), width=48, height=48)
     color, depth, _ = gl_renderer.render(s, cam, generator.make_key(4, None, ()), front=(0.2, 0.4, 0.6, 1.0))
     hit = np.isfinite(depth)
-    assert np.all(np.abs(color[hit][:, :3].astype(int) - [51, 102, 153]) <= 1)
+    # (0.2, 0.4, 0.6) linear as Blender displays it, through the sRGB transfer function
+    assert np.all(np.abs(color[hit][:, :3].astype(int) - [124, 170, 203]) <= 1)
     ref = reference.render(s.monomials, cam, s.radius)
     both = hit & ref.hit & ~ref.ambiguous
     assert np.median(np.abs(depth[both] - ref.depth[both])) < 1e-5 * s.radius
@@ -97,6 +99,7 @@ def test_contours_fall_at_the_right_heights(gl_renderer):
     spacing = 0.2
     color, _, _ = gl_renderer.render(s, cam, generator.make_key(2, None, ("contours",)),
                                      contour_spacing=spacing)  # fmt: skip
+    color = linear8(color)  # the picture is sRGB; the quantities are linear
     ref = reference.render(s.monomials, cam, s.radius)
     starts, dirs = cam.rays()
     z = (starts + np.nan_to_num(ref.depth)[..., None] * dirs)[..., 2]
@@ -112,6 +115,7 @@ def test_singular_glow_peaks_at_the_kummer_nodes(gl_renderer):
     cam = Camera((6.0, -4.0, 4.0), width=128, height=128)
     color, depth, _ = gl_renderer.render(s, cam, generator.make_key(4, None, ("singular_glow",)),
                                          front=(0.2, 0.2, 0.9, 1.0))  # fmt: skip
+    color = linear8(color)  # the picture is sRGB; the quantities are linear
     starts, dirs = cam.rays()
     hit = np.isfinite(depth)
     p = (starts + np.nan_to_num(depth)[..., None] * dirs)[hit]
@@ -156,6 +160,7 @@ def test_curvature_of_a_sphere_is_one_over_r_squared_gaussian_one_over_r_mean(gl
     cam = Camera((3.0, -2.0, 2.0), width=64, height=64)
     color, depth, _ = gl_renderer.render(s, cam, generator.make_key(2, None, ("curvature",)),
                                          curvature_scale=scale, curvature_kind=kind)  # fmt: skip
+    color = linear8(color)  # the picture is sRGB; the quantities are linear
     k = _decoded_curvature(color, scale)[np.isfinite(depth)]
     assert np.isfinite(depth).sum() > 500
     assert np.max(np.abs(k - 1 / r**power)) < tolerance
@@ -171,6 +176,7 @@ def test_curvature_inside_the_inner_ball_comes_out_exact(gl_renderer, kind, scal
     cam = Camera((3.0, -2.0, 2.0), width=64, height=64, fov=12)
     color, depth, _ = gl_renderer.render(s, cam, generator.make_key(10, None, ("curvature",)),
                                          curvature_scale=scale, curvature_kind=kind)  # fmt: skip
+    color = linear8(color)  # the picture is sRGB; the quantities are linear
     k = _decoded_curvature(color, scale)[np.isfinite(depth)]
     assert np.isfinite(depth).sum() > 1000
     assert np.max(np.abs(k - 1 / r**power)) < 0.05
@@ -187,6 +193,7 @@ def test_matcap_image_is_looked_up_by_the_view_space_normal(gl_renderer):
     front = (0.9, 0.8, 0.7, 1.0)
     color, depth, _ = gl_renderer.render(s, cam, generator.make_key(2, None, ("matcap",)), front=front,
                                          matcap=image)  # fmt: skip
+    color = linear8(color)  # the picture is sRGB; the quantities are linear
     hit = np.isfinite(depth)
     columns = np.nonzero(hit.any(axis=0))[0]
     middle = 0.5 * (columns.min() + columns.max())
@@ -211,6 +218,7 @@ def test_torus_curvature_on_the_outer_and_inner_equator(gl_renderer, kind, scale
     cam = Camera((0.0, -6.0, 2.5), width=128, height=128)
     color, depth, _ = gl_renderer.render(s, cam, generator.make_key(4, None, ("curvature",)),
                                          curvature_scale=scale, curvature_kind=kind)  # fmt: skip
+    color = linear8(color)  # the picture is sRGB; the quantities are linear
     starts, dirs = cam.rays()
     hit = np.isfinite(depth)
     p = starts + np.nan_to_num(depth)[..., None] * dirs
@@ -298,6 +306,7 @@ def test_scene_lights_give_lambert_shading(gl_renderer, light):
     key = generator.make_key(2, None, ("lighting",))
     color, depth, _ = gl_renderer.render(s, cam, key, front=(albedo, albedo, albedo, 1.0),
                                          scene_lights=[light], ambient=(0.0, 0.0, 0.0))  # fmt: skip
+    color = linear8(color)  # the picture is sRGB; the quantities are linear
     starts, dirs = cam.rays()
     hit = np.isfinite(depth)
     p = starts + np.nan_to_num(depth)[..., None] * dirs
@@ -325,6 +334,7 @@ def test_contours_of_distance_are_circles_around_the_origin(gl_renderer):
     spacing = 0.25
     key = generator.make_key(1, None, ("contours",))
     color, depth, _ = gl_renderer.render(s, cam, key, contour_spacing=spacing, contour_axis="DISTANCE")
+    color = linear8(color)  # the picture is sRGB; the quantities are linear
     starts, dirs = cam.rays()
     hit = np.isfinite(depth)
     r = np.linalg.norm(starts + np.nan_to_num(depth)[..., None] * dirs, axis=-1)

@@ -1,9 +1,11 @@
 /* Ray set-up shared by every host: unproject the fragment, clip to the view volume. */
 
 struct Ray {
-  vec3 start;   /* contract ray start (eye, or eye plane when orthographic), in q */
+  vec3 start;   /* contract ray start (eye, or the plane z = 0 of the view when orthographic), in q */
   vec3 dir;     /* unit direction in q */
-  float t_near; /* where the search may begin (near plane or 0) */
+  float t_near; /* where the search may begin: the near clip plane (negative when orthographic
+                 * and that plane lies behind the start) */
+  float t_far;  /* where it ends: the far clip plane */
 };
 
 /* The ray through a fragment, from the projection's own parameters rather than by
@@ -15,22 +17,39 @@ Ray fragment_ray(vec4 clip)
   bool perspective = p[3][3] == 0.0;
   vec3 origin_view;
   vec3 dir_view;
-  float near_z;
+  float near_z; /* view z of the near and far clip planes (z_ndc = -1 and +1) */
+  float far_z;
   if (perspective) {
     origin_view = vec3(0.0);
     dir_view = vec3((ndc.x + p[2][0]) / p[0][0], (ndc.y + p[2][1]) / p[1][1], -1.0);
     near_z = p[3][2] / (1.0 - p[2][2]);
+    far_z = (p[2][2] > -1.0) ? -p[3][2] / (1.0 + p[2][2]) : -3.4e38; /* p22 = -1: no far plane */
   }
   else {
     origin_view = vec3((ndc.x - p[3][0]) / p[0][0], (ndc.y - p[3][1]) / p[1][1], 0.0);
     dir_view = vec3(0.0, 0.0, -1.0);
     near_z = (-1.0 - p[3][2]) / p[2][2];
+    far_z = (1.0 - p[3][2]) / p[2][2];
   }
   Ray ray;
   ray.start = (surf.q_from_view * vec4(origin_view, 1.0)).xyz;
   ray.dir = normalize(mat3(surf.q_from_view) * dir_view);
-  vec3 near_q = (surf.q_from_view * vec4(origin_view + dir_view * (near_z / dir_view.z), 1.0)).xyz;
-  ray.t_near = max(dot(near_q - ray.start, ray.dir), 0.0);
+  /* The search begins at the near clip plane. A perspective ray starts at the eye, in front of
+   * which that plane lies. An orthographic ray starts on the plane z = 0 through the view's
+   * origin, and the near plane may lie on either side of it: Blender's orthographic views put
+   * their origin at the view centre and the near plane clip_end / 2 towards the viewer, so
+   * t_near is negative there and the surface between the centre and the viewer is seen. */
+  vec3 near_view = perspective ? dir_view * (near_z / dir_view.z) : vec3(origin_view.xy, near_z);
+  vec3 near_q = (surf.q_from_view * vec4(near_view, 1.0)).xyz;
+  ray.t_near = dot(near_q - ray.start, ray.dir);
+  if (perspective) {
+    ray.t_near = max(ray.t_near, 0.0);
+  }
+  ray.t_far = 3.4e38;
+  if (far_z > -3.4e38) {
+    vec3 far_view = perspective ? dir_view * (far_z / dir_view.z) : vec3(origin_view.xy, far_z);
+    ray.t_far = dot((surf.q_from_view * vec4(far_view, 1.0)).xyz - ray.start, ray.dir);
+  }
   return ray;
 }
 
@@ -73,6 +92,7 @@ bool clip_to_volume(Ray ray, out float t0, out float t1)
     return false;
   }
   t0 = max(t0, ray.t_near);
+  t1 = min(t1, ray.t_far);
   return t1 > t0;
 }
 

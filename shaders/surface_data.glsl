@@ -21,7 +21,8 @@ struct SurfaceData {
                        * w: opacity of each layer (transparency) */
   vec4 cap_color;     /* clip_cap colour */
   vec4 contour_axis;  /* xyz: world direction the contours measure along; w: 1 = distance instead */
-  vec4 scene_lights;  /* x: how many scene lights light the surface (0: the camera rig) */
+  vec4 scene_lights;  /* x: how many scene lights light the surface (0: the camera rig),
+                       * y: 1 in X-ray (effects/transparency.glsl composites as Blender does there) */
   vec4 ambient;       /* world colour, the ambient light of scene lighting */
   vec4 light_position[MAX_SCENE_LIGHTS];  /* xyz: world position (direction towards a sun), w: 0 sun, 1 point, 2 spot */
   vec4 light_color[MAX_SCENE_LIGHTS];     /* rgb: colour times energy (W, or W/m^2 for a sun), w: spot cos(half angle) */

@@ -9,20 +9,10 @@ import numpy as np
 
 from ..shadergen import effects, generator, uniforms
 
-_CUBE_VERTS = [(x, y, z) for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)]
-
-
-def _outward(tri):
-    """Wind a triangle of the cube counter-clockwise seen from outside."""
-    a, b, c = (np.array(_CUBE_VERTS[i], float) for i in tri)
-    return tri if np.dot(np.cross(b - a, c - a), a + b + c) > 0 else (tri[0], tri[2], tri[1])
-
-
-_CUBE_TRIS = [
-    _outward(t)
-    for t in [(0, 1, 3), (0, 3, 2), (4, 6, 7), (4, 7, 5), (0, 4, 5), (0, 5, 1),
-              (2, 3, 7), (2, 7, 6), (0, 2, 6), (0, 6, 4), (1, 5, 7), (1, 7, 3)]
-]  # fmt: skip
+# The screen rectangle's corners (vertex_blender.glsl places them), two counter-clockwise
+# triangles.
+_RECT_VERTS = [(0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (1.0, 1.0, 0.0), (0.0, 1.0, 0.0)]
+_RECT_TRIS = [(0, 1, 2), (0, 2, 3)]
 
 
 class _State:
@@ -70,7 +60,7 @@ def compile_shader(key):
     info.vertex_source(generator.read_shader("vertex_blender.glsl"))
     info.fragment_source(generator.fragment_source(key))
     shader = gpu.shader.create_from_info(info)
-    batch = batch_for_shader(shader, "TRIS", {"position": _CUBE_VERTS}, indices=_CUBE_TRIS)
+    batch = batch_for_shader(shader, "TRIS", {"position": _RECT_VERTS}, indices=_RECT_TRIS)
     return shader, batch
 
 
@@ -91,7 +81,7 @@ def view_state(context):
         "light": shading.light,
         "show_shadows": shading.show_shadows,
         "scene_lights": lights,
-        "xray": shading.show_xray,
+        "xray": _xray_on(shading),
         "matcap": matcap_path(shading.studio_light) if shading.light == "MATCAP" else None,
     }
 
@@ -149,10 +139,24 @@ def _read_matcap(path):
     return gpu.types.GPUTexture((width, height), format="RGBA16F", data=data)
 
 
+WIREFRAME_MIN_ALPHA = 0.25  # Wireframe's X-ray alpha is 0 by default (faces unseen): a surface has no edges
+
+
+def _xray_on(shading):
+    """Whether the view draws X-ray: Wireframe shading has its own toggle (on by default)."""
+    return shading.show_xray_wireframe if shading.type == "WIREFRAME" else shading.show_xray
+
+
 def xray_alpha(context):
-    """The viewport's X-ray opacity when X-ray is on: each transparent layer's opacity."""
+    """The viewport's X-ray opacity when X-ray is on: each transparent layer's opacity. In
+    Wireframe, Blender draws a mesh's edges and its faces at the wireframe X-ray alpha; a surface
+    has only faces, so they are drawn at that alpha but at least WIREFRAME_MIN_ALPHA."""
     shading = getattr(context.space_data, "shading", None)
-    return shading.xray_alpha if shading is not None and shading.show_xray else None
+    if shading is None or not _xray_on(shading):
+        return None
+    if shading.type == "WIREFRAME":
+        return max(shading.xray_alpha_wireframe, WIREFRAME_MIN_ALPHA)
+    return shading.xray_alpha
 
 
 def scene_lighting(depsgraph, scene):
@@ -215,6 +219,7 @@ def block_data(surface, key, props, object_matrix, view, projection, output_dist
         curvature_scale=props.curvature_scale,
         curvature_kind=props.curvature_kind,
         layer_alpha=layer_alpha,
+        xray=layer_alpha is not None,
         contour_axis=props.contour_axis,
         weighted=generator.weighted_coefficients(key),
         **(lighting or {}),
@@ -246,13 +251,11 @@ def draw_surface(ident, surface, props, object_matrix, view, projection, effect_
     previous = (gpu.state.depth_test_get(), gpu.state.depth_mask_get(), gpu.state.blend_get())
     gpu.state.depth_test_set("LESS_EQUAL")
     gpu.state.depth_mask_set(True)
-    gpu.state.face_culling_set("FRONT")
     if "transparency" in effect_set or "aa" in effect_set:
         gpu.state.blend_set("ALPHA")
     try:
         batch.draw(shader)
     finally:
-        gpu.state.face_culling_set("NONE")
         gpu.state.depth_test_set(previous[0])
         gpu.state.depth_mask_set(previous[1])
         gpu.state.blend_set(previous[2])

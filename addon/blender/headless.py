@@ -4,6 +4,8 @@ import time
 
 import numpy as np
 
+from ..core import colour
+
 
 def ensure_gpu():
     """Background Blender has no GPU context until one is made (see the project brief)."""
@@ -88,7 +90,8 @@ def _read(fb, width, height):
 
 
 def render_scene(camera, frames=1, radius=1.0, clip="sphere", effect_set=None, lighting=None, matcap=None):
-    """Colour (H, W, 4) uint8, distance (H, W) float32 (NaN on a miss), frame times (ms).
+    """Colour (H, W, 4) uint8 (sRGB, as the viewport displays it), distance (H, W) float32 (NaN
+    on a miss), frame times (ms).
     Without an explicit effect set, the view is treated as Solid shading, Studio lighting;
     matcap: the MatCap image's path for the `matcap` effect."""
     if effect_set is None:
@@ -132,7 +135,7 @@ def render_scene(camera, frames=1, radius=1.0, clip="sphere", effect_set=None, l
             data = _read(fb, w, h)
     finally:
         offscreen.free()
-    rgba = (np.clip(color, 0, 1) * 255 + 0.5).astype(np.uint8)
+    rgba = colour.display_rgba8(color)
     distance = np.where(data[..., 3] > 0, data[..., 0], np.nan).astype(np.float32)
     return rgba, distance, times
 

@@ -254,7 +254,7 @@ class AlgebraicSurfaceProps(bpy.types.PropertyGroup):
         update=_on_look,
     )
     curvature_scale: FloatProperty(
-        name="Full Colour At",
+        name="Full Colour",
         description="Curvature shown at full red or blue",
         default=4.0,
         min=1e-6,
@@ -274,7 +274,7 @@ class AlgebraicSurfaceProps(bpy.types.PropertyGroup):
         name="Root Finder", items=_ROOT_FINDER_ITEMS, default=generator.DEFAULT_ROOT_FINDER, update=_on_look
     )
     quality: IntProperty(
-        name="Max Subdivision Level",
+        name="Subdivision",
         description="Deepest subdivision of the root finder",
         default=20,
         min=4,

@@ -55,6 +55,59 @@ def _surface(context):
     return None
 
 
+# Text width in a box of the sidebar at its default width, UI scale 1: 229 px less the tabs and
+# margins (49), the box's (22) and a label's padding (6); measured in Blender 3.4's window.
+SIDEBAR_TEXT_PX = 152
+
+
+def text_width(text):
+    """Width of text in the UI font at UI scale 1 (blf, as Blender draws labels)."""
+    import blf
+
+    if bpy.app.version >= (4, 0, 0):
+        blf.size(0, 11)
+    else:
+        blf.size(0, 11, 72)  # Blender 3.x takes a dpi
+    return blf.dimensions(0, text)[0]
+
+
+def wrap(text, context, icon=False):
+    """Lines of text that fit the sidebar's width, inside a box and after an icon too (Blender
+    cuts a long label short)."""
+    scale = context.preferences.view.ui_scale if context else 1.0
+    region = getattr(context, "region", None)
+    width = max(100, region.width / scale - 77) if region else SIDEBAR_TEXT_PX
+    width -= 20 if icon else 0
+    lines = []
+    for word in text.split():
+        if lines and text_width(lines[-1] + " " + word) <= width:
+            lines[-1] += " " + word
+        else:
+            lines.append(word)
+    return lines or [""]
+
+
+def wrapped_label(layout, text, context, icon="NONE"):
+    col = layout.column(align=True)
+    for n, line in enumerate(wrap(text, context, icon != "NONE")):
+        col.label(text=line, icon=icon if n == 0 else "BLANK1" if icon != "NONE" else "NONE")
+
+
+def info_row(layout, label, value):
+    """A read-only row laid out like a split property: the label right-aligned on the left."""
+    split = layout.split(factor=0.4)
+    left = split.row()
+    left.alignment = "RIGHT"
+    left.label(text=label)
+    split.label(text=value)
+
+
+def _split(layout):
+    layout.use_property_split = True
+    layout.use_property_decorate = False
+    return layout
+
+
 class _Panel:
     bl_space_type = "VIEW_3D"
     bl_region_type = "UI"
@@ -76,20 +129,24 @@ class VIEW3D_PT_algebraic_surface(_Panel, bpy.types.Panel):
         if props.error:
             box = layout.box()
             box.alert = True
-            box.label(text=props.error, icon="ERROR")
-            box.label(text="Drawing the last valid equation.")
+            wrapped_label(box, props.error, context, icon="ERROR")
+            wrapped_label(box, "Drawing the last valid equation.", context)
         failure = drawing.state().errors.get(obj.name) if drawing._state else None
         if failure:
-            layout.label(text=f"Draw failed: {failure}", icon="ERROR")
+            wrapped_label(layout, f"Draw failed: {failure}", context, icon="ERROR")
         layout.menu(VIEW3D_MT_algebraic_surface_presets.bl_idname, icon="PRESET")
         if props.params:
-            col = layout.column(align=True)
+            col = _split(layout.column(align=True))
+            col.use_property_decorate = True  # parameters animate: their keyframe dots
             for item in props.params:
                 col.prop(item, "value", text=item.name, slider=False)
         n = generator.coefficient_count(props.degree) if props.degree else 0
         cache = drawing._state.cache if drawing._state else None
         compile_ms = max(cache.compile_ms.values(), default=0.0) if cache else 0.0
-        layout.label(text=f"Degree {props.degree}, {n} Bernstein coefficients, compile {compile_ms:.0f} ms")
+        col = layout.column(align=True)
+        info_row(col, "Degree", str(props.degree))
+        info_row(col, "Coefficients", f"{n} (Bernstein)")
+        info_row(col, "Compile", f"{compile_ms:.0f} ms")
 
 
 class VIEW3D_PT_algebraic_surface_volume(_Panel, bpy.types.Panel):
@@ -98,9 +155,9 @@ class VIEW3D_PT_algebraic_surface_volume(_Panel, bpy.types.Panel):
 
     def draw(self, context):
         props = _surface(context).algebraic_surface
-        row = self.layout.row()
-        row.prop(props, "clip", expand=True)
-        self.layout.prop(props, "radius")
+        layout = _split(self.layout)
+        layout.row().prop(props, "clip", expand=True)
+        layout.prop(props, "radius")
 
 
 class VIEW3D_PT_algebraic_surface_look(_Panel, bpy.types.Panel):
@@ -109,11 +166,13 @@ class VIEW3D_PT_algebraic_surface_look(_Panel, bpy.types.Panel):
 
     def draw(self, context):
         props = _surface(context).algebraic_surface
-        row = self.layout.row()
-        row.prop(props, "front_color")
-        row.prop(props, "back_color")
-        self.layout.prop(props, "root_finder")
-        self.layout.prop(props, "quality")
+        layout = _split(self.layout)
+        col = layout.column()
+        col.prop(props, "front_color")
+        col.prop(props, "back_color")
+        col = layout.column()
+        col.prop(props, "root_finder")
+        col.prop(props, "quality")
 
 
 class VIEW3D_PT_algebraic_surface_effects(_Panel, bpy.types.Panel):
@@ -123,32 +182,30 @@ class VIEW3D_PT_algebraic_surface_effects(_Panel, bpy.types.Panel):
     def draw(self, context):
         obj = _surface(context)
         props = obj.algebraic_surface
-        layout = self.layout
-        row = layout.row()
-        row.prop(props, "two_sided")
-        row.prop(props, "antialias")
-        row = layout.row()
-        row.prop(props, "show_contours")
-        row.prop(props, "contour_axis", text="")
-        row.prop(props, "contour_spacing")
-        row = layout.row()
-        row.prop(props, "show_singular_glow")
-        row.prop(props, "glow_scale")
-        row = layout.row()
-        row.prop(props, "show_curvature")
-        row.prop(props, "curvature_kind", text="")
-        row.prop(props, "curvature_scale")
-        row = layout.row()
-        row.prop(props, "show_clip_cap")
-        row.prop(props, "cap_color", text="")
+        layout = _split(self.layout)
+        col = layout.column(heading="Shading")
+        col.prop(props, "two_sided")
+        col.prop(props, "antialias")
+        for toggle, options in (
+            ("show_contours", ("contour_axis", "contour_spacing")),
+            ("show_singular_glow", ("glow_scale",)),
+            ("show_curvature", ("curvature_kind", "curvature_scale")),
+            ("show_clip_cap", ("cap_color",)),
+        ):
+            col = layout.column()
+            col.prop(props, toggle)
+            sub = col.column()
+            sub.active = getattr(props, toggle)
+            for name in options:
+                sub.prop(props, name)
         reasons = drawing.state().effect_reasons.get(obj.name, {}) if drawing._state else {}
-        box = layout.box()
+        box = self.layout.box()
         box.label(text="Compiled in now:" if reasons else "Not drawn yet")
         for name, why in sorted(reasons.items()):
-            box.label(text=f"{name}: {why}")
+            wrapped_label(box, f"{name}: {why}", context)
         if not reasons:
             box.label(text="none beyond flat colour")
-        box.label(text="Transparency: X-ray, or a front colour alpha below 1")
+        wrapped_label(box, "Transparency: X-ray, or a front colour alpha below 1", context)
 
 
 class ALGEBRAIC_UL_coefficients(bpy.types.UIList):

@@ -82,7 +82,7 @@ class Camera:
         dist = float(np.linalg.norm(self.eye))
         far = dist + reach * 1.01 + 1e-6
         if self.ortho_height:
-            return -far, far
+            return 0.0, far  # the near plane through the eye: rays start there (the contract)
         return max(1e-4 * radius, (dist - reach) * 0.5), far
 
 

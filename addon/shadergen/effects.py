@@ -72,6 +72,8 @@ def select(shading="SOLID", light="STUDIO", show_shadows=False, scene_lights=0, 
         reasons["lighting"] = "Solid shading, Studio lighting (a studio-like rig)"
     elif shading in ("MATERIAL", "RENDERED"):
         reasons["lighting"] = f"{shading.title()} shading (the scene's lights, or the rig without any)"
+    elif shading == "WIREFRAME":
+        reasons["lighting"] = "Wireframe shading (the studio-like rig, so that see-through layers differ)"
     if show_shadows and shading == "SOLID" and "lighting" in reasons:
         reasons["shadows"] = "the viewport's Shadow option"
     elif shading == "RENDERED" and scene_lights:

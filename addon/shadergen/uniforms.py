@@ -71,6 +71,7 @@ def pack(
     key_light=None,
     curvature_scale=None,
     layer_alpha=None,
+    xray=False,
     scene_lights=(),
     ambient=(0.05, 0.05, 0.05),
     contour_axis="Z",
@@ -136,7 +137,7 @@ def pack(
         np.array([contour_spacing, glow_scale * glow_unit, curvature_scale, layer_alpha]),
         np.asarray(cap_color, float),
         CONTOUR_AXES[contour_axis],
-        np.array([float(len(scene_lights)), 0.0, 0.0, 0.0]),
+        np.array([float(len(scene_lights)), 1.0 if xray else 0.0, 0.0, 0.0]),
         np.array([*ambient[:3], 1.0]),
         *_scene_light_arrays(scene_lights),
     ]

@@ -9,6 +9,7 @@ float effect_shadows(Hit hit)
   ray.dir = normalize(q_from_world * surf.light_key.xyz);
   ray.start = hit.q + 1e-3 * ray.dir;
   ray.t_near = 0.0;
+  ray.t_far = 3.4e38;
   float t;
   return first_hit(ray, t) ? 0.0 : 1.0;
 }

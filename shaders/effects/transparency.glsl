@@ -1,5 +1,6 @@
 /* Effect `transparency`: every root along the ray, up to TRANSPARENCY_LAYERS, each shaded and
- * blended back to front with opacity effect_params.w. After a root at s the search goes on
+ * blended back to front with opacity effect_params.w (in X-ray, scene_lights.y = 1, averaged
+ * instead). After a root at s the search goes on
  * in the part of the segment past s + TRANSPARENCY_GAP (de Casteljau split there). */
 
 bool effect_transparency(Ray ray, out vec4 color, out float t_front)
@@ -46,14 +47,23 @@ bool effect_transparency(Ray ray, out vec4 color, out float t_front)
   }
   float alpha = surf.effect_params.w;
   vec3 premultiplied = vec3(0.0);
+  vec3 total = vec3(0.0);
   float coverage = 0.0;
   for (int i = n - 1; i >= 0; i--) {
     vec3 q = ray.start + layers[i] * ray.dir;
     vec3 rgb = shade_hit(make_hit(q, gradient_q(q), ray.dir)).rgb;
     premultiplied = rgb * alpha + premultiplied * (1.0 - alpha);
     coverage = alpha + coverage * (1.0 - alpha);
+    total += rgb;
   }
   color = vec4(premultiplied / coverage, coverage);
+  if (surf.scene_lights.y > 0.5) {
+    /* X-ray, as Blender composites its own objects there (weighted blended, order
+     * independent): the layers' colours averaged, and the surface covers like a closed mesh,
+     * two layers' worth, so that a mesh in front of or behind it keeps its share. */
+    float two = alpha + alpha * (1.0 - alpha);
+    color = vec4(total / float(n), n > 1 ? two : alpha);
+  }
   t_front = layers[0];
   return true;
 }

@@ -227,14 +227,23 @@ def cmd_render(args):
     cam = scene.camera(args)
     front = scene.preset.front_color if scene.preset else None
     back = scene.preset.back_color if scene.preset else None
+    lighting = None
     if scene.jsurf:
-        front, back = (*scene.jsurf.front_color, 1.0), (*scene.jsurf.back_color, 1.0)
+        from .shadergen.generator import MAX_SCENE_LIGHTS
+
+        for warning in scene.jsurf.warnings:
+            print(f"warning: --jsurf {args.jsurf}: {warning}", file=sys.stderr)
+        if len(scene.jsurf.lights_on()) > MAX_SCENE_LIGHTS:
+            print(f"warning: --jsurf {args.jsurf}: only the first {MAX_SCENE_LIGHTS} lights are drawn",
+                  file=sys.stderr)  # fmt: skip
+        front, back = jsurf.colours(scene.jsurf)
+        lighting = jsurf.lighting(scene.jsurf, MAX_SCENE_LIGHTS)
     if args.engine == "blender":
         from .blender import headless
 
         try:
             color, dist, times, compile_ms = headless.render(
-                scene.surface, cam, scene.key, args.frames, front, back
+                scene.surface, cam, scene.key, args.frames, front, back, lighting
             )
         finally:
             headless.shutdown()
@@ -242,8 +251,12 @@ def cmd_render(args):
         from .render_moderngl import ModernglRenderer
 
         renderer = ModernglRenderer()
-        color, dist, times = renderer.render(scene.surface, cam, scene.key, args.frames, front, back)
+        color, dist, times = renderer.render(
+            scene.surface, cam, scene.key, args.frames, front, back, **(lighting or {})
+        )
         compile_ms = renderer.cache.compile_ms[scene.key]
+    if scene.jsurf:
+        color = _over_background(color, scene.jsurf.background)
     _write_png(args.out, color)
     if args.depth:
         import numpy as np
@@ -270,6 +283,17 @@ def cmd_render(args):
         f"{args.engine}); frame {median:.1f} ms median of {len(times)}, compile {compile_ms:.0f} ms"
     )
     return 0
+
+
+def _over_background(rgba, background):
+    """The picture over a .jsurf file's background colour (sRGB, as jsurf paints it), opaque."""
+    import numpy as np
+
+    alpha = rgba[..., 3:] / 255.0
+    out = np.empty_like(rgba)
+    out[..., :3] = (rgba[..., :3] * alpha + np.array(background) * 255 * (1 - alpha) + 0.5).astype(np.uint8)
+    out[..., 3] = 255
+    return out
 
 
 def _write_png(path, rgba):

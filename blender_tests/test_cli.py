@@ -144,4 +144,21 @@ def test_jsurf_file_renders_with_its_radius_and_parameters(tmp_path):
               str(tmp_path / "s.png"), "--depth", str(tmp_path / "s.npy"))  # fmt: skip
     assert run.returncode == 0, run.stderr
     depth = np.load(tmp_path / "s.npy")
-    assert np.nanmin(depth) == pytest.approx(3.0 - 0.5, abs=5e-3)  # pixel centres miss the pole
+    # jsurf's default camera sits one view radius from the centre (camera_transform translates
+    # by -1): the ball of radius 0.5 begins 0.5 away (pixel centres miss its pole a little)
+    assert np.nanmin(depth) == pytest.approx(1.0 - 0.5, abs=5e-3)
+
+
+def test_jsurf_render_warns_of_unknown_keys_and_paints_the_files_background(tmp_path):
+    (tmp_path / "s.jsurf").write_text(
+        "surface_equation=x^2+y^2+z^2-0.25\nbackground_color=0.0 0.5 1.0\nfoo=1\n"
+    )
+    run = cli(
+        "render", "--jsurf", str(tmp_path / "s.jsurf"), "--size", "16x16", "--out", str(tmp_path / "s.png")
+    )
+    assert run.returncode == 0, run.stderr
+    assert "warning:" in run.stderr and "'foo'" in run.stderr
+    from addon.core.png import read_png
+
+    corner = read_png(str(tmp_path / "s.png"))[0, 0]
+    assert tuple(corner) == (0, 128, 255, 255)  # jsurf paints its background colour as given

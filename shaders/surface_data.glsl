@@ -22,8 +22,11 @@ struct SurfaceData {
   vec4 cap_color;     /* clip_cap colour */
   vec4 contour_axis;  /* xyz: world direction the contours measure along; w: 1 = distance instead */
   vec4 scene_lights;  /* x: how many scene lights light the surface (0: the camera rig),
-                       * y: 1 in X-ray (effects/transparency.glsl composites as Blender does there) */
+                       * y: 1 in X-ray (effects/transparency.glsl composites as Blender does there),
+                       * z: 1 for SURFER's lighting of a .jsurf file (effects/lighting.glsl) */
   vec4 ambient;       /* world colour, the ambient light of scene lighting */
+  vec4 surfer_front;  /* SURFER lighting (scene_lights.z = 1): ambient, diffuse, specular, shininess */
+  vec4 surfer_back;
   vec4 light_position[MAX_SCENE_LIGHTS];  /* xyz: world position (direction towards a sun), w: 0 sun, 1 point, 2 spot */
   vec4 light_color[MAX_SCENE_LIGHTS];     /* rgb: colour times energy (W, or W/m^2 for a sun), w: spot cos(half angle) */
   vec4 light_direction[MAX_SCENE_LIGHTS]; /* spot direction (world) */

@@ -194,7 +194,23 @@ def object_effects(props, state):
         curvature=props.show_curvature,
         alpha=props.front_color[3],
         antialias=props.antialias,
+        surfer=props.lighting_style == "SURFER",
     )
+
+
+def surfer_lighting(props, view, object_matrix):
+    """The object's SURFER lights and materials for uniforms.pack: its lights sit in camera
+    space in units of the view radius (jsurf's camera space scaled by 10^scale_factor), so they
+    follow the view."""
+    view_inverse = np.linalg.inv(_matrix(view))
+    scale = props.radius * float(np.cbrt(abs(np.linalg.det(_matrix(object_matrix)[:3, :3]))))
+    lights = [
+        {"type": "POINT", "position": tuple((view_inverse @ [*(np.array(light.position) * scale), 1.0])[:3]),
+         "color": tuple(light.color), "energy": light.intensity}
+        for light in props.surfer_lights
+    ][: generator.MAX_SCENE_LIGHTS]  # fmt: skip
+    materials = {"front": tuple(props.surfer_front), "back": tuple(props.surfer_back)}
+    return {"scene_lights": lights, "surfer": materials}
 
 
 def _matrix(m):
@@ -295,6 +311,7 @@ def draw_scene(depsgraph, view, projection, viewport=None, output_distance=False
         else:
             chosen, reasons = effect_set, {name: "asked for explicitly" for name in effect_set}
         st.effect_reasons[obj.original.name] = reasons
+        lit = surfer_lighting(props, view, matrix) if props.lighting_style == "SURFER" else lighting
         try:
             draw_surface(
                 ident,
@@ -305,7 +322,7 @@ def draw_scene(depsgraph, view, projection, viewport=None, output_distance=False
                 projection,
                 chosen,
                 output_distance,
-                lighting,
+                lit,
                 layer_alpha,
                 matcap,
             )

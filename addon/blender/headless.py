@@ -140,7 +140,7 @@ def render_scene(camera, frames=1, radius=1.0, clip="sphere", effect_set=None, l
     return rgba, distance, times
 
 
-def render(surface, camera, key, frames=1, front=None, back=None):
+def render(surface, camera, key, frames=1, front=None, back=None, lighting=None):
     """CLI entry: returns colour, distance, frame times and the compile time in ms."""
     ensure_gpu()
     ensure_registered()
@@ -152,6 +152,6 @@ def render(surface, camera, key, frames=1, front=None, back=None):
     props.root_finder = key.root_finder
     name, scale = generator.QUALITY_SETTING[key.root_finder]
     props.quality = dict(key.settings)[name] // scale
-    rgba, distance, times = render_scene(camera, frames, surface.radius, surface.clip, key.effects)
+    rgba, distance, times = render_scene(camera, frames, surface.radius, surface.clip, key.effects, lighting)
     compile_ms = sum(drawing.state().cache.compile_ms.values())
     return rgba, distance, times, compile_ms

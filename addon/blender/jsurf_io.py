@@ -1,5 +1,7 @@
 """File → Import/Export → SURFER surface (.jsurf)."""
 
+import math
+
 import bpy
 import numpy as np
 from bpy.props import BoolProperty, StringProperty
@@ -8,11 +10,18 @@ from mathutils import Matrix
 
 from ..core import jsurf
 from ..core.parser import EquationError
+from ..shadergen import generator
 from . import operators, properties
 
 
 def import_jsurf(context, path, add_camera=False):
-    """Create a surface object from a .jsurf file; raises JsurfError/EquationError first."""
+    """Create a surface object from a .jsurf file as SURFER shows it; raises JsurfError or
+    EquationError before creating anything. Returns (object, warnings).
+
+    jsurf turns the world by its `transform` (rotation_matrix) before its fixed camera looks at
+    it (core/jsurf.py); here the object is turned by the inverse instead, and the camera is
+    jsurf's: on the object's +Z axis, looking down -Z with +Y up — so Blender's top view
+    (numpad 7) and the added camera show the file as SURFER does."""
     with open(path, "rb") as f:
         surface = jsurf.load(f.read())
     jsurf.validate(surface)  # nothing is created for a file whose equation does not expand
@@ -20,40 +29,81 @@ def import_jsurf(context, path, add_camera=False):
     props = obj.algebraic_surface
     props.radius = surface.radius
     props.clip = "SPHERE"
-    props.front_color = (*surface.front_color, 1.0)
-    props.back_color = (*surface.back_color, 1.0)
+    props.front_color, props.back_color = jsurf.colours(surface)
     params = [(name, value, min(-1.0, value), max(2.0, value)) for name, value in surface.params.items()]
     properties.load_surface(props, surface.equation, params)
-    obj.matrix_world = Matrix.Translation(obj.location) @ Matrix(surface.rotation.tolist()).to_4x4()
+    _set_surfer_lighting(props, surface)
+    turn = (surface.surface_transform @ surface.transform)[:3, :3]
+    turn = turn / np.cbrt(np.linalg.det(turn))
+    obj.matrix_world = Matrix.Translation(obj.location) @ Matrix(turn.T.tolist()).to_4x4()
     if add_camera:
         _add_camera(context, obj, surface)
-    return obj
+    warnings = list(surface.warnings)
+    if len(surface.lights_on()) > generator.MAX_SCENE_LIGHTS:
+        warnings.append(f"only the first {generator.MAX_SCENE_LIGHTS} of its lights are drawn")
+    return obj, warnings
+
+
+def _set_surfer_lighting(props, surface):
+    props.lighting_style = "SURFER"
+    props.surfer_lights.clear()
+    for light in surface.lights_on()[: generator.MAX_SCENE_LIGHTS]:
+        item = props.surfer_lights.add()
+        item.position, item.color, item.intensity = light.position, light.color, light.intensity
+    for side in ("front", "back"):
+        m = getattr(surface, side)
+        setattr(props, f"surfer_{side}", (m.ambient, m.diffuse, m.specular, m.shininess))
 
 
 def _add_camera(context, obj, surface):
+    """jsurf's camera: C^-1 of camera_transform, at the object, scaled by the radius."""
     data = bpy.data.cameras.new(obj.name + " camera")
     cam = bpy.data.objects.new(obj.name + " camera", data)
     context.collection.objects.link(cam)
+    data.sensor_fit = "VERTICAL"
+    resolution = context.scene.render.resolution_y
+    widen = resolution / (resolution - 1.0) if resolution > 1 else 1.0  # jsurf's pixel centres
     if surface.camera_type == "ORTHOGRAPHIC_CAMERA":
         data.type = "ORTHO"
-        data.ortho_scale = surface.camera_height * surface.radius
-    distance = 3.0 * surface.radius
-    cam.matrix_world = Matrix.Translation(obj.location) @ Matrix.Translation((0.0, 0.0, distance))
+        data.ortho_scale = surface.camera_height * surface.radius * widen
+    else:
+        data.angle_y = 2 * math.atan(math.tan(math.radians(surface.camera_fov) / 2) * widen)
+    # jsurf's clipping space is the world here, scaled by the radius and moved to the object:
+    # the object is turned by the inverse of jsurf's transform, so the camera is not turned.
+    camera_frame = np.linalg.inv(surface.camera_transform)
+    camera_frame[:3, 3] = camera_frame[:3, 3] * surface.radius + np.array(obj.matrix_world.translation)
+    cam.matrix_world = Matrix(camera_frame.tolist())
+    data.clip_end = max(data.clip_end, 10 * surface.radius)
     context.scene.camera = cam
     return cam
 
 
 def export_jsurf(obj, path):
+    """The surface as a .jsurf file: jsurf's rotation_matrix is the inverse of the object's
+    rotation, and its lights and materials are kept where it came from a .jsurf file."""
     props = obj.algebraic_surface
-    rotation = np.array(obj.matrix_world.to_3x3().normalized(), float)
+    rotation = np.eye(4)
+    rotation[:3, :3] = np.array(obj.matrix_world.to_3x3().normalized(), float).T
+    from ..core.colour import srgb_encode
+
     surface = jsurf.JsurfSurface(
         equation=props.valid_equation,
         params={p.name: p.value for p in props.params},
-        radius=props.radius,
-        rotation=rotation,
-        front_color=tuple(props.front_color)[:3],
-        back_color=tuple(props.back_color)[:3],
+        scale_factor=math.log10(props.radius),
+        transform=rotation,
     )
+    surface.front.color = tuple(srgb_encode(tuple(props.front_color)[:3]).tolist())
+    surface.back.color = tuple(srgb_encode(tuple(props.back_color)[:3]).tolist())
+    if props.lighting_style == "SURFER":
+        for side in ("front", "back"):
+            a, d, sp, n = getattr(props, f"surfer_{side}")
+            m = getattr(surface, side)
+            m.ambient, m.diffuse, m.specular, m.shininess = a, d, sp, n
+        for light, item in zip(
+            surface.lights, props.surfer_lights, strict=False
+        ):  # 8 slots, at most 4 lights
+            light.on, light.position, light.color = True, tuple(item.position), tuple(item.color)
+            light.intensity = item.intensity
     with open(path, "w", encoding="utf-8") as f:
         f.write(jsurf.dump(surface))
 
@@ -70,11 +120,14 @@ class IMPORT_OT_algebraic_surface_jsurf(bpy.types.Operator, ImportHelper):
     add_camera: BoolProperty(name="Add Camera", description="Add the file's camera as the scene camera")
 
     def execute(self, context):
+        name = bpy.path.basename(self.filepath)
         try:
-            import_jsurf(context, self.filepath, self.add_camera)
+            _, warnings = import_jsurf(context, self.filepath, self.add_camera)
         except (OSError, jsurf.JsurfError, EquationError) as exc:
-            self.report({"ERROR"}, f"{bpy.path.basename(self.filepath)}: {exc}")
+            self.report({"ERROR"}, f"{name}: {exc}")
             return {"CANCELLED"}
+        for warning in warnings:
+            self.report({"WARNING"}, f"{name}: {warning}")
         return {"FINISHED"}
 
 

@@ -163,6 +163,22 @@ class AlgebraicSurfaceCoefficient(bpy.types.PropertyGroup):
     value: FloatProperty(name="Coefficient", update=_on_coefficient)
 
 
+class AlgebraicSurfaceLight(bpy.types.PropertyGroup):
+    """A SURFER light: a point light fixed to the view (camera space, in view radii)."""
+
+    position: FloatVectorProperty(
+        name="Position", size=3, description="Where the light is, in camera space (x right, y up, z "
+        "towards the viewer), in units of the view volume's radius", update=_on_look
+    )  # fmt: skip
+    color: FloatVectorProperty(
+        name="Colour", subtype="COLOR", size=3, min=0.0, max=1.0, default=(1.0, 1.0, 1.0),
+        description="The light's colour (as SURFER shows it)", update=_on_look,
+    )  # fmt: skip
+    intensity: FloatProperty(name="Intensity", default=1.0, min=0.0, soft_max=2.0,
+                             description="The light's intensity", update=_on_look)  # fmt: skip
+
+
+_MATERIAL = "SURFER's ambient, diffuse and specular intensities and shininess"
 _ROOT_FINDER_ITEMS = [(name, name, f.summary) for name, f in generator.ROOT_FINDERS.items()]
 
 
@@ -270,6 +286,23 @@ class AlgebraicSurfaceProps(bpy.types.PropertyGroup):
     cap_color: FloatVectorProperty(
         name="Cap", subtype="COLOR", size=4, min=0.0, max=1.0, default=(0.85, 0.85, 0.8, 1.0), update=_on_look
     )
+    lighting_style: EnumProperty(
+        name="Lighting",
+        description="How the surface is lit",
+        items=[
+            ("VIEWPORT", "Viewport", "Blender's viewport lighting: the studio rig in Solid, the scene's "
+             "lights in Material Preview and Rendered"),
+            ("SURFER", "SURFER", "The lights and materials of the .jsurf file it came from, fixed to the "
+             "view as in SURFER"),
+        ],
+        default="VIEWPORT",
+        update=_on_look,
+    )  # fmt: skip
+    surfer_lights: CollectionProperty(type=AlgebraicSurfaceLight)
+    surfer_front: FloatVectorProperty(name="Front Material", size=4, default=(0.4, 0.8, 0.5, 30.0),
+                                      description=_MATERIAL + ", front side", update=_on_look)  # fmt: skip
+    surfer_back: FloatVectorProperty(name="Back Material", size=4, default=(0.4, 0.8, 0.5, 30.0),
+                                     description=_MATERIAL + ", back side", update=_on_look)  # fmt: skip
     root_finder: EnumProperty(
         name="Root Finder", items=_ROOT_FINDER_ITEMS, default=generator.DEFAULT_ROOT_FINDER, update=_on_look
     )
@@ -287,7 +320,7 @@ class AlgebraicSurfaceProps(bpy.types.PropertyGroup):
         return surface_cache.surface_for(self)
 
 
-CLASSES = (AlgebraicSurfaceParam, AlgebraicSurfaceCoefficient, AlgebraicSurfaceProps)
+CLASSES = (AlgebraicSurfaceParam, AlgebraicSurfaceCoefficient, AlgebraicSurfaceLight, AlgebraicSurfaceProps)
 
 
 def register_properties():

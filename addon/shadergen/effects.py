@@ -60,11 +60,14 @@ def normalise(names):
 
 def select(shading="SOLID", light="STUDIO", show_shadows=False, scene_lights=0, two_sided=True,
            contours=False, singular_glow=False, clip_cap=False, curvature=False, xray=False,
-           alpha=1.0, antialias=False, matcap=None):  # fmt: skip
+           alpha=1.0, antialias=False, matcap=None, surfer=False):  # fmt: skip
     """(effects, reasons) from the viewport's shading and the object's settings; matcap: the
-    selected MatCap image's path, where Blender has one on disk."""
+    selected MatCap image's path, where Blender has one on disk; surfer: the object is lit by
+    its .jsurf file's lights and materials."""
     reasons = {}
-    if shading == "SOLID" and light == "MATCAP" and matcap:
+    if surfer:
+        reasons["lighting"] = "the object's SURFER lighting (its .jsurf file's lights and materials)"
+    elif shading == "SOLID" and light == "MATCAP" and matcap:
         reasons["matcap"] = f"Solid shading, MatCap lighting ({os.path.basename(matcap)})"
     elif shading == "SOLID" and light == "MATCAP":
         reasons["lighting"] = "Solid shading, MatCap lighting: its image is not reachable, a studio-like rig"
@@ -74,7 +77,9 @@ def select(shading="SOLID", light="STUDIO", show_shadows=False, scene_lights=0, 
         reasons["lighting"] = f"{shading.title()} shading (the scene's lights, or the rig without any)"
     elif shading == "WIREFRAME":
         reasons["lighting"] = "Wireframe shading (the studio-like rig, so that see-through layers differ)"
-    if show_shadows and shading == "SOLID" and "lighting" in reasons:
+    if surfer:
+        pass  # SURFER casts no shadows
+    elif show_shadows and shading == "SOLID" and "lighting" in reasons:
         reasons["shadows"] = "the viewport's Shadow option"
     elif shading == "RENDERED" and scene_lights:
         reasons["shadows"] = "Rendered shading with lights in the scene"

@@ -213,7 +213,7 @@ def fragment_source(key):
 
 
 UNIFORM_BLOCK_LIMIT = 65536  # bytes: what OpenGL drivers, Vulkan and Metal GPUs commonly allow
-BLOCK_FIXED_BYTES = 704  # SurfaceData before its per-tetrahedron arrays (surface_data.glsl)
+BLOCK_FIXED_BYTES = 736  # SurfaceData before its per-tetrahedron arrays (surface_data.glsl)
 
 
 def block_bytes(degree, slots):

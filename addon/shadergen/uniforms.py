@@ -56,6 +56,17 @@ def _scene_light_arrays(lights):
     ]
 
 
+def _surfer_materials(surfer):
+    """Two vec4 (ambient, diffuse, specular, shininess) of SURFER's front and back materials.
+    jsurf scales the back's ambient colour by the front's ambient intensity (its
+    CPUAlgebraicSurfaceRenderer does), and so do we, to light a file as jsurf does."""
+    if not surfer:
+        return [np.zeros(4), np.zeros(4)]
+    front, back = (np.array(surfer[side], float) for side in ("front", "back"))
+    back[0] = front[0]
+    return [front, back]
+
+
 def pack(
     surface,
     domain,
@@ -74,6 +85,7 @@ def pack(
     xray=False,
     scene_lights=(),
     ambient=(0.05, 0.05, 0.05),
+    surfer=None,
     contour_axis="Z",
     weighted=False,
     curvature_kind="GAUSSIAN",
@@ -137,8 +149,9 @@ def pack(
         np.array([contour_spacing, glow_scale * glow_unit, curvature_scale, layer_alpha]),
         np.asarray(cap_color, float),
         CONTOUR_AXES[contour_axis],
-        np.array([float(len(scene_lights)), 1.0 if xray else 0.0, 0.0, 0.0]),
+        np.array([float(len(scene_lights)), 1.0 if xray else 0.0, 1.0 if surfer else 0.0, 0.0]),
         np.array([*ambient[:3], 1.0]),
+        *_surfer_materials(surfer),
         *_scene_light_arrays(scene_lights),
     ]
     parts.append(domain_part)

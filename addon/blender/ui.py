@@ -170,6 +170,7 @@ class VIEW3D_PT_algebraic_surface_look(_Panel, bpy.types.Panel):
         col = layout.column()
         col.prop(props, "front_color")
         col.prop(props, "back_color")
+        layout.prop(props, "lighting_style")
         col = layout.column()
         col.prop(props, "root_finder")
         col.prop(props, "quality")

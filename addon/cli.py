@@ -231,11 +231,8 @@ def cmd_render(args):
     if scene.jsurf:
         from .shadergen.generator import MAX_SCENE_LIGHTS
 
-        for warning in scene.jsurf.warnings:
+        for warning in jsurf.drawing_warnings(scene.jsurf, MAX_SCENE_LIGHTS):
             print(f"warning: --jsurf {args.jsurf}: {warning}", file=sys.stderr)
-        if len(scene.jsurf.lights_on()) > MAX_SCENE_LIGHTS:
-            print(f"warning: --jsurf {args.jsurf}: only the first {MAX_SCENE_LIGHTS} lights are drawn",
-                  file=sys.stderr)  # fmt: skip
         front, back = jsurf.colours(scene.jsurf)
         lighting = jsurf.lighting(scene.jsurf, MAX_SCENE_LIGHTS)
     if args.engine == "blender":

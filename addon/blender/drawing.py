@@ -7,6 +7,7 @@ context exists).
 
 import numpy as np
 
+from ..core import jsurf
 from ..shadergen import effects, generator, uniforms
 
 # The screen rectangle's corners (vertex_blender.glsl places them), two counter-clockwise
@@ -205,12 +206,10 @@ def surfer_lighting(props, view, object_matrix):
     view_inverse = np.linalg.inv(_matrix(view))
     scale = props.radius * float(np.cbrt(abs(np.linalg.det(_matrix(object_matrix)[:3, :3]))))
     lights = [
-        {"type": "POINT", "position": tuple((view_inverse @ [*(np.array(light.position) * scale), 1.0])[:3]),
-         "color": tuple(light.color), "energy": light.intensity}
+        ((view_inverse @ [*(np.array(light.position) * scale), 1.0])[:3], light.color, light.intensity)
         for light in props.surfer_lights
-    ][: generator.MAX_SCENE_LIGHTS]  # fmt: skip
-    materials = {"front": tuple(props.surfer_front), "back": tuple(props.surfer_back)}
-    return {"scene_lights": lights, "surfer": materials}
+    ]
+    return jsurf.surfer_block(lights[: generator.MAX_SCENE_LIGHTS], props.surfer_front, props.surfer_back)
 
 
 def _matrix(m):

@@ -38,10 +38,7 @@ def import_jsurf(context, path, add_camera=False):
     obj.matrix_world = Matrix.Translation(obj.location) @ Matrix(turn.T.tolist()).to_4x4()
     if add_camera:
         _add_camera(context, obj, surface)
-    warnings = list(surface.warnings)
-    if len(surface.lights_on()) > generator.MAX_SCENE_LIGHTS:
-        warnings.append(f"only the first {generator.MAX_SCENE_LIGHTS} of its lights are drawn")
-    return obj, warnings
+    return obj, jsurf.drawing_warnings(surface, generator.MAX_SCENE_LIGHTS)
 
 
 def _set_surfer_lighting(props, surface):
@@ -50,9 +47,7 @@ def _set_surfer_lighting(props, surface):
     for light in surface.lights_on()[: generator.MAX_SCENE_LIGHTS]:
         item = props.surfer_lights.add()
         item.position, item.color, item.intensity = light.position, light.color, light.intensity
-    for side in ("front", "back"):
-        m = getattr(surface, side)
-        setattr(props, f"surfer_{side}", (m.ambient, m.diffuse, m.specular, m.shininess))
+    props.surfer_front, props.surfer_back = surface.front.intensities(), surface.back.intensities()
 
 
 def _add_camera(context, obj, surface):

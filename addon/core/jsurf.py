@@ -53,6 +53,10 @@ class Material:
     specular: float = 0.9
     shininess: float = 1.0
 
+    def intensities(self):
+        """(ambient, diffuse, specular, shininess): SURFER lighting's material in the block."""
+        return (self.ambient, self.diffuse, self.specular, self.shininess)
+
 
 @dataclass
 class Light:
@@ -337,19 +341,27 @@ def colours(surface):
     return tuple((*srgb_decode(side.color).tolist(), 1.0) for side in (surface.front, surface.back))
 
 
+def surfer_block(lights, front, back):
+    """uniforms.pack's lighting for SURFER's look: lights as (world position, colour,
+    intensity), materials as (ambient, diffuse, specular, shininess)."""
+    lights = [{"type": "POINT", "position": tuple(p), "color": tuple(c), "energy": i} for p, c, i in lights]
+    return {"scene_lights": lights, "surfer": {"front": tuple(front), "back": tuple(back)}}
+
+
 def lighting(surface, max_lights=4):
-    """The uniform block's lighting for SURFER's look (uniforms.pack's scene_lights, surfer):
-    the lights that are on, in the polynomial's coordinates, and both materials."""
-    lights = [
-        {"type": "POINT", "position": position, "color": light.color, "energy": light.intensity}
-        for position, light in lights_in_world(surface)[:max_lights]
-    ]
-    materials = {
-        side: (m.ambient, m.diffuse, m.specular, m.shininess)
-        for side, m in (("front", surface.front), ("back", surface.back))
-    }
-    return {"scene_lights": lights, "surfer": materials}
+    """The file's own lighting: the first `max_lights` lights that are on, in the polynomial's
+    coordinates, and both materials."""
+    lights = [(p, light.color, light.intensity) for p, light in lights_in_world(surface)[:max_lights]]
+    return surfer_block(lights, surface.front.intensities(), surface.back.intensities())
+
+
+def drawing_warnings(surface, max_lights=4):
+    """What a reader is told about a file: unknown keys, and lights beyond what is drawn."""
+    count = len(surface.lights_on())
+    extra = [f"only the first {max_lights} of its {count} lights are drawn"] if count > max_lights else []
+    return surface.warnings + extra
 
 
 __all__ = ["JsurfError", "JsurfSurface", "Material", "Light", "load", "dump", "validate", "view_camera",
-           "lights_in_world", "colours", "lighting", "EquationError"]  # fmt: skip
+           "lights_in_world", "colours", "lighting", "surfer_block", "drawing_warnings",
+           "EquationError"]  # fmt: skip

@@ -20,7 +20,7 @@ VERSION := $(shell sed -n 's/^version = "\(.*\)"/\1/p' addon/blender_manifest.to
 help:
 	@echo "make demo    render the Dervish through headless Blender into out/dervish.png"
 	@echo "make test    set up, lint and run the whole test suite (bpy 5.3 and bpy 4.2)"
-	@echo "make bench   accuracy/time and compile-time benchmarks into bench/"
+	@echo "make bench   accuracy/time, compile-time and mesh-bake benchmarks into bench/"
 	@echo "make zip     build dist/algebraic_surfaces-$(VERSION).zip"
 
 # $(call apt_install,PACKAGES,APT_OPTIONS): install the Debian packages missing (as root), else warn.
@@ -77,9 +77,11 @@ zip: setup
 
 bench: setup
 	$(PY) -m bench.run
+	$(PY) -m bench.bake
 
 gallery: setup
 	$(PY) -m bench.gallery docs/gallery.png
+	$(PY) -m bench.bake_picture docs/bake.png
 
 clean:
 	rm -rf dist out .pytest_cache

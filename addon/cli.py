@@ -1,4 +1,4 @@
-"""Command line of shared/contract.md: render, shader, presets.
+"""Command line (docs/interface.md): render, shader, bake, presets.
 
 Exit status 0 on success, 2 on bad input (one ``error:`` line on stderr), 1 on an internal
 failure.
@@ -91,16 +91,21 @@ def _positive(text):
     return value
 
 
-def _surface_args(p, with_volume=True):
+def _surface_args(p, with_volume=True, shading=True):
     src = p.add_mutually_exclusive_group(required=True)
-    src.add_argument("--preset")
-    src.add_argument("--equation")
+    src.add_argument("--preset", help="a preset's name (`presets` lists them)")
+    src.add_argument("--equation", help="f(x, y, z), e.g. x^2+y^2+z^2-1")
     if with_volume:
-        src.add_argument("--jsurf")
-    p.add_argument("--param", action="append", type=_param, default=[])
+        src.add_argument("--jsurf", help="a SURFER/jsurf .jsurf file")
+    p.add_argument("--param", action="append", type=_param, default=[], metavar="NAME=VALUE",
+                   help="a parameter's value (repeatable)")  # fmt: skip
     if with_volume:
-        p.add_argument("--radius", type=_positive)
-        p.add_argument("--clip", choices=("sphere", "box"))
+        p.add_argument("--radius", type=_positive, help="the view volume's radius R")
+        p.add_argument(
+            "--clip", choices=("sphere", "box"), help="the view volume: |p| <= R or max |p_i| <= R"
+        )
+    if not shading:
+        return
     p.add_argument("--root-finder", default=generator.DEFAULT_ROOT_FINDER)
     p.add_argument("--set", action="append", type=_setting, default=[], metavar="NAME=VALUE",
                    help="a root finder setting, e.g. ISOLATE_MAX_LEVEL=14")  # fmt: skip
@@ -127,6 +132,14 @@ def build_parser():
     shader = verbs.add_parser("shader", help="print the generated fragment shader")
     _surface_args(shader, with_volume=False)
     shader.add_argument("--target", choices=generator.TARGETS, default="moderngl")
+    bake = verbs.add_parser("bake", help="write the exact surface as a mesh (OBJ, STL or PLY)")
+    _surface_args(bake, shading=False)
+    bake.add_argument("--resolution", type=int, required=True,
+                      help="lattice cells along the volume's diameter (e.g. 128)")  # fmt: skip
+    bake.add_argument("--solid", action="store_true",
+                      help="the closed solid f <= 0 cut by the volume (watertight)")  # fmt: skip
+    bake.add_argument("--out", required=True, help="MESH.obj, MESH.stl or MESH.ply (Blender's exporters)")
+    bake.add_argument("--stats", help="write vertices, faces, seconds and more as JSON")
     listing = verbs.add_parser("presets", help="list the presets")
     listing.add_argument("--json", action="store_true")
     return parser
@@ -170,6 +183,8 @@ class Scene:
         radius = getattr(args, "radius", None) or radius
         clip = getattr(args, "clip", None) or clip
         self.surface = Surface(equation, values, radius, clip)
+        if args.verb == "bake":
+            return
         effect_set = effects.parse(args.effects)
         target = getattr(args, "target", "moderngl") if args.verb == "shader" else "moderngl"
         if args.verb == "render" and args.engine == "blender":
@@ -306,6 +321,29 @@ def cmd_shader(args):
     return 0
 
 
+def cmd_bake(args):
+    from .core import mesh as core_mesh
+
+    suffix = Path(args.out).suffix.lower()
+    if suffix not in (".obj", ".stl", ".ply"):
+        raise BadInput(f"--out {args.out}: the mesh format follows the suffix: .obj, .stl or .ply")
+    try:
+        resolution = core_mesh.check_resolution(args.resolution)
+    except ValueError as exc:
+        raise BadInput(f"--resolution: {exc}") from None
+    surface = Scene(args).surface
+    mesh = core_mesh.bake(surface, resolution, args.solid)
+    from .blender import export
+
+    try:
+        export.write(mesh, args.out)
+    except OSError as exc:
+        raise BadInput(f"--out {args.out}: {exc}") from None
+    if args.stats:
+        Path(args.stats).write_text(json.dumps(mesh.stats, indent=2) + "\n")
+    return 0
+
+
 def cmd_presets(args):
     items = presets.all_presets().values()
     if args.json:
@@ -320,7 +358,8 @@ def main(argv=None):
     argv = _normalise_argv(list(sys.argv[1:] if argv is None else argv))
     try:
         args = build_parser().parse_args(argv)
-        return {"render": cmd_render, "shader": cmd_shader, "presets": cmd_presets}[args.verb](args)
+        verbs = {"render": cmd_render, "shader": cmd_shader, "bake": cmd_bake, "presets": cmd_presets}
+        return verbs[args.verb](args)
     except (BadInput, EquationError, generator.GenerationError) as exc:
         where = "equation: " if isinstance(exc, EquationError) else ""
         print(f"error: {where}{exc}", file=sys.stderr)

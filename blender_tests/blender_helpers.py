@@ -36,3 +36,17 @@ def linear8(color):
     out = np.array(color, copy=True)
     out[..., :3] = (srgb_decode(out[..., :3] / 255.0) * 255 + 0.5).astype(np.uint8)
     return out
+
+
+def camera_of(obj, size):
+    """The contract's camera for a Blender camera object, by Blender's documented conventions:
+    it looks along its local -Z with +Y up; with sensor fit VERTICAL, ortho_scale (or angle_y) is
+    the view's height."""
+    m = np.array(obj.matrix_world)
+    eye, forward, up = m[:3, 3], -m[:3, 2], m[:3, 1]
+    target = tuple(eye + forward)
+    if obj.data.type == "ORTHO":
+        return Camera(
+            tuple(eye), target, tuple(up), ortho_height=obj.data.ortho_scale, width=size, height=size
+        )
+    return Camera(tuple(eye), target, tuple(up), fov=np.degrees(obj.data.angle_y), width=size, height=size)

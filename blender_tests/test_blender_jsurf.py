@@ -2,27 +2,13 @@
 
 import numpy as np
 import pytest
+from blender_helpers import camera_of
 from test_core_jsurf import FIXTURE, QUARTER_TURN
 from test_jsurf_gallery import FILES, MAX_MEDIAN_COLOUR, MIN_IOU, jsurf_picture
 
 from addon.core import jsurf
-from addon.core.camera import Camera
 
 pytestmark = pytest.mark.blender
-
-
-def _camera_of(obj, size):
-    """The contract's camera for a Blender camera object, by Blender's documented conventions:
-    it looks along its local -Z with +Y up; with sensor fit VERTICAL, ortho_scale (or angle_y) is
-    the view's height."""
-    m = np.array(obj.matrix_world)
-    eye, forward, up = m[:3, 3], -m[:3, 2], m[:3, 1]
-    target = tuple(eye + forward)
-    if obj.data.type == "ORTHO":
-        return Camera(
-            tuple(eye), target, tuple(up), ortho_height=obj.data.ortho_scale, width=size, height=size
-        )
-    return Camera(tuple(eye), target, tuple(up), fov=np.degrees(obj.data.angle_y), width=size, height=size)
 
 
 def _import(bpy, tmp_path, text, size):
@@ -37,7 +23,7 @@ def _render(obj, camera, size):
     from addon.blender import headless
 
     props = obj.algebraic_surface
-    return headless.render_scene(_camera_of(camera, size), 1, props.radius, "sphere")
+    return headless.render_scene(camera_of(camera, size), 1, props.radius, "sphere")
 
 
 def test_import_creates_the_surface_with_animatable_parameters_and_surfer_lighting(clean_scene, tmp_path):

@@ -162,3 +162,49 @@ def test_jsurf_render_warns_of_unknown_keys_and_paints_the_files_background(tmp_
 
     corner = read_png(str(tmp_path / "s.png"))[0, 0]
     assert tuple(corner) == (0, 128, 255, 255)  # jsurf paints its background colour as given
+
+
+def test_bake_writes_a_binary_stl_with_the_stats_it_reports(tmp_path):
+    out, stats = tmp_path / "kummer.stl", tmp_path / "kummer.json"
+    run = cli(
+        "bake",
+        "--preset",
+        "kummer",
+        "--resolution",
+        "40",
+        "--solid",
+        "--out",
+        str(out),
+        "--stats",
+        str(stats),
+    )
+    assert run.returncode == 0, run.stderr
+    data = json.loads(stats.read_text())
+    assert {"vertices", "faces", "seconds"} <= set(data) and data["solid"] is True
+    raw = out.read_bytes()
+    faces = int.from_bytes(raw[80:84], "little")  # binary STL: 80-byte header, count, 50 bytes a face
+    assert faces == data["faces"] and len(raw) == 84 + 50 * faces
+    corners = np.frombuffer(raw[84:], dtype=np.dtype([("n", "<f4", 3), ("v", "<f4", (3, 3)), ("a", "<u2")]))[
+        "v"
+    ]
+    surface = presets.get("kummer").surface()
+    assert np.max(np.linalg.norm(corners.reshape(-1, 3), axis=1)) <= surface.radius * (1 + 1e-6)
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--preset", "kummer", "--resolution", "2", "--out", "x.obj"], "--resolution"),
+        (["--preset", "kummer", "--resolution", "16", "--out", "x.fbx"], ".obj, .stl or .ply"),
+        (
+            ["--equation", "x^2+y^2+z^2-100", "--resolution", "16", "--out", "x.obj"],
+            "does not meet the view volume",
+        ),
+        (["--equation", "(x^2+y^2-0.2)^2", "--resolution", "16", "--out", "x.obj"], "repeated factor"),
+        (["--preset", "kummer", "--resolution", "16", "--out", "/no/such/dir/x.obj"], "no such folder"),
+    ],
+)
+def test_bake_refuses_bad_requests_with_one_error_line(tmp_path, args, message):
+    run = cli("bake", *args)
+    assert run.returncode == 2
+    assert message in run.stderr and run.stderr.startswith("error:")

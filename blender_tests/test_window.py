@@ -208,3 +208,13 @@ def test_the_sidebar_panel_screenshots_are_kept(window):
         from PIL import Image
 
         Image.fromarray(image[top : top + h, x : x + w]).save(ARTIFACTS / f"{name}_sidebar.png")
+
+
+def test_converting_to_a_mesh_runs_modal_cancels_with_esc_and_undoes(window):
+    """Invoked from the viewport the bake runs modal (it had not finished when Esc came), Esc
+    leaves no mesh, a finished bake makes one, and Ctrl+Z takes it away again."""
+    bake = window["bake"]
+    assert bake["invoked"][0] == ["RUNNING_MODAL"]
+    assert bake["meshes_while_running"] == 0 and bake["meshes_after_esc"] == 0
+    assert bake["faces_after_finish"] > 1000
+    assert bake["meshes_after_undo"] == 0

@@ -1,4 +1,4 @@
-"""The polynomial stored on objects: ``obj.algebraic_surface`` (shared/contract.md)."""
+"""The polynomial stored on objects: ``obj.algebraic_surface`` (docs/interface.md)."""
 
 import bpy
 from bpy.props import (
@@ -8,6 +8,7 @@ from bpy.props import (
     FloatProperty,
     FloatVectorProperty,
     IntProperty,
+    PointerProperty,
     StringProperty,
 )
 
@@ -320,12 +321,43 @@ class AlgebraicSurfaceProps(bpy.types.PropertyGroup):
         return surface_cache.surface_for(self)
 
 
-CLASSES = (AlgebraicSurfaceParam, AlgebraicSurfaceCoefficient, AlgebraicSurfaceLight, AlgebraicSurfaceProps)
+def _is_surface(_self, obj):
+    return obj.algebraic_surface.is_surface
+
+
+class AlgebraicBakeProps(bpy.types.PropertyGroup):
+    """On a mesh baked from a surface: where it came from and how, so it can be baked again."""
+
+    source: PointerProperty(
+        name="Surface", type=bpy.types.Object, poll=_is_surface,
+        description="The algebraic surface this mesh was baked from",
+    )  # fmt: skip
+    resolution: IntProperty(name="Resolution", default=128, min=4, max=1024,
+                            description="Lattice cells along the view volume's diameter")  # fmt: skip
+    solid: BoolProperty(name="Solid", description="The closed solid f <= 0 inside the volume, capped "
+                        "on the volume's boundary (watertight, for 3D printing)")  # fmt: skip
+    live: BoolProperty(
+        name="Live",
+        description="Rebuilt for every rendered frame (animated parameters render frame by frame); "
+        "hidden in the viewport, where the surface is ray-cast",
+    )
+    baked: StringProperty(options={"HIDDEN"}, description="What the mesh shows now")
+
+
+CLASSES = (
+    AlgebraicSurfaceParam,
+    AlgebraicSurfaceCoefficient,
+    AlgebraicSurfaceLight,
+    AlgebraicSurfaceProps,
+    AlgebraicBakeProps,
+)
 
 
 def register_properties():
     bpy.types.Object.algebraic_surface = bpy.props.PointerProperty(type=AlgebraicSurfaceProps)
+    bpy.types.Object.algebraic_bake = bpy.props.PointerProperty(type=AlgebraicBakeProps)
 
 
 def unregister_properties():
+    del bpy.types.Object.algebraic_bake
     del bpy.types.Object.algebraic_surface

@@ -3,13 +3,14 @@
 import bpy
 from bpy.app.handlers import persistent
 
-from . import drawing, jsurf_io, operators, properties, surface_cache, ui
+from . import drawing, jsurf_io, live, operators, properties, surface_cache, ui
 
 CLASSES = properties.CLASSES + operators.CLASSES + jsurf_io.CLASSES + ui.CLASSES
 MENUS = (
     ("VIEW3D_MT_add", ui.add_menu),
     ("TOPBAR_MT_file_import", jsurf_io.menu_import),
     ("TOPBAR_MT_file_export", jsurf_io.menu_export),
+    ("VIEW3D_MT_object_convert", operators.menu_convert),
 )
 
 _draw_handle = None
@@ -35,6 +36,7 @@ def register():
         getattr(bpy.types, menu).append(func)
     if _on_load not in bpy.app.handlers.load_post:
         bpy.app.handlers.load_post.append(_on_load)
+    live.register()
     if _draw_handle is None:
         _draw_handle = bpy.types.SpaceView3D.draw_handler_add(drawing.draw_handler, (), "WINDOW", "POST_VIEW")
 
@@ -46,6 +48,7 @@ def unregister():
         _draw_handle = None
     if _on_load in bpy.app.handlers.load_post:
         bpy.app.handlers.load_post.remove(_on_load)
+    live.unregister()
     for menu, func in MENUS:
         getattr(bpy.types, menu).remove(func)
     properties.unregister_properties()

@@ -4,7 +4,7 @@ import bpy
 
 from ..core import presets
 from ..shadergen import generator
-from . import drawing
+from . import drawing, mesh_bake
 
 
 def _groups():
@@ -209,6 +209,24 @@ class VIEW3D_PT_algebraic_surface_effects(_Panel, bpy.types.Panel):
         wrapped_label(box, "Transparency: X-ray, or a front colour alpha below 1", context)
 
 
+class VIEW3D_PT_algebraic_surface_mesh(_Panel, bpy.types.Panel):
+    bl_label = "Mesh"
+    bl_parent_id = "VIEW3D_PT_algebraic_surface"
+    bl_options = {"DEFAULT_CLOSED"}
+
+    def draw(self, context):
+        obj = _surface(context)
+        layout = self.layout
+        baked = mesh_bake.baked_objects(obj)
+        col = layout.column(align=True)
+        for mesh_obj in baked:
+            link = mesh_obj.algebraic_bake
+            kind = ("live, " if link.live else "") + ("solid" if link.solid else "open")
+            info_row(col, mesh_obj.name, f"{kind}, {link.resolution}")
+        text = "Bake Again" if baked else "Bake to Mesh"
+        layout.operator("object.algebraic_surface_to_mesh", text=text, icon="MESH_DATA")
+
+
 class ALGEBRAIC_UL_coefficients(bpy.types.UIList):
     def draw_item(self, context, layout, data, item, icon, active_data, active_propname, index=0):
         layout.label(text=f"x^{item.i} y^{item.j} z^{item.k}")
@@ -239,4 +257,5 @@ CLASSES = (
     VIEW3D_PT_algebraic_surface_look,
     VIEW3D_PT_algebraic_surface_effects,
     VIEW3D_PT_algebraic_surface_coefficients,
+    VIEW3D_PT_algebraic_surface_mesh,
 )

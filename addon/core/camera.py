@@ -1,4 +1,4 @@
-"""The contract's camera (shared/contract.md, "Camera") and view-volume clipping, in float64."""
+"""The contract's camera (docs/interface.md, "render") and view-volume clipping, in float64."""
 
 import math
 from dataclasses import dataclass

@@ -1,4 +1,4 @@
-"""Equation syntax of the SURFER/jsurf gallery (see shared/contract.md, "Equation syntax").
+"""Equation syntax of the SURFER/jsurf gallery (docs/interface.md, "Equation syntax").
 
 Parses text into a small AST without ever evaluating user text as Python. Work is bounded
 before it is done: source length, nesting depth and node count while parsing, then the total

@@ -335,3 +335,42 @@ def evaluate(poly_array, points):
             inner_y = inner_y * y + inner_z
         result = result * x + inner_y
     return result
+
+
+def value_and_gradient(poly_array, points, gradient=True):
+    """f (N,) and grad f (N, 3) (None unless gradient) at points (N, 3), float64, visiting only
+    the nonzero coefficients: f = sum_i x^i A_i(y, z), A_i = sum_j y^j B_ij(z),
+    B_ij = sum_k c_ijk z^k, from tables of powers; the derivatives follow term by term
+    (d/dx x^i = i x^(i-1)). Symmetric record surfaces have few nonzero terms (Sarti's dodecic
+    84 of 455), where this is several times faster than Horner."""
+    points = np.asarray(points, dtype=float)
+    c = np.asarray(poly_array, float)
+    d = c.shape[0] - 1
+    powers = [[np.ones(len(points))] for _ in range(3)]
+    for axis in range(3):
+        for _ in range(d):
+            powers[axis].append(powers[axis][-1] * points[:, axis])
+    px, py, pz = powers
+    zero = np.zeros(len(points))
+    f = zero.copy()
+    fx, fy, fz = (zero.copy() for _ in range(3)) if gradient else (None, None, None)
+    for i in np.unique(np.nonzero(c)[0]):
+        a, ay, az = zero.copy(), zero.copy(), zero.copy()
+        for j in np.unique(np.nonzero(c[i])[0]):
+            b, bz = zero.copy(), zero.copy()
+            for k in np.nonzero(c[i, j])[0]:
+                b += c[i, j, k] * pz[k]
+                if gradient and k:
+                    bz += (k * c[i, j, k]) * pz[k - 1]
+            a += py[j] * b
+            if gradient:
+                if j:
+                    ay += j * py[j - 1] * b
+                az += py[j] * bz
+        f += px[i] * a
+        if gradient:
+            if i:
+                fx += i * px[i - 1] * a
+            fy += px[i] * ay
+            fz += px[i] * az
+    return f, (np.stack([fx, fy, fz], axis=-1) if gradient else None)

@@ -7,6 +7,8 @@ merged. This checks the facts the presets claim (node counts) instead of copying
 
 import numpy as np
 
+from .threads import split_rows
+
 
 def _power_tables(points, d):
     x, y, z = points[:, 0], points[:, 1], points[:, 2]
@@ -67,26 +69,48 @@ def _random_points(count, radius, clip, rng):
 def singular_points(c, radius, clip="sphere", starts=20000, iterations=60, seed=1):
     """Distinct real singular points (M, 3) of f = 0 with |p| <= radius (or the box)."""
     rng = np.random.default_rng(seed)
-    pts = _random_points(starts, radius, clip, rng)
+    return refine(c, radius, clip, _random_points(starts, radius, clip, rng), iterations)
+
+
+def refine(c, radius, clip, starts, iterations=60, tolerance=1e-9):
+    """Singular points (M, 3) that Newton on grad f = 0 reaches from the starts (N, 3), the
+    starts shared among the CPU's cores; f and grad f must vanish to tolerance times the size
+    of their terms there."""
+    starts = np.asarray(starts, float).reshape(-1, 3)
+    reached = split_rows(lambda s: _newton(c, radius, clip, s, iterations, tolerance), starts, minimum=2000)
+    return _dedupe(reached, 1e-6 * radius)
+
+
+def _newton(c, radius, clip, starts, iterations, tolerance):
+    """The points Newton on grad f = 0 converges to where f vanishes too (with repeats); points
+    stop moving once their step is below 1e-15 radius."""
+    pts = starts.copy()
+    active = np.arange(len(pts))
     for _ in range(iterations):
-        _, g, h = value_gradient_hessian(c, pts)
+        _, g, h = value_gradient_hessian(c, pts[active])
         with np.errstate(all="ignore"):
             step = (np.linalg.pinv(h, rcond=1e-12) @ g[..., None])[..., 0]  # rank-deficient: lines
         step = np.where(np.isfinite(step), step, 0.0)
         limit = 0.25 * radius
-        scale = np.minimum(1.0, limit / np.maximum(np.linalg.norm(step, axis=1), 1e-300))
-        pts = pts - step * scale[:, None]
-        keep = np.all(np.isfinite(pts), axis=1) & (np.linalg.norm(pts, axis=1) < 4 * radius)
-        pts = pts[keep]
+        size = np.linalg.norm(step, axis=1)
+        scale = np.minimum(1.0, limit / np.maximum(size, 1e-300))
+        pts[active] -= step * scale[:, None]
+        moved = pts[active]
+        lost = ~np.all(np.isfinite(moved), axis=1) | (np.linalg.norm(moved, axis=1) >= 4 * radius)
+        pts[active[lost]] = np.nan
+        active = active[~lost & (size > 1e-15 * radius)]
+        if not len(active):
+            break
+    pts = pts[np.all(np.isfinite(pts), axis=1)]
     f, g, _ = value_gradient_hessian(c, pts)
     size = value_gradient_hessian(np.abs(c), np.abs(pts))[0]  # sum of |terms|: the float64 scale
-    tol = 1e-9 * np.maximum(size, 1e-300)
+    tol = tolerance * np.maximum(size, 1e-300)
     ok = (
         (np.abs(f) <= tol)
         & (np.linalg.norm(g, axis=1) <= tol * (1 + 1 / radius))
         & _inside(pts, radius, clip)
     )
-    return _dedupe(pts[ok], 1e-6 * radius)
+    return pts[ok]
 
 
 def _dedupe(points, tol):

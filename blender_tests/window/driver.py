@@ -280,6 +280,69 @@ class Driver:
         bpy.ops.wm.quit_blender()
 
 
+def baked_meshes():
+    return [o for o in bpy.data.objects if o.type == "MESH" and o.algebraic_bake.source]
+
+
+def bake_steps(driver):
+    """Object → Convert → Algebraic Surface to Mesh as a user runs it: invoked from the viewport
+    (modal, progress in the status bar), cancelled with Esc while it runs, run to the end, then
+    undone. What each step leaves behind goes into the manifest's "bake"."""
+    log = driver.manifest.setdefault("bake", {})
+    names = (driver.surface.name, driver.cube.name)
+
+    def invoke(resolution):
+        def setup():
+            for obj in bpy.context.view_layer.objects.selected:
+                obj.select_set(False)
+            driver.surface.select_set(True)
+            bpy.context.view_layer.objects.active = driver.surface
+            window, area = view3d()
+            region = next(r for r in area.regions if r.type == "WINDOW")
+            with bpy.context.temp_override(window=window, area=area, region=region):
+                bpy.ops.ed.undo_push(message="before baking")
+                log.setdefault("invoked", []).append(
+                    sorted(bpy.ops.object.algebraic_surface_to_mesh("INVOKE_DEFAULT", resolution=resolution))
+                )
+
+        return setup
+
+    class Escape:
+        def __init__(self):
+            self.pressed = False
+
+        def __call__(self):
+            window, _ = view3d()
+            if not self.pressed:
+                log["meshes_while_running"] = len(baked_meshes())
+                window.event_simulate(type="ESC", value="PRESS")
+                window.event_simulate(type="ESC", value="RELEASE")
+                self.pressed = True
+                return False
+            log["meshes_after_esc"] = len(baked_meshes())
+            return True
+
+    def finished():
+        meshes = baked_meshes()
+        if meshes:
+            log["faces_after_finish"] = len(meshes[0].data.polygons)
+        return bool(meshes)
+
+    def undo():
+        window, area = view3d()
+        with bpy.context.temp_override(window=window, area=area):
+            bpy.ops.ed.undo()
+
+    def after_undo():
+        driver.surface, driver.cube = (bpy.data.objects[n] for n in names)  # undo reloads the data
+        log["meshes_after_undo"] = len(baked_meshes())
+        return True
+
+    driver.shot("bake_cancel", invoke(220), "bake", ready=Escape())
+    driver.shot("bake_finish", invoke(40), "bake", ready=finished)
+    driver.shot("bake_undo", undo, "bake", ready=after_undo)
+
+
 def main():
     driver = Driver()
     driver.manifest["loaded"] = load_addon()
@@ -352,6 +415,7 @@ def main():
         scroll(-40)()
         bpy.context.active_object.algebraic_surface.equation = "(x^2+y^2+z^2-mu^2)^2-lambda*(x+"
 
+    bake_steps(driver)
     driver.shot("panel_top", panel, "panel", ready=PanelTab())
     driver.shot("panel_bottom", scroll(40), "panel")
     driver.shot("panel_error", bad_equation, "panel")

@@ -1,0 +1,156 @@
+"""A baked surface in Blender: the core's exact mesh written into a mesh datablock, its material,
+its link to the surface it came from, and the surface at a given frame (for live renders)."""
+
+import hashlib
+
+import bpy
+import numpy as np
+
+from ..core.surface import Surface
+
+MESH_SUFFIX = " Mesh"
+
+
+def write_mesh(me, mesh):
+    """Replace me's geometry by the core Mesh: triangles, smooth shading, per-corner normals from
+    the exact gradient, material 0 on the surface and 1 on the cap."""
+    me.clear_geometry()
+    n_vertices, n_faces = len(mesh.vertices), len(mesh.triangles)
+    me.vertices.add(n_vertices)
+    me.vertices.foreach_set("co", mesh.vertices.astype(np.float32).ravel())
+    me.loops.add(3 * n_faces)
+    me.loops.foreach_set("vertex_index", mesh.triangles.astype(np.int32).ravel())
+    me.polygons.add(n_faces)
+    me.polygons.foreach_set("loop_start", np.arange(0, 3 * n_faces, 3, dtype=np.int32))
+    if bpy.app.version < (4, 0, 0):
+        me.polygons.foreach_set("loop_total", np.full(n_faces, 3, np.int32))
+    me.polygons.foreach_set("material_index", mesh.cap.astype(np.int32))
+    me.polygons.foreach_set("use_smooth", np.ones(n_faces, bool))
+    me.update(calc_edges=True)
+    if hasattr(me, "use_auto_smooth"):  # before 4.1 custom normals need auto smooth
+        me.use_auto_smooth = True
+    me.normals_split_custom_set(mesh.normals.reshape(-1, 3).tolist())
+
+
+def _material(name, base, back=None):
+    mat = bpy.data.materials.get(name) or bpy.data.materials.new(name)
+    mat.diffuse_color = base  # Workbench and the Solid viewport
+    if getattr(mat, "node_tree", None) is None:
+        mat.use_nodes = True
+    nodes, links = mat.node_tree.nodes, mat.node_tree.links
+    bsdf = next(n for n in nodes if n.type == "BSDF_PRINCIPLED")
+    for node in [n for n in nodes if n.name.startswith("Algebraic")]:
+        nodes.remove(node)
+    if back is None:
+        bsdf.inputs["Base Color"].default_value = base
+        return mat
+    geometry = nodes.new("ShaderNodeNewGeometry")
+    geometry.name = "Algebraic Backfacing"
+    mix = nodes.new("ShaderNodeMix")
+    mix.name = "Algebraic Front/Back"
+    mix.data_type = "RGBA"
+    colour = {s.name: s for s in mix.inputs if s.type == "RGBA"}  # the Mix node has A, B of each type
+    colour["A"].default_value, colour["B"].default_value = base, back
+    factor = next(s for s in mix.inputs if s.name == "Factor" and s.type == "VALUE")
+    links.new(geometry.outputs["Backfacing"], factor)
+    links.new(next(s for s in mix.outputs if s.type == "RGBA"), bsdf.inputs["Base Color"])
+    geometry.location, mix.location = (
+        (bsdf.location.x - 400, bsdf.location.y),
+        (bsdf.location.x - 200, bsdf.location.y),
+    )
+    return mat
+
+
+def set_materials(obj, source):
+    """The surface's front and back colours (the back where the face looks away: Backfacing) and
+    its cap colour on the volume's boundary."""
+    props = source.algebraic_surface
+    front, back = tuple(props.front_color), tuple(props.back_color)
+    surface_mat = _material(f"{source.name} Surface", front, back if props.two_sided else None)
+    cap_mat = _material(f"{source.name} Cap", tuple(props.cap_color))
+    me = obj.data
+    me.materials.clear()
+    me.materials.append(surface_mat)
+    me.materials.append(cap_mat)
+
+
+def baked_objects(source):
+    """The mesh objects baked from this surface."""
+    return [o for o in bpy.data.objects if o.type == "MESH" and o.algebraic_bake.source == source]
+
+
+def digest(surface):
+    """What a baked mesh depends on, stable across sessions (stored in the .blend)."""
+    data = surface.monomials.tobytes() + repr((surface.radius, surface.clip)).encode()
+    return hashlib.sha1(data).hexdigest()
+
+
+def store(context, source, surface, mesh, resolution, solid, live, target=None):
+    """Write the mesh into target (a mesh object baked from source) or a new object beside the
+    surface; returns the object."""
+    if target is None:
+        me = bpy.data.meshes.new(source.name + MESH_SUFFIX)
+        target = bpy.data.objects.new(source.name + MESH_SUFFIX, me)
+        for collection in source.users_collection or (context.collection,):
+            collection.objects.link(target)
+    set_materials(target, source)  # first: clearing the slots resets the faces' indices
+    write_mesh(target.data, mesh)
+    link = target.algebraic_bake
+    link.source, link.resolution, link.solid, link.live = source, resolution, solid, live
+    link.baked = f"{digest(surface)} {resolution} {int(solid)}"
+    set_live(target, source, live)
+    return target
+
+
+def set_live(target, source, live):
+    """Live: parented to the surface (it follows the surface's transform), hidden and unselectable
+    in the viewport, where the ray caster draws the surface; rendered. Otherwise a plain object
+    where the surface is."""
+    world = source.matrix_world.copy()
+    if live:
+        target.parent = source
+        target.matrix_parent_inverse.identity()
+        target.matrix_basis.identity()
+    else:
+        if target.parent == source:
+            target.parent = None
+        target.matrix_world = world
+    target.hide_viewport = live
+    target.hide_select = live
+    target.hide_render = False
+
+
+def fcurves(obj):
+    """{(data_path, index): F-curve} of the object's action (legacy and slotted actions)."""
+    anim = obj.animation_data
+    if anim is None or anim.action is None:
+        return {}
+    action = anim.action
+    if hasattr(action, "fcurves"):
+        curves = action.fcurves
+    else:
+        from bpy_extras import anim_utils
+
+        bag = anim_utils.action_get_channelbag_for_slot(action, anim.action_slot)
+        curves = bag.fcurves if bag else ()
+    return {(c.data_path, c.array_index): c for c in curves}
+
+
+def surface_at_frame(source, frame):
+    """The core Surface of source with its keyframed values at frame (what the ray caster shows
+    when the frame is played); the render depsgraph has not evaluated them when render_pre runs."""
+    props = source.algebraic_surface
+    curves = fcurves(source)
+
+    def value(owner, attr):
+        curve = curves.get((owner.path_from_id(attr), 0))
+        return curve.evaluate(frame) if curve else getattr(owner, attr)
+
+    radius, clip = value(props, "radius"), props.clip.lower()
+    if props.use_coefficients:
+        d = max((c.i + c.j + c.k for c in props.coefficients), default=0)
+        mono = np.zeros((d + 1,) * 3)
+        for c in props.coefficients:
+            mono[c.i, c.j, c.k] += value(c, "value")
+        return Surface("", {}, radius, clip, monomials=mono)
+    return Surface(props.valid_equation, {p.name: value(p, "value") for p in props.params}, radius, clip)

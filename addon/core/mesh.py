@@ -1,0 +1,176 @@
+"""The exact surface as a triangle mesh (float64): what F12, exporters and 3D printers see.
+
+Steps (``bake_steps`` yields its progress, so a host can show it and cancel between steps):
+1. marching tetrahedra on an N-cell lattice over the cube, mapped into the volume, with the
+   hull test skipping blocks where f has one sign (polygonize.py); with ``solid`` the cap on the
+   volume's boundary where f < 0, sharing the surface's crossings (watertight);
+2. every crossing moved onto f = 0 by Newton along the gradient, those on the boundary held on
+   it (project.py), so every vertex is on f = 0 or on the boundary;
+3. each isolated singular point made a vertex where its sheets meet (nodes.py);
+4. normals from the exact gradient (surface) and the boundary's normal (cap), per corner.
+"""
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .nodes import find_singular, join
+from .parser import EquationError
+from .polygonize import polygonize_steps, run
+from .polynomial import value_and_gradient
+from .project import project
+from .threads import split_rows
+from .volume_map import to_volume
+
+MIN_RESOLUTION, MAX_RESOLUTION = 4, 1024
+PROJECT_CHUNK = 200_000
+
+
+@dataclass
+class Mesh:
+    """Vertices (V, 3) in world coordinates, triangles (T, 3) counter-clockwise seen from f > 0
+    (outward for the solid f <= 0), unit normals per corner (T, 3, 3), cap flags (T,) for the
+    triangles on the volume's boundary, and the singular points' vertex indices."""
+
+    vertices: np.ndarray
+    triangles: np.ndarray
+    normals: np.ndarray
+    cap: np.ndarray
+    nodes: np.ndarray
+    stats: dict = field(default_factory=dict)
+
+
+def check_resolution(resolution):
+    if not (isinstance(resolution, (int, np.integer)) and MIN_RESOLUTION <= resolution <= MAX_RESOLUTION):
+        raise ValueError(
+            f"resolution must be a whole number from {MIN_RESOLUTION} to {MAX_RESOLUTION}, not {resolution!r}"
+        )
+    return int(resolution)
+
+
+def _scaled(steps, lo, hi):
+    while True:
+        try:
+            p = next(steps)
+        except StopIteration as done:
+            return done.value
+        yield lo + (hi - lo) * p
+
+
+def bake_steps(surface, resolution, solid=False, hull=True):
+    """Generator: yields progress in [0, 1], returns the Mesh of the surface in its volume."""
+    n = check_resolution(resolution)
+    start = time.perf_counter()
+    mono, clip = surface.normalized_monomials(), surface.clip
+    clock = _Clock()
+    raw, _, stats = yield from _scaled(polygonize_steps(mono, n, clip, solid, hull), 0.0, 0.6)
+    clock("polygonize")
+    if not len(raw.triangles):
+        raise EquationError("the surface does not meet the view volume: there is nothing to mesh")
+    cell = 2.0 / n
+    q = to_volume(raw.u, clip)
+    moving = np.nonzero(raw.edge[:, 0] != raw.edge[:, 1])[0]  # crossings; the rest: the cap's lattice points
+    boundary = np.any(np.abs(raw.u[moving]) == 1.0, axis=1)
+    grad = np.zeros_like(q)
+    for s in range(0, len(moving), PROJECT_CHUNK):
+        part = moving[s : s + PROJECT_CHUNK]
+        q[part], grad[part] = split_rows(
+            lambda p, b: project(mono, p, b, clip, cell), q[part], boundary[s : s + PROJECT_CHUNK]
+        )
+        yield 0.6 + 0.25 * min(1.0, (s + PROJECT_CHUNK) / len(moving))
+    clock("project")
+    points = find_singular(mono, q[moving], grad[moving], clip, cell)
+    clock("singular points")
+    yield 0.9
+    q, triangles, cap, nodes, skipped = join(mono, q, raw.triangles, raw.cap, points, cell, clip)
+    clock("join")
+    grad = np.concatenate([grad, np.zeros((len(q) - len(grad), 3))])
+    triangles, cap = _drop_degenerate(triangles, cap)
+    q, triangles, nodes, grad = _compact(q, triangles, nodes, grad)
+    normals = corner_normals(q, grad, triangles, cap, nodes, clip)
+    on_surface = np.ones(len(q), bool)
+    on_surface[np.unique(triangles[cap])] = False
+    on_surface[nodes] = False
+    with np.errstate(divide="ignore", invalid="ignore"):
+        value = split_rows(lambda p: value_and_gradient(mono, p, False)[0], q[on_surface])
+        far = np.abs(value) / np.linalg.norm(grad[on_surface], axis=1)
+    clock("normals")
+    stats.update(
+        resolution=n,
+        solid=bool(solid),
+        hull=bool(hull),
+        vertices=int(len(q)),
+        faces=int(len(triangles)),
+        singular_points_found=int(len(points)),
+        singular_points_joined=int(len(nodes)),
+        singular_points_left=int(skipped),
+        max_distance=float(np.max(far, initial=0.0)) * surface.radius,
+        seconds=time.perf_counter() - start,
+        seconds_by_step=clock.seconds,
+    )
+    yield 1.0
+    return Mesh(q * surface.radius, triangles.astype(np.int32), normals.astype(np.float32), cap, nodes, stats)
+
+
+class _Clock:
+    def __init__(self):
+        self.seconds, self.last = {}, time.perf_counter()
+
+    def __call__(self, step):
+        now = time.perf_counter()
+        self.seconds[step] = round(now - self.last, 3)
+        self.last = now
+
+
+def bake(surface, resolution, solid=False, hull=True):
+    return run(bake_steps(surface, resolution, solid, hull))
+
+
+def _drop_degenerate(triangles, cap):
+    """Triangles with a repeated vertex (a crossing exactly at a lattice point) carry no area."""
+    ok = (
+        (triangles[:, 0] != triangles[:, 1])
+        & (triangles[:, 1] != triangles[:, 2])
+        & (triangles[:, 0] != triangles[:, 2])
+    )
+    return triangles[ok], cap[ok]
+
+
+def _compact(q, triangles, nodes, grad):
+    used = np.zeros(len(q), bool)
+    used[triangles.ravel()] = True
+    index = np.cumsum(used) - 1
+    return q[used], index[triangles], index[nodes], grad[used]
+
+
+def corner_normals(q, grad, triangles, cap, nodes, clip):
+    """Per corner: grad f / |grad f| on the surface, the boundary's outward normal on the cap,
+    the face's normal at a singular point (the cone's apex has no tangent plane)."""
+    length = np.linalg.norm(grad, axis=1, keepdims=True)
+    bad_vertex = (length[:, 0] == 0) | ~np.isfinite(length[:, 0])
+    bad_vertex[nodes] = True
+    vertex = grad / np.where(bad_vertex[:, None], 1.0, length)
+    out = vertex[triangles]
+    if cap.any():
+        corners = q[triangles[cap]]
+        if clip == "box":
+            # the face's outward axis: the coordinate all three corners hold at +-1
+            held = np.all(np.abs(corners) == 1.0, axis=1)
+            axis = np.argmax(held, axis=1)
+            outward = np.zeros((len(corners), 3))
+            outward[np.arange(len(axis)), axis] = np.sign(corners[np.arange(len(axis)), 0, axis])
+            out[cap] = outward[:, None, :]
+        else:
+            out[cap] = corners / np.linalg.norm(corners, axis=2, keepdims=True)
+    special = np.nonzero(bad_vertex[triangles].any(axis=1) & ~cap)[0]
+    if len(special):
+        p = q[triangles[special]]
+        face = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+        with np.errstate(invalid="ignore", divide="ignore"):
+            face = np.nan_to_num(face / np.linalg.norm(face, axis=1, keepdims=True))
+        corner_bad = bad_vertex[triangles[special]]
+        block = out[special]
+        block[corner_bad] = np.repeat(face[:, None, :], 3, axis=1)[corner_bad]
+        out[special] = block
+    return out

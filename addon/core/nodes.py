@@ -1,0 +1,171 @@
+"""Singular points as mesh vertices: cones meet in one point.
+
+Near a node the lattice cannot tell the two nappes of the cone apart (the piecewise-linear zero
+set shows a thin tube or a gap there). The mesher therefore finds the singular points themselves
+(Newton on grad f = 0, singular.refine, started from the vertices where |grad f| is least), cuts
+out the triangles within ``r`` of each, and joins each rim left behind (one per sheet through the
+point) to the point by a fan of triangles. A rim is joined only when it is a closed loop and the
+segment from the point to each rim vertex runs along the surface (its midpoint within r/5 of
+f = 0): the tangent cone at a node is made of lines through it, a sheet passing by is not.
+"""
+
+import numpy as np
+
+from .project import distance
+from .singular import refine
+
+SEED_CELL = 1 / 48  # one seed per box of this side (in R), whatever the resolution
+# f and grad f below this share of their terms' sizes: a node, also where a parameter is a
+# float32 (Blender's properties) away from the record value and the node has opened into a neck
+# of width ~sqrt(1e-8) R, far below any lattice cell.
+NEAR_SINGULAR = 1e-6
+RIM_CELLS = 3.0  # r in lattice cells
+MIN_RIM_CELLS = 1.5
+RETRY_SHARES = (1.0, 0.75, 0.55)  # of the largest radius: a smaller cut where a rim is pinched
+MIDPOINT_SHARE = 0.2
+
+
+def find_singular(mono, q, grad, clip, cell):
+    """Singular points (M, 3) in q: Newton on grad f = 0 (singular.refine) from the vertex of
+    least |grad f| in each box of side SEED_CELL (or two cells, if larger). A node is where
+    |grad f| falls to 0, so its box's least is beside it; a global threshold would not do, as
+    |grad f| spans orders of magnitude across the volume at high degree."""
+    box = max(2 * cell, SEED_CELL)
+    cells = np.floor(q / box).astype(np.int64) + (1 << 20)
+    keys = (cells[:, 0] << 42) | (cells[:, 1] << 21) | cells[:, 2]
+    order = np.lexsort((np.linalg.norm(grad, axis=1), keys))
+    first = order[np.concatenate([[True], keys[order][1:] != keys[order][:-1]])]
+    return refine(mono, 1.0, clip, q[first], iterations=30, tolerance=NEAR_SINGULAR)
+
+
+class _VertexGrid:
+    """Vertices bucketed in cubes of side r, for the ones within r of a point."""
+
+    def __init__(self, q, r):
+        self.q, self.r = q, r
+        cells = np.floor(q / r).astype(np.int64)
+        self.keys = self._key(cells)
+        self.order = np.argsort(self.keys)
+        self.sorted = self.keys[self.order]
+
+    @staticmethod
+    def _key(cells):
+        c = cells + (1 << 20)
+        return (c[..., 0] << 42) | (c[..., 1] << 21) | c[..., 2]
+
+    def near(self, p, radius):
+        """Indices of the vertices within radius (<= r) of p."""
+        base = np.floor(p / self.r).astype(np.int64)
+        offsets = np.stack(np.meshgrid([-1, 0, 1], [-1, 0, 1], [-1, 0, 1], indexing="ij"), -1).reshape(-1, 3)
+        keys = self._key(base + offsets)
+        lo, hi = np.searchsorted(self.sorted, keys), np.searchsorted(self.sorted, keys, side="right")
+        idx = np.concatenate([self.order[a:b] for a, b in zip(lo, hi, strict=True)])
+        return idx[np.sum((self.q[idx] - p) ** 2, axis=1) <= radius**2]
+
+
+def _incidence(triangles, count):
+    corners = triangles.ravel()
+    order = np.argsort(corners, kind="stable")
+    starts = np.searchsorted(corners[order], np.arange(count + 1))
+    return order // 3, starts
+
+
+def _rims(removed):
+    """Closed loops of the directed edges that the removed triangles share with kept ones (edges
+    used once among the removed), or None where they do not chain into simple loops."""
+    edges = np.concatenate([removed[:, [0, 1]], removed[:, [1, 2]], removed[:, [2, 0]]])
+    undirected = np.sort(edges, axis=1).astype(np.int64)
+    _, inverse, counts = np.unique(
+        undirected[:, 0] << 32 | undirected[:, 1], return_inverse=True, return_counts=True
+    )
+    rim = edges[counts[inverse] == 1]
+    nxt = {}
+    for a, b in rim:
+        if a in nxt:
+            return None, rim
+        nxt[int(a)] = int(b)
+    loops, seen = [], set()
+    for start in nxt:
+        if start in seen:
+            continue
+        loop, v = [], start
+        while v not in seen:
+            seen.add(v)
+            loop.append(v)
+            v = nxt.get(v)
+            if v is None:
+                return None, rim
+        if v != start:
+            return None, rim
+        loops.append(loop)
+    return loops, rim
+
+
+def join(mono, q, triangles, cap, points, cell, clip):
+    """Make each isolated singular point a vertex joined to its sheets. Returns the new vertices
+    (q with the points appended), triangles, cap flags, the points' vertex indices, and a count of
+    the points left alone (clustered, at the boundary, or rims that are not the node's cones)."""
+    grid = _VertexGrid(q, RIM_CELLS * cell)
+    tri_of, starts = _incidence(triangles, len(q))
+    drop, added, node_ids, node_points, skipped = [], [], [], [], 0
+    taken = np.zeros(len(triangles), bool)  # cut out for a node already: balls' triangles may touch
+    for n, s in enumerate(points):
+        limit = _rim_radius(s, np.delete(points, n, axis=0), clip, cell)
+        cut = None
+        for r in (limit * f for f in RETRY_SHARES if limit * f >= MIN_RIM_CELLS * cell):
+            cut = _cut(mono, s, r, q, triangles, cap, taken, grid, tri_of, starts)
+            if cut is not None:
+                break
+        if cut is None:
+            skipped += 1
+            continue
+        tris, rim = cut
+        taken[tris] = True
+        node = len(q) + len(node_ids)
+        drop.append(tris)
+        added.append(np.column_stack([rim[:, 0], rim[:, 1], np.full(len(rim), node)]))
+        node_ids.append(node)
+        node_points.append(s)
+    keep = np.ones(len(triangles), bool)
+    if drop:
+        keep[np.concatenate(drop)] = False
+    new = np.concatenate(added) if added else np.zeros((0, 3), int)
+    vertices = np.concatenate([q, np.reshape(node_points, (-1, 3))])
+    out_tris = np.concatenate([triangles[keep], new])
+    out_cap = np.concatenate([cap[keep], np.zeros(len(new), bool)])
+    return vertices, out_tris, out_cap, np.array(node_ids, int), skipped
+
+
+def _cut(mono, s, r, q, triangles, cap, taken, grid, tri_of, starts):
+    """The triangles within r of s and the rim they leave (directed edges), or None where the
+    rim is not made of closed loops swept by lines through s (or touches the cap or another
+    point's cut)."""
+    verts = grid.near(s, r)
+    if not len(verts):
+        return None
+    tris = np.unique(np.concatenate([tri_of[starts[v] : starts[v + 1]] for v in verts]))
+    if cap[tris].any() or taken[tris].any():
+        return None
+    loops, rim = _rims(triangles[tris])
+    if not loops or not _cones(mono, s, q, loops, r):
+        return None
+    return tris, rim
+
+
+def _rim_radius(s, others, clip, cell):
+    """RIM_CELLS cells, less where another singular point or the boundary is nearer (the cut-out
+    balls stay apart and inside); under MIN_RIM_CELLS the point is left alone."""
+    gap = 1.0 - (np.max(np.abs(s)) if clip == "box" else np.linalg.norm(s))
+    apart = np.min(np.linalg.norm(others - s, axis=1)) if len(others) else np.inf
+    return min(RIM_CELLS * cell, 0.4 * apart, gap / 1.25)
+
+
+def _cones(mono, s, q, loops, r):
+    """Every rim is swept by lines through s that lie on the surface (midpoint test)."""
+    for loop in loops:
+        if len(loop) < 3:
+            return False
+        mid = 0.5 * (q[loop] + s)
+        if np.max(distance(mono, mid)) > MIDPOINT_SHARE * r:
+            return False
+    return True

@@ -1,0 +1,422 @@
+"""Marching tetrahedra of f = 0 on a lattice over the cube [-1, 1]^3, mapped into the volume.
+
+The lattice has N cells a side. Each cell is cut into Freudenthal's six tetrahedra (the paths
+000 -> e_a -> e_a + e_b -> 111), which fit across neighbouring cells, so the piecewise-linear
+zero set is a closed manifold inside the cube: every crossing vertex is keyed by its lattice edge
+and shared by every tetrahedron around that edge. With ``solid`` the cube's faces where f < 0
+are added (the cap): they are faces of the boundary tetrahedra, so the crossings on them are the
+surface's own and the solid {f <= 0} is closed (watertight).
+
+Cells are visited only where the Bernstein form over their block can vanish (``hull``): the
+cube is split into blocks, blocks whose coefficients have one sign are dropped whole, the rest
+are split again down to LEAF cells, so the work follows the surface, not the volume.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .hull import may_vanish
+from .polynomial import value_and_gradient
+from .threads import pool, split_rows
+from .volume_map import image_bounds, to_volume
+
+LEAF = 8  # cells a side of the smallest block the hull test sees
+FIRST_BLOCKS = 4  # blocks a side at the first level
+CHUNK_CELLS = 200_000
+
+# Freudenthal's tetrahedra as cube-corner indices (corner = x + 2y + 4z).
+_PATHS = [(0, 1, 2), (0, 2, 1), (1, 0, 2), (1, 2, 0), (2, 0, 1), (2, 1, 0)]
+TETRAHEDRA = np.array(
+    [[0, 1 << a, (1 << a) | (1 << b), 7] for a, b, _ in _PATHS],
+    int,
+)
+CORNERS = np.array([[(c >> 0) & 1, (c >> 1) & 1, (c >> 2) & 1] for c in range(8)], int)
+TET_EDGES = np.array([(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)], int)
+
+
+def _edge(p, q):
+    return int(np.nonzero([(a == p and b == q) or (a == q and b == p) for a, b in TET_EDGES])[0][0])
+
+
+def _tet_table():
+    """For each of the 16 sign cases (bit n: vertex n has f < 0): up to two triangles as tet edges."""
+    table = []
+    for case in range(16):
+        neg = [n for n in range(4) if case >> n & 1]
+        pos = [n for n in range(4) if not case >> n & 1]
+        if len(neg) in (0, 4):
+            table.append([])
+        elif len(neg) in (1, 3):
+            lone, others = (neg[0], pos) if len(neg) == 1 else (pos[0], neg)
+            table.append([[_edge(lone, o) for o in others]])
+        else:
+            (a, b), (c, d) = neg, pos
+            ac, ad, bd, bc = _edge(a, c), _edge(a, d), _edge(b, d), _edge(b, c)
+            table.append([[ac, ad, bd], [ac, bd, bc]])
+    return table
+
+
+TET_TABLE = _tet_table()
+
+
+@dataclass
+class Lattice:
+    """N cells a side over [-1, 1]^3; a lattice point's id is i + (N+1) (j + (N+1) k)."""
+
+    n: int
+    clip: str
+
+    @property
+    def side(self):
+        return self.n + 1
+
+    @property
+    def points(self):
+        return self.side**3
+
+    def ids(self, ijk):
+        s = self.side
+        return ijk[..., 0] + s * (ijk[..., 1] + s * ijk[..., 2])
+
+    def ijk(self, ids):
+        s = self.side
+        return np.stack([ids % s, (ids // s) % s, ids // (s * s)], axis=-1)
+
+    def u(self, ijk):
+        """Cube coordinates; exactly +-1 on the faces."""
+        return -1.0 + 2.0 * np.asarray(ijk, float) / self.n
+
+
+def candidate_blocks(mono, lattice, hull=True):
+    """Leaf blocks (K, 2, 3) of cell indices [lo, hi) where f may vanish, and test counts."""
+    n = lattice.n
+    edges = np.unique(np.linspace(0, n, min(FIRST_BLOCKS, n) + 1).round().astype(int))
+    grid = np.stack(
+        np.meshgrid(range(len(edges) - 1), range(len(edges) - 1), range(len(edges) - 1), indexing="ij"), -1
+    )
+    grid = grid.reshape(-1, 3)
+    blocks = np.stack([edges[grid], edges[grid + 1]], axis=1)
+    leaves, tested = [], 0
+    while len(blocks):
+        if hull:
+            lo, hi = image_bounds(lattice.u(blocks[:, 0]), lattice.u(blocks[:, 1]), lattice.clip)
+            keep = may_vanish(mono, lo, hi)[0]
+            tested += len(blocks)
+            blocks = blocks[keep]
+        size = blocks[:, 1] - blocks[:, 0]
+        leaf = np.all(size <= LEAF, axis=1)
+        leaves.append(blocks[leaf])
+        blocks = _split(blocks[~leaf])
+    return np.concatenate(leaves) if leaves else np.zeros((0, 2, 3), int), tested
+
+
+def _split(blocks):
+    """Each block into up to 8 halves (axes longer than LEAF are halved)."""
+    if not len(blocks):
+        return blocks
+    lo, hi = blocks[:, 0], blocks[:, 1]
+    mid = np.where(hi - lo > LEAF, (lo + hi) // 2, hi)
+    out = []
+    for bits in range(8):
+        pick = np.array([(bits >> a) & 1 for a in range(3)], bool)
+        new_lo = np.where(pick, mid, lo)
+        new_hi = np.where(pick, hi, mid)
+        ok = np.all(new_hi > new_lo, axis=1)
+        out.append(np.stack([new_lo[ok], new_hi[ok]], axis=1))
+    return np.concatenate(out)
+
+
+def leaf_groups(blocks):
+    """The leaf blocks grouped by size: (size (3,), block lower corners (K, 3))."""
+    sizes = blocks[:, 1] - blocks[:, 0]
+    for size in np.unique(sizes, axis=0):
+        yield size, blocks[np.all(sizes == size, axis=1), 0]
+
+
+def block_values(mono, lattice, size, lower, parallel=True):
+    """f at each block's own lattice points: (K, sx+1, sy+1, sz+1). A point shared by two blocks
+    is evaluated twice, which costs less than finding it again."""
+    local = np.stack(np.meshgrid(*(np.arange(s + 1) for s in size), indexing="ij"), -1).reshape(-1, 3)
+    out = np.empty((len(lower), len(local)))
+    step = max(1, 400_000 // len(local))
+    for s in range(0, len(lower), step):
+        q = to_volume(lattice.u(lower[s : s + step, None, :] + local[None]), lattice.clip)
+        evaluate = split_rows if parallel else (lambda func, *arrays: func(*arrays))
+        out[s : s + step] = evaluate(
+            lambda p: value_and_gradient(mono, p, False)[0], q.reshape(-1, 3)
+        ).reshape(q.shape[:-1])
+    return out.reshape((len(lower),) + tuple(int(s) + 1 for s in size))
+
+
+def boundary_squares(mono, lattice):
+    """The cube's boundary squares: corner ids (S, 4) in the order A, B, C, D (the diagonal A-C
+    is the Freudenthal one), f at the corners (S, 4), each square's outward axis and side (+-1)."""
+    n = lattice.n
+    j, k = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
+    j, k = j.ravel(), k.ravel()
+    squares, values, axes, sides = [], [], [], []
+    for a in range(3):
+        b, c = [x for x in range(3) if x != a]
+        for side, plane in ((-1, 0), (1, n)):
+            face = np.zeros((n + 1, n + 1, 3), int)
+            face[..., a] = plane
+            face[..., b], face[..., c] = np.meshgrid(np.arange(n + 1), np.arange(n + 1), indexing="ij")
+            f = value_and_gradient(mono, to_volume(lattice.u(face), lattice.clip).reshape(-1, 3), False)[
+                0
+            ].reshape(n + 1, n + 1)
+            corners = [(j + dj, k + dk) for dj, dk in ((0, 0), (1, 0), (1, 1), (0, 1))]
+            squares.append(np.stack([lattice.ids(face[cj, ck]) for cj, ck in corners], axis=1))
+            values.append(np.stack([f[cj, ck] for cj, ck in corners], axis=1))
+            axes.append(np.full(len(j), a))
+            sides.append(np.full(len(j), side))
+    return np.concatenate(squares), np.concatenate(values), np.concatenate(axes), np.concatenate(sides)
+
+
+@dataclass
+class RawMesh:
+    """Marching-tetrahedra output before projection: cube coordinates u of each vertex, the
+    lattice edge (a, b) it lies on (a == b: a lattice point of the cap), triangles, and which
+    triangles are the cap."""
+
+    u: np.ndarray
+    edge: np.ndarray
+    triangles: np.ndarray
+    cap: np.ndarray
+
+
+@dataclass
+class _Part:
+    """One chunk's vertices (sorted unique keys), triangles indexing them, cap flags."""
+
+    keys: np.ndarray
+    u: np.ndarray
+    edges: np.ndarray
+    triangles: np.ndarray
+    cap: np.ndarray
+
+
+class _Builder:
+    def __init__(self, lattice):
+        self.lattice = lattice
+        self.keys, self.u, self.edges = [], [], []
+        self.tris, self.cap = [], []
+        self.count = 0
+
+    def crossings(self, a, b, fa, fb):
+        """Corner slots for the crossings of lattice edges (a, b) (arrays), f(a) and f(b) of opposite sign."""
+        t = fa / (fa - fb)
+        lat = self.lattice
+        ua, ub = lat.u(lat.ijk(a)), lat.u(lat.ijk(b))
+        u = ua + t[:, None] * (ub - ua)
+        lo, hi = np.minimum(a, b), np.maximum(a, b)
+        return self._add(lo * lat.points + hi, u, np.stack([lo, hi], 1))
+
+    def lattice_points(self, ids):
+        lat = self.lattice
+        return self._add(ids * lat.points + ids, lat.u(lat.ijk(ids)), np.stack([ids, ids], 1))
+
+    def _add(self, keys, u, edges):
+        slots = np.arange(self.count, self.count + len(keys))
+        self.count += len(keys)
+        self.keys.append(keys)
+        self.u.append(u)
+        self.edges.append(edges)
+        return slots
+
+    def triangles(self, slots, cap=False):
+        self.tris.append(slots)
+        self.cap.append(np.full(len(slots), cap))
+
+    def part(self):
+        """This chunk's vertices, each once (a crossing is met by every tetrahedron around its edge)."""
+        if not self.tris:
+            return None
+        keys, first, inverse = np.unique(np.concatenate(self.keys), return_index=True, return_inverse=True)
+        u, edges = np.concatenate(self.u)[first], np.concatenate(self.edges)[first]
+        return _Part(keys, u, edges, inverse[np.concatenate(self.tris)], np.concatenate(self.cap))
+
+
+def merge(parts):
+    """One RawMesh of the chunks' parts: vertices shared across chunks (same lattice edge) merged."""
+    parts = [p for p in parts if p is not None]
+    if not parts:
+        return RawMesh(np.zeros((0, 3)), np.zeros((0, 2), int), np.zeros((0, 3), int), np.zeros(0, bool))
+    offsets = np.cumsum([0] + [len(p.keys) for p in parts[:-1]])
+    _, first, inverse = np.unique(
+        np.concatenate([p.keys for p in parts]), return_index=True, return_inverse=True
+    )
+    u = np.concatenate([p.u for p in parts])[first]
+    edges = np.concatenate([p.edges for p in parts])[first]
+    tris = inverse[np.concatenate([p.triangles + o for p, o in zip(parts, offsets, strict=True)])]
+    return RawMesh(u, edges, tris, np.concatenate([p.cap for p in parts]))
+
+
+def _crossed_cells(values, size):
+    """The cells of the blocks' lattices (K, sx+1, sy+1, sz+1) whose corners differ in sign:
+    block index, cell offset in the block (M, 3), corner values (M, 8)."""
+    neg = values < 0
+    sx, sy, sz = (int(v) for v in size)
+    corners = [neg[:, cx : cx + sx, cy : cy + sy, cz : cz + sz] for cx, cy, cz in CORNERS]
+    some, every = np.logical_or.reduce(corners), np.logical_and.reduce(corners)
+    b, i, j, k = np.nonzero(some & ~every)
+    f = np.stack([values[b, i + cx, j + cy, k + cz] for cx, cy, cz in CORNERS], axis=1)
+    return b, np.stack([i, j, k], axis=1), f
+
+
+def march_cells(builder, cells, f):
+    """Triangles of f = 0 in the cells (M, 3) (lower corners, every one crossed) with corner
+    values f (M, 8)."""
+    lat = builder.lattice
+    corner_ids = lat.ids(cells[:, None, :] + CORNERS[None])
+    ids = corner_ids[:, TETRAHEDRA].reshape(-1, 4)
+    fv = f[:, TETRAHEDRA].reshape(-1, 4)
+    uv = lat.u(cells[:, None, :] + CORNERS[TETRAHEDRA].reshape(1, 24, 3)).reshape(-1, 4, 3)
+    case = np.sum((fv < 0) << np.arange(4), axis=1)
+    for c in range(1, 15):
+        sel = np.nonzero(case == c)[0]
+        if not len(sel):
+            continue
+        inside = (fv[sel] < 0).astype(float)[..., None]
+        reference = (uv[sel] * (1 - inside)).sum(1) / (1 - inside).sum(1) - (uv[sel] * inside).sum(
+            1
+        ) / inside.sum(1)
+        for tri in TET_TABLE[c]:
+            e = TET_EDGES[tri]  # (3, 2) tet-local vertex pairs
+            slots = np.stack(
+                [builder.crossings(ids[sel, p], ids[sel, q], fv[sel, p], fv[sel, q]) for p, q in e], 1
+            )
+            # Orientation from the edges' midpoints: the same sign as the crossings' triangle
+            # wherever that has an area, and a consistent one where crossings coincide (f = 0
+            # exactly at a lattice point).
+            mid = np.stack([0.5 * (uv[sel, p] + uv[sel, q]) for p, q in e], axis=1)
+            builder.triangles(_orient_by_points(slots, mid, reference))
+    return len(cells)
+
+
+def _orient_by_points(slots, p, reference):
+    normal = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+    flip = np.einsum("ij,ij->i", normal, reference) < 0
+    slots = slots.copy()
+    slots[flip] = slots[flip][:, [0, 2, 1]]
+    return slots
+
+
+# Marching triangles for the cap {f < 0} on a boundary triangle (v0, v1, v2): walking its edges,
+# keep a vertex inside and the crossing of an edge whose ends differ.
+def _cap_polygons():
+    table = []
+    for case in range(8):
+        poly = []
+        for n in range(3):
+            m = (n + 1) % 3
+            if case >> n & 1:
+                poly.append(("v", n))
+            if (case >> n & 1) != (case >> m & 1):
+                poly.append(("e", n, m))
+        table.append(poly)
+    return table
+
+
+CAP_TABLE = _cap_polygons()
+
+
+def march_cap(builder, squares, f_all, axes, sides):
+    """The cap: the parts of the boundary squares' two triangles where f < 0."""
+    lat = builder.lattice
+    keep = (f_all < 0).any(axis=1)
+    squares, axes, sides, f_all = squares[keep], axes[keep], sides[keep], f_all[keep]
+    for corners in ((0, 1, 2), (0, 2, 3)):
+        ids = squares[:, corners]
+        fv = f_all[:, corners]
+        case = np.sum((fv < 0) << np.arange(3), axis=1)
+        for c in range(1, 8):
+            sel = np.nonzero(case == c)[0]
+            if not len(sel):
+                continue
+            slots = []
+            for item in CAP_TABLE[c]:
+                if item[0] == "v":
+                    slots.append(builder.lattice_points(ids[sel, item[1]]))
+                else:
+                    _, p, q = item
+                    slots.append(builder.crossings(ids[sel, p], ids[sel, q], fv[sel, p], fv[sel, q]))
+            fans = [(0, 1, 2)] if len(slots) == 3 else [(0, 1, 2), (0, 2, 3)]
+            normal = np.zeros((len(sel), 3))
+            normal[np.arange(len(sel)), axes[sel]] = sides[sel]
+            for fan in fans:
+                tri = np.stack([slots[i] for i in fan], axis=1)
+                pos = np.stack([_slot_u(lat, ids[sel], CAP_TABLE[c][i]) for i in fan], axis=1)
+                builder.triangles(_orient_by_points(tri, pos, normal), True)
+
+
+def _slot_u(lat, ids, item):
+    """Where a cap polygon's corner is, for orientation: a lattice point, or its edge's midpoint."""
+    if item[0] == "v":
+        return lat.u(lat.ijk(ids[:, item[1]]))
+    _, p, q = item
+    return 0.5 * (lat.u(lat.ijk(ids[:, p])) + lat.u(lat.ijk(ids[:, q])))
+
+
+def _chunks(blocks):
+    """(size, lower corners) of about CHUNK_CELLS cells each, over the leaf groups."""
+    for size, lower in leaf_groups(blocks):
+        step = max(1, CHUNK_CELLS // int(np.prod(size)))
+        for s in range(0, len(lower), step):
+            yield size, lower[s : s + step]
+
+
+def _march_chunk(mono, lattice, size, lower):
+    """Worker: f on the chunk's blocks, their crossed cells marched; (part, crossed, evaluated)."""
+    values = block_values(mono, lattice, size, lower, parallel=False)
+    b, cell, f = _crossed_cells(values, size)
+    builder = _Builder(lattice)
+    crossed = march_cells(builder, lower[b] + cell, f)
+    return builder.part(), crossed, values.size, len(lower) * int(np.prod(size))
+
+
+def polygonize_steps(mono, n, clip, solid=False, hull=True):
+    """Generator: yields progress in [0, 1], returns (RawMesh, Lattice, stats) of f = 0 (monomials
+    in q) on an n-cell lattice. Chunks are marched on the CPU's cores (threads.pool)."""
+    lattice = Lattice(int(n), clip)
+    blocks, tested = candidate_blocks(mono, lattice, hull)
+    total = max(1, int(np.prod(blocks[:, 1] - blocks[:, 0], axis=1).sum()))
+    parts, done, crossed, evaluated = [], 0, 0, 0
+    jobs = [pool().submit(_march_chunk, mono, lattice, size, lower) for size, lower in _chunks(blocks)]
+    try:
+        for job in jobs:
+            part, c, e, cells = job.result()
+            parts.append(part)
+            crossed, evaluated, done = crossed + c, evaluated + e, done + cells
+            yield 0.9 * done / total
+    finally:
+        for job in jobs:
+            job.cancel()  # a host that stops the generator (Esc) stops the queued chunks
+    if solid:
+        squares, f, axes, sides = boundary_squares(mono, lattice)
+        evaluated += 6 * (lattice.n + 1) ** 2
+        builder = _Builder(lattice)
+        march_cap(builder, squares, f, axes, sides)
+        parts.append(builder.part())
+    stats = {
+        "blocks_tested": tested,
+        "cells_visited": done,
+        "cells_total": lattice.n**3,
+        "cells_crossed": crossed,
+        "points_evaluated": evaluated,
+    }
+    yield 1.0
+    return merge(parts), lattice, stats
+
+
+def run(steps):
+    """The value a step generator returns, its progress ignored."""
+    while True:
+        try:
+            next(steps)
+        except StopIteration as done:
+            return done.value
+
+
+def polygonize(mono, n, clip, solid=False, hull=True):
+    return run(polygonize_steps(mono, n, clip, solid, hull))

@@ -1,0 +1,100 @@
+"""Moving mesh vertices onto f = 0 in float64: Newton along the gradient, free or held on the
+volume's boundary (normalized coordinates q, the volume is the unit ball or cube).
+
+Free:        q <- q - f grad f / |grad f|^2            (Newton on f along grad f)
+Held:        the same with grad f projected onto the boundary's tangent plane, then back onto
+             the sphere (q / |q|) or the cube's face (the held coordinates kept at +-1),
+             so the vertex ends on the curve f = 0 on the boundary.
+Steps are limited to ``limit`` (a lattice cell), so a vertex cannot jump to another sheet.
+"""
+
+import numpy as np
+
+from .polynomial import value_and_gradient
+from .volume_map import inside
+
+ITERATIONS = 12
+CONVERGED = 1e-15  # a step this small (in units of R) leaves float64's last digits alone
+
+
+def distance(mono, q):
+    """First-order distance |f| / |grad f| to f = 0 (the quantity Newton drives to zero)."""
+    f, g = value_and_gradient(mono, q)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.abs(f) / np.linalg.norm(g, axis=1)
+
+
+def _limited(step, limit):
+    size = np.linalg.norm(step, axis=1, keepdims=True)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        scale = np.where(size > limit, limit / size, 1.0)
+    return np.where(np.isfinite(step), step * scale, 0.0)
+
+
+def _newton_step(f, g):
+    with np.errstate(divide="ignore", invalid="ignore"):
+        step = f[:, None] * g / np.sum(g * g, axis=1, keepdims=True)
+    return np.where(np.isfinite(step), step, 0.0)
+
+
+def project_free(mono, q, limit):
+    """Newton until the step is below CONVERGED; only the vertices still moving are evaluated.
+    Returns the points and grad f there (from the last evaluation: the step after it is
+    below CONVERGED)."""
+    q = q.copy()
+    grad = np.zeros_like(q)
+    active = np.arange(len(q))
+    for _ in range(ITERATIONS):
+        f, g = value_and_gradient(mono, q[active])
+        grad[active] = g
+        step = _limited(_newton_step(f, g), limit)
+        q[active] -= step
+        active = active[np.linalg.norm(step, axis=1) > CONVERGED]
+        if not len(active):
+            break
+    return q, grad
+
+
+def held_axes(q, clip):
+    """(N, 3) bool: the coordinates a boundary vertex keeps at +-1 (the box's faces)."""
+    return np.abs(q) >= 1.0 if clip == "box" else np.zeros(q.shape, bool)
+
+
+def project_held(mono, q, clip, limit):
+    """Onto f = 0 on the boundary: q must lie on it (|q| = 1, or some |q_i| = 1)."""
+    q = q.copy()
+    for _ in range(ITERATIONS):
+        f, g = value_and_gradient(mono, q)
+        if clip == "box":
+            held = held_axes(q, clip)
+            g = np.where(held, 0.0, g)
+            q -= _limited(_newton_step(f, g), limit)
+            q = np.where(held, np.sign(q), np.clip(q, -1.0, 1.0))
+        else:
+            normal = q / np.linalg.norm(q, axis=1, keepdims=True)
+            g = g - np.sum(g * normal, axis=1, keepdims=True) * normal
+            q -= _limited(_newton_step(f, g), limit)
+            q /= np.linalg.norm(q, axis=1, keepdims=True)
+    return q
+
+
+def onto_boundary(q, clip):
+    """The nearest boundary point of a point outside the volume (radially for the ball, clamped
+    for the box)."""
+    if clip == "box":
+        return np.clip(q, -1.0, 1.0)
+    return q / np.linalg.norm(q, axis=1, keepdims=True)
+
+
+def project(mono, q, on_boundary, clip, limit):
+    """All surface vertices onto f = 0; those on the boundary, or that a free step carried out of
+    the volume, held on it. Returns the points and grad f there."""
+    out, grad = q.copy(), np.zeros_like(q)
+    free = ~on_boundary
+    out[free], grad[free] = project_free(mono, q[free], limit)
+    escaped = free & ~inside(out, clip)
+    held = on_boundary | escaped
+    start = np.where(escaped[:, None], onto_boundary(out, clip), q)
+    out[held] = project_held(mono, start[held], clip, limit)
+    grad[held] = value_and_gradient(mono, out[held])[1]
+    return out, grad

@@ -1,0 +1,52 @@
+"""The view volume as the image of the cube [-1, 1]^3 (normalized coordinates q = p / R).
+
+The mesher works on a lattice over the cube u in [-1, 1]^3 and maps it into the volume, so the
+volume's boundary is made of lattice faces and is met exactly: the box is the cube itself; the
+ball is the cube's radial image phi(u) = u max_i|u_i| / |u|, which sends each face of the cube onto
+the unit sphere (|phi(u)| = max_i|u_i|). phi is homogeneous of degree 1 with
+kappa(u) = max_i|u_i| / |u| in [1/sqrt 3, 1] homogeneous of degree 0, so det D phi = kappa^3 > 0:
+it keeps orientation, and cells are stretched by at most sqrt 3.
+"""
+
+import numpy as np
+
+INV_SQRT3 = 1.0 / np.sqrt(3.0)
+
+
+def to_volume(u, clip):
+    """q = phi(u) for points u (..., 3) of the cube."""
+    u = np.asarray(u, float)
+    if clip == "box":
+        return u.copy()
+    norm = np.sqrt(np.einsum("...i,...i->...", u, u))[..., None]
+    peak = np.abs(u).max(axis=-1, keepdims=True)
+    norm[norm == 0] = 1.0  # the centre maps to itself
+    return u * (peak / norm)
+
+
+def image_bounds(lo, hi, clip):
+    """Axis-aligned bounds (lo, hi) in q of phi over the boxes [lo, hi] (B, 3) of the cube.
+
+    For the ball phi_i = u_i kappa(u), and over a box u_i and kappa lie in intervals that are
+    computed exactly (the nearest and farthest points of the box, its largest |u_i|), so the
+    product's interval holds phi's image: conservative, which is all the hull test needs."""
+    lo, hi = np.asarray(lo, float), np.asarray(hi, float)
+    if clip == "box":
+        return lo, hi
+    near = np.where((lo <= 0) & (hi >= 0), 0.0, np.minimum(np.abs(lo), np.abs(hi)))
+    far = np.maximum(np.abs(lo), np.abs(hi))
+    n_min, n_max = np.linalg.norm(near, axis=1), np.linalg.norm(far, axis=1)
+    m_min, m_max = near.max(axis=1), far.max(axis=1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        k_lo = np.where(n_max > 0, np.maximum(m_min / n_max, INV_SQRT3), INV_SQRT3)
+        k_hi = np.where(n_min > 0, np.minimum(m_max / n_min, 1.0), 1.0)
+    k_lo, k_hi = k_lo[:, None], k_hi[:, None]
+    products = np.stack([lo * k_lo, lo * k_hi, hi * k_lo, hi * k_hi])
+    return products.min(axis=0), products.max(axis=0)
+
+
+def inside(q, clip, slack=0.0):
+    """Whether points q (..., 3) lie in the volume (grown by slack)."""
+    if clip == "box":
+        return np.max(np.abs(q), axis=-1) <= 1.0 + slack
+    return np.linalg.norm(q, axis=-1) <= 1.0 + slack

@@ -1,0 +1,269 @@
+"""`make bench` → bench/bake.md: the exact mesh (core/mesh.py) against Geometry Nodes' Volume Cube
+→ Volume to Mesh on the same f and lattice size N, in the same run.
+
+Each bake runs in a fresh process (time and peak memory of that process alone). Distances to the
+surface are float64 first-order distances |f| / |grad f| in units of the volume's radius R, at
+the vertices (where each method puts its points) and at the triangles' centroids (the chord
+error between them). Geometry Nodes gets density min(-f, R^2 - |p|^2), so both cut the surface
+by the same sphere; its vertices on that cap are left out of its distances.
+
+    python -m bench.bake [--quick]
+"""
+
+import argparse
+import json
+import resource
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+OUT = Path(__file__).resolve().parent
+SURFACES = ["kummer", "barth_sextic", "endrass_octic", "sarti_dodecic"]
+RESOLUTIONS = [64, 128, 256, 512]
+
+
+def _surface(name):
+    from addon.core import presets
+
+    return presets.get(name).surface()
+
+
+def _distances(surface, points):
+    from addon.core.polynomial import value_and_gradient
+
+    q = np.asarray(points, float) / surface.radius
+    f, g = value_and_gradient(surface.normalized_monomials(), q)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        d = np.abs(f) / np.linalg.norm(g, axis=1)
+    return d[np.isfinite(d)]
+
+
+def _folded(surface, corners):
+    """Share of the triangles whose face normal is against grad f at their centroid, relative to
+    the mesh's own orientation (the majority): triangles folded over."""
+    from addon.core.polynomial import value_and_gradient
+
+    face = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
+    grad = value_and_gradient(surface.normalized_monomials(), corners.mean(axis=1) / surface.radius)[1]
+    along = np.einsum("ij,ij->i", face, grad) > 0
+    return float(min(along.mean(), 1 - along.mean()))
+
+
+def _summary(surface, vertices, triangles, keep):
+    at_vertices = _distances(surface, vertices[keep])
+    corners = vertices[triangles]
+    inner = keep[triangles].all(axis=1)
+    at_centroids = _distances(surface, corners[inner].mean(axis=1))
+    folded = _folded(surface, corners[inner])
+    return {
+        "vertices": int(len(vertices)),
+        "faces": int(len(triangles)),
+        "median_vertex": float(np.median(at_vertices)),
+        "max_vertex": float(np.max(at_vertices)),
+        "median_centroid": float(np.median(at_centroids)),
+        "max_centroid": float(np.max(at_centroids)),
+        "folded": folded,
+    }
+
+
+def measure_ours(name, n, hull=True):
+    from addon.core.mesh import bake
+
+    surface = _surface(name)
+    start = time.perf_counter()
+    mesh = bake(surface, n, hull=hull)
+    seconds = time.perf_counter() - start
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024  # the bake's, before measuring it
+    keep = np.ones(len(mesh.vertices), bool)
+    keep[mesh.nodes] = False
+    row = _summary(surface, mesh.vertices, mesh.triangles, keep)
+    stats = mesh.stats
+    row.update(seconds=seconds, peak_mb=peak, nodes=len(mesh.nodes), found=stats["singular_points_found"],
+               visited=stats["cells_visited"] / stats["cells_total"])  # fmt: skip
+    return row
+
+
+def _math(tree, op, a, b):
+    """A Math node's output: op of two sockets or numbers."""
+    node = tree.nodes.new("ShaderNodeMath")
+    node.operation = op
+    for socket, value in zip(node.inputs[:2], (a, b), strict=True):
+        if isinstance(value, float):
+            socket.default_value = value
+        else:
+            tree.links.new(value, socket)
+    return node.outputs[0]
+
+
+def _field(tree, surface):
+    """f at the position as math nodes: sum of c x^i y^j z^k."""
+    xyz = tree.nodes.new("ShaderNodeSeparateXYZ")
+    tree.links.new(tree.nodes.new("GeometryNodeInputPosition").outputs[0], xyz.inputs[0])
+
+    def math(op, a, b):
+        return _math(tree, op, a, b)
+
+    powers = {}
+
+    def power(axis, e):
+        if (axis, e) not in powers:
+            powers[axis, e] = xyz.outputs[axis] if e == 1 else math("POWER", xyz.outputs[axis], float(e))
+        return powers[axis, e]
+
+    total = None
+    c = surface.monomials
+    for i, j, k in zip(*np.nonzero(c), strict=True):
+        term = float(c[i, j, k])
+        for axis, e in ((0, i), (1, j), (2, k)):
+            if e:
+                term = math("MULTIPLY", power(axis, int(e)), term)
+        if isinstance(term, float):
+            term = math("ADD", term, 0.0)
+        total = term if total is None else math("ADD", total, term)
+    return total, xyz
+
+
+def measure_geometry_nodes(name, n):
+    import bpy
+
+    surface = _surface(name)
+    r = surface.radius
+    bpy.ops.wm.read_homefile(use_empty=True)
+    tree = bpy.data.node_groups.new("volume", "GeometryNodeTree")
+    tree.interface.new_socket("Geometry", in_out="OUTPUT", socket_type="NodeSocketGeometry")
+    f, xyz = _field(tree, surface)
+    nodes, links = tree.nodes, tree.links
+
+    def math(op, a, b):
+        return _math(tree, op, a, b)
+
+    squares = [math("MULTIPLY", xyz.outputs[a], xyz.outputs[a]) for a in range(3)]
+    ball = math("SUBTRACT", r * r, math("ADD", math("ADD", squares[0], squares[1]), squares[2]))
+    density = math("MINIMUM", math("MULTIPLY", f, -1.0), ball)
+    cube = nodes.new("GeometryNodeVolumeCube")
+    links.new(density, cube.inputs["Density"])
+    cube.inputs["Background"].default_value = -1.0
+    cube.inputs["Min"].default_value, cube.inputs["Max"].default_value = (-r,) * 3, (r,) * 3
+    for axis in "XYZ":
+        cube.inputs[f"Resolution {axis}"].default_value = n
+    to_mesh = nodes.new("GeometryNodeVolumeToMesh")
+    to_mesh.inputs["Threshold"].default_value = 0.0
+    links.new(cube.outputs[0], to_mesh.inputs["Volume"])
+    output = nodes.new("NodeGroupOutput")
+    links.new(to_mesh.outputs[0], output.inputs[0])
+    obj = bpy.data.objects.new("gn", bpy.data.meshes.new("gn"))
+    bpy.context.scene.collection.objects.link(obj)
+    modifier = obj.modifiers.new("volume", "NODES")
+    start = time.perf_counter()
+    modifier.node_group = tree
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    evaluated = obj.evaluated_get(depsgraph)
+    me = evaluated.to_mesh()
+    seconds = time.perf_counter() - start
+    co = np.empty(len(me.vertices) * 3)
+    me.vertices.foreach_get("co", co)
+    co = co.reshape(-1, 3)
+    me.calc_loop_triangles()
+    tris = np.empty(len(me.loop_triangles) * 3, np.int64)
+    me.loop_triangles.foreach_get("vertices", tris)
+    keep = np.linalg.norm(co, axis=1) < r * (1 - 2.0 / n)  # off the sphere cap
+    row = _summary(surface, co, tris.reshape(-1, 3), keep)
+    row.update(seconds=seconds, cap_share=float(1 - keep.mean()))
+    return row
+
+
+def _child(method, name, n, hull):
+    """One measurement in a fresh process: its time and its own peak memory."""
+    code = (
+        "import json, resource, sys; from bench import bake; "
+        f"row = bake.measure_{method}({name!r}, {n}{'' if method != 'ours' else f', hull={hull}'}); "
+        "row.setdefault('peak_mb', resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024); "
+        "print('ROW' + json.dumps(row))"
+    )
+    run = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, cwd=OUT.parent, timeout=3600
+    )
+    line = next((x for x in run.stdout.splitlines() if x.startswith("ROW")), None)
+    if line is None:
+        raise RuntimeError(f"{method} {name} {n}: {run.stderr[-2000:]}")
+    return json.loads(line[3:])
+
+
+def _fmt(x):
+    return f"{x:.1e}"
+
+
+def write(rows, hull_rows):
+    lines = [
+        "# Exact mesh vs Geometry Nodes (Volume Cube → Volume to Mesh)",
+        "",
+        "`make bench` (`python -m bench.bake`): same f, same lattice N, same run, each bake in its own",
+        "process on this two-core machine. Distances are |f| / |grad f| in units of R, at the vertices",
+        "and at the triangles' centroids (the chord error between vertices). Nodes: singular points made",
+        "single mesh vertices (of those found). Geometry Nodes' vertices on its sphere cap are left out",
+        "of its distances; its nodes are never vertices (a gap or a thin tube at every N). Folded: the",
+        "share of triangles whose face normal is against grad f (folded over), ours / GN.",
+        "",
+        "| surface | N | ours s | GN s | ours vertices | GN vertices | ours median / max at vertices |"
+        " GN median / max at vertices | ours / GN max at centroids | folded | nodes | ours peak MB |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        o, g = r["ours"], r["gn"]
+        cells = [
+            r["name"],
+            r["n"],
+            f"{o['seconds']:.2f}",
+            f"{g['seconds']:.2f}",
+            o["vertices"],
+            g["vertices"],
+        ]
+        cells += [f"{_fmt(m['median_vertex'])} / {_fmt(m['max_vertex'])}" for m in (o, g)]
+        cells += [f"{_fmt(o['max_centroid'])} / {_fmt(g['max_centroid'])}"]
+        cells += [f"{o['folded']:.2%} / {g['folded']:.2%}", f"{o['nodes']} of {o['found']}"]
+        lines.append("| " + " | ".join(str(c) for c in cells + [f"{o['peak_mb']:.0f}"]) + " |")
+    lines += [
+        "",
+        "## The hull test",
+        "",
+        "Blocks of the lattice whose Bernstein coefficients (tensor form over the block's box) have one",
+        "sign hold no surface and are skipped whole; the rest are split down to 8-cell blocks.",
+        "",
+        "| surface | N | cells visited with / without | seconds with / without |",
+        "|---|---|---|---|",
+    ]
+    for r in hull_rows:
+        seconds = f"{r['on']['seconds']:.2f} / {r['off']['seconds']:.2f}"
+        lines.append(f"| {r['name']} | {r['n']} | {r['on']['visited']:.1%} / 100% | {seconds} |")
+    (OUT / "bake.md").write_text("\n".join(lines) + "\n")
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--quick", action="store_true", help="N up to 128")
+    args = parser.parse_args()
+    resolutions = RESOLUTIONS[:2] if args.quick else RESOLUTIONS
+    rows, hull_rows = [], []
+    for name in SURFACES:
+        for n in resolutions:
+            row = {
+                "name": name,
+                "n": n,
+                "ours": _child("ours", name, n, True),
+                "gn": _child("geometry_nodes", name, n, True),
+            }
+            print(name, n, row["ours"]["seconds"], row["gn"]["seconds"], flush=True)
+            rows.append(row)
+        n = 256 if not args.quick else 64
+        hull_rows.append(
+            {"name": name, "n": n, "on": _child("ours", name, n, True), "off": _child("ours", name, n, False)}
+        )
+    (OUT / "bake.json").write_text(json.dumps({"rows": rows, "hull": hull_rows}, indent=1))
+    write(rows, hull_rows)
+
+
+if __name__ == "__main__":
+    main()

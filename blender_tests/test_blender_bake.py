@@ -1,0 +1,211 @@
+"""Object → Convert → Algebraic Surface to Mesh, live meshes in F12 and animation renders, and
+the exported files: judged against the core's exact mesh, the ray caster's pixels from the same
+camera, and Blender's own importers."""
+
+import numpy as np
+import pytest
+from blender_helpers import add_surface, camera_of
+
+from addon.core import mesh as core_mesh
+
+pytestmark = pytest.mark.blender
+
+SIZE = 128
+
+
+def _bake(bpy, **options):
+    assert bpy.ops.object.algebraic_surface_to_mesh(**options) == {"FINISHED"}
+    return next(o for o in bpy.data.objects if o.type == "MESH")
+
+
+def test_to_mesh_makes_a_smooth_mesh_on_the_surface_linked_to_it(clean_scene):
+    bpy = clean_scene
+    surface_obj = add_surface(bpy, preset="kummer")
+    surface_obj.location = (1.0, 2.0, 0.5)
+    obj = _bake(bpy, resolution=48, solid=True)
+    core = core_mesh.bake(surface_obj.algebraic_surface.surface(), 48, True)
+    me = obj.data
+    assert (len(me.vertices), len(me.polygons)) == (len(core.vertices), len(core.triangles))
+    assert obj.algebraic_bake.source == surface_obj and obj.algebraic_bake.solid
+    assert np.allclose(np.array(obj.matrix_world), np.array(surface_obj.matrix_world))
+    co = np.array([v.co for v in me.vertices])
+    assert np.max(np.abs(co - core.vertices)) <= 2.5e-7 * 2.0  # float32 of the float64 mesh (R = 2)
+    assert np.array_equal(np.array([tuple(p.vertices) for p in me.polygons]), core.triangles)
+    assert all(p.use_smooth for p in me.polygons)
+    normals = np.array([n.vector for n in me.corner_normals]) if hasattr(me, "corner_normals") else None
+    if normals is not None:  # custom normals: the exact gradient, not the faces'
+        cosine = np.einsum("ij,ij->i", normals, core.normals.reshape(-1, 3))
+        assert cosine.min() > 0.9999  # within 0.8 degrees (Blender packs custom normals; measured 0.12)
+    surface_mat, cap_mat = me.materials
+    mix = surface_mat.node_tree.nodes["Algebraic Front/Back"]
+    assert tuple(mix.inputs["A"].default_value) == pytest.approx(
+        tuple(surface_obj.algebraic_surface.front_color)
+    )
+    assert tuple(mix.inputs["B"].default_value) == pytest.approx(
+        tuple(surface_obj.algebraic_surface.back_color)
+    )
+    assert mix.inputs["Factor"].links[0].from_socket.name == "Backfacing"
+    caps = np.array([p.material_index for p in me.polygons])
+    assert np.array_equal(caps, core.cap.astype(int))
+
+
+def test_baking_again_replaces_the_mesh_of_the_same_object(clean_scene):
+    bpy = clean_scene
+    surface_obj = add_surface(bpy, preset="cayley_cubic")
+    first = _bake(bpy, resolution=24)
+    faces = len(first.data.polygons)
+    bpy.context.view_layer.objects.active = first  # from the mesh: its surface is baked again
+    assert bpy.ops.object.algebraic_surface_to_mesh(resolution=48) == {"FINISHED"}
+    meshes = [o for o in bpy.data.objects if o.type == "MESH"]
+    assert meshes == [first] and len(first.data.polygons) > 2 * faces
+    assert first.algebraic_bake.source == surface_obj
+
+
+def test_a_bad_surface_is_refused_and_nothing_is_made(clean_scene):
+    bpy = clean_scene
+    add_surface(bpy, equation="x^2+y^2+z^2-100")
+    with pytest.raises(RuntimeError, match="does not meet the view volume"):
+        bpy.ops.object.algebraic_surface_to_mesh(resolution=16)
+    assert not [o for o in bpy.data.objects if o.type == "MESH"]
+
+
+def _scene_camera(bpy):
+    from mathutils import Vector
+
+    scene = bpy.context.scene
+    cam = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
+    scene.collection.objects.link(cam)
+    cam.data.sensor_fit = "VERTICAL"
+    cam.data.clip_start, cam.data.clip_end = 0.1, 100.0
+    cam.location = (5.0, -4.0, 3.5)
+    cam.rotation_euler = (-Vector(cam.location)).to_track_quat("-Z", "Y").to_euler()
+    scene.camera = cam
+    scene.render.engine = "BLENDER_WORKBENCH"
+    scene.render.resolution_x = scene.render.resolution_y = SIZE
+    scene.render.resolution_percentage = 100
+    scene.render.film_transparent = True
+    scene.render.image_settings.file_format = "PNG"
+    scene.render.image_settings.color_mode = "RGBA"
+    return cam
+
+
+def _coverage(bpy, path):
+    image = bpy.data.images.load(str(path))
+    alpha = np.array(image.pixels[:]).reshape(SIZE, SIZE, 4)[::-1, :, 3]
+    bpy.data.images.remove(image)
+    return alpha > 0.5
+
+
+def _ray_cast_coverage(bpy, cam, surface_obj):
+    from addon.blender import headless
+
+    bpy.context.view_layer.update()
+    props = surface_obj.algebraic_surface
+    _, distance, _ = headless.render_scene(camera_of(cam, SIZE), 1, props.radius, props.clip.lower())
+    return np.isfinite(distance)
+
+
+def iou(a, b):
+    return np.sum(a & b) / np.sum(a | b)
+
+
+def test_f12_renders_a_live_surface_where_the_ray_caster_draws_it(clean_scene, tmp_path):
+    bpy = clean_scene
+    surface_obj = add_surface(bpy, preset="kummer")
+    cam = _scene_camera(bpy)
+    obj = _bake(bpy, resolution=96, live=True)
+    assert obj.hide_viewport and not obj.hide_render and obj.parent == surface_obj
+    bpy.context.scene.render.filepath = str(tmp_path / "f12.png")
+    bpy.ops.render.render(write_still=True)
+    rendered = _coverage(bpy, tmp_path / "f12.png")
+    ray_cast = _ray_cast_coverage(bpy, cam, surface_obj)
+    assert ray_cast.mean() > 0.1
+    assert iou(rendered, ray_cast) >= 0.98
+
+
+def test_an_animation_render_rebuilds_the_live_mesh_for_each_frame(clean_scene, tmp_path):
+    bpy = clean_scene
+    surface_obj = add_surface(bpy, preset="kummer")
+    cam = _scene_camera(bpy)
+    param = surface_obj.algebraic_surface.params[0]
+    for frame, value in ((1, 1.1), (24, 1.65)):
+        param.value = value
+        param.keyframe_insert("value", frame=frame)
+    scene = bpy.context.scene
+    scene.frame_set(12)  # the mesh is baked at frame 12's value: neither rendered frame
+    _bake(bpy, resolution=96, live=True)
+    scene.frame_start, scene.frame_end, scene.frame_step = 1, 24, 23
+    scene.render.filepath = str(tmp_path / "frame_")
+    bpy.ops.render.render(animation=True)
+    rendered, ray_cast = {}, {}
+    for frame in (1, 24):
+        rendered[frame] = _coverage(bpy, tmp_path / f"frame_{frame:04d}.png")
+        scene.frame_set(frame)
+        ray_cast[frame] = _ray_cast_coverage(bpy, cam, surface_obj)
+        assert iou(rendered[frame], ray_cast[frame]) >= 0.98, frame
+    assert iou(ray_cast[1], ray_cast[24]) < 0.9  # the frames differ ...
+    changed, expected = rendered[1] != rendered[24], ray_cast[1] != ray_cast[24]
+    assert iou(changed, expected) >= 0.9  # ... as the ray caster's do (measured 0.97 on 4.2, 0.99 on 5.3)
+
+
+@pytest.mark.parametrize("suffix", [".obj", ".stl", ".ply"])
+def test_exported_meshes_import_back_with_the_same_triangles(clean_scene, tmp_path, suffix):
+    bpy = clean_scene
+    from addon.blender import export
+    from addon.core import presets
+    from addon.core.surface import Surface
+
+    p = presets.get("barth_sextic")
+    mesh = core_mesh.bake(Surface(p.equation, p.param_values(), p.radius, p.clip), 32, solid=True)
+    path = tmp_path / f"barth{suffix}"
+    export.write(mesh, path)
+    importer = {".obj": bpy.ops.wm.obj_import, ".stl": bpy.ops.wm.stl_import, ".ply": bpy.ops.wm.ply_import}[
+        suffix
+    ]
+    importer(filepath=str(path), forward_axis="Y", up_axis="Z")
+    imported = next(o for o in bpy.context.selected_objects if o.type == "MESH")
+    me = imported.data
+    co = np.array([v.co for v in me.vertices])
+    faces = np.array([tuple(p.vertices) for p in me.polygons])
+    assert len(faces) == len(mesh.triangles)
+    ours = np.sort(np.sort(mesh.vertices[mesh.triangles].reshape(len(faces), -1), axis=1), axis=0)
+    theirs = np.sort(np.sort(co[faces].reshape(len(faces), -1), axis=1), axis=0)
+    assert np.max(np.abs(ours - theirs)) <= 2e-6 * p.radius * (10 if suffix == ".obj" else 1)
+
+
+def test_the_operator_is_in_object_convert_with_a_tooltip(clean_scene):
+    bpy = clean_scene
+    from addon.blender import operators
+
+    draw_funcs = getattr(bpy.types.VIEW3D_MT_object_convert.draw, "_draw_funcs", [])
+    assert operators.menu_convert in draw_funcs
+    rna = bpy.ops.object.algebraic_surface_to_mesh.get_rna_type()
+    assert "mesh" in rna.description.lower()
+    for name in ("resolution", "solid", "live"):
+        assert rna.properties[name].description, name
+
+
+def test_a_saved_file_reopened_renders_its_live_surface_frame_by_frame(clean_scene, tmp_path):
+    """What a farm worker does (`blender -b file.blend -a` with the extension installed): open
+    the file, render the animation; the live mesh follows the keyed parameter."""
+    bpy = clean_scene
+    surface_obj = add_surface(bpy, preset="kummer")
+    _scene_camera(bpy)
+    param = surface_obj.algebraic_surface.params[0]
+    for frame, value in ((1, 1.1), (24, 1.65)):
+        param.value = value
+        param.keyframe_insert("value", frame=frame)
+    bpy.context.scene.frame_set(1)
+    _bake(bpy, resolution=64, live=True)
+    path = tmp_path / "farm.blend"
+    bpy.ops.wm.save_as_mainfile(filepath=str(path))
+    bpy.ops.wm.read_homefile(use_empty=True)
+    bpy.ops.wm.open_mainfile(filepath=str(path))
+    scene = bpy.context.scene
+    scene.frame_start = scene.frame_end = 24
+    scene.render.filepath = str(tmp_path / "farm_")
+    bpy.ops.render.render(animation=True)
+    rendered = _coverage(bpy, tmp_path / "farm_0024.png")
+    scene.frame_set(24)
+    surface_obj = next(o for o in bpy.data.objects if o.algebraic_surface.is_surface)  # the file's
+    assert iou(rendered, _ray_cast_coverage(bpy, scene.camera, surface_obj)) >= 0.98

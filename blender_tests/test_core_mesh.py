@@ -1,0 +1,237 @@
+"""The exact mesh (core/mesh.py), judged by truths from outside the mesher: f evaluated by Horner
+with finite-difference gradients, the literature's node counts and Cayley's closed-form nodes,
+closed-form areas and volumes, and Monte Carlo volumes of {f <= 0}."""
+
+import numpy as np
+import pytest
+
+from addon.core import presets
+from addon.core.mesh import bake
+from addon.core.parser import EquationError
+from addon.core.polynomial import evaluate
+from addon.core.surface import Surface
+
+
+def preset_surface(name, **changes):
+    p = presets.get(name)
+    values = dict(radius=p.radius, clip=p.clip) | changes
+    return Surface(p.equation, p.param_values(), values["radius"], values["clip"])
+
+
+def gradient(surface, points, h=1e-6):
+    """Central differences of Horner's f: independent of the mesher's own gradient."""
+    scale = h * surface.radius
+    c = surface.monomials
+    return np.stack(
+        [
+            (evaluate(c, points + scale * e) - evaluate(c, points - scale * e)) / (2 * scale)
+            for e in np.eye(3)
+        ],
+        1,
+    )
+
+
+def on_boundary(surface, points, tol=1e-12):
+    r = surface.radius
+    if surface.clip == "box":
+        return np.abs(np.max(np.abs(points), axis=1) - r) <= tol * r
+    return np.abs(np.linalg.norm(points, axis=1) - r) <= tol * r
+
+
+def edge_counts(triangles):
+    edges = np.sort(
+        np.concatenate([triangles[:, [0, 1]], triangles[:, [1, 2]], triangles[:, [2, 0]]]), axis=1
+    )
+    keys, counts = np.unique(edges[:, 0].astype(np.int64) << 32 | edges[:, 1], return_counts=True)
+    return keys, counts
+
+
+def link_cycles(triangles, vertex):
+    """The cycles formed by the edges opposite a vertex in its triangles (its link)."""
+    star = triangles[np.any(triangles == vertex, axis=1)]
+    opposite = [tuple(v for v in t if v != vertex) for t in star]
+    neighbours = {}
+    for a, b in opposite:
+        neighbours.setdefault(a, []).append(b)
+        neighbours.setdefault(b, []).append(a)
+    assert all(len(n) == 2 for n in neighbours.values()), "the link is not a union of cycles"
+    cycles, seen = [], set()
+    for start in neighbours:
+        if start in seen:
+            continue
+        cycle, prev, v = [], None, start
+        while v not in seen:
+            seen.add(v)
+            cycle.append(v)
+            a, b = neighbours[v]
+            prev, v = v, (b if a == prev else a) if prev is not None else a
+        cycles.append(cycle)
+    return cycles
+
+
+def assert_double_cone(mesh, vertex):
+    cycles = link_cycles(mesh.triangles, vertex)
+    assert len(cycles) == 2, f"{len(cycles)} sheets meet at the node, not the two nappes of a cone"
+    apex = mesh.vertices[vertex]
+    sides = [np.mean(mesh.vertices[c] - apex, axis=0) for c in cycles]
+    assert np.dot(*sides) < 0, "both sheets lie on one side of the node"
+
+
+@pytest.mark.parametrize(
+    "surface",
+    [
+        preset_surface("kummer"),
+        preset_surface("barth_sextic"),
+        preset_surface("kummer", clip="box", radius=1.6),
+        Surface("x^4-y^3*z+2*x*y*z-z^2+0.3*y-0.1", {}, 1.3, "box"),
+    ],
+    ids=["kummer", "barth_sextic", "kummer_box", "asymmetric_box"],
+)
+@pytest.mark.parametrize("solid", [False, True], ids=["open", "solid"])
+def test_every_vertex_lies_on_the_surface_or_on_the_volume_boundary(surface, solid):
+    mesh = bake(surface, 48, solid)
+    p = mesh.vertices
+    r = surface.radius
+    extent = np.max(np.abs(p), axis=1) if surface.clip == "box" else np.linalg.norm(p, axis=1)
+    assert np.all(extent <= r * (1 + 1e-12)), "a vertex outside the view volume"
+    cap_only = np.ones(len(p), bool)
+    cap_only[mesh.triangles[~mesh.cap].ravel()] = False
+    surface_vertices = ~cap_only
+    surface_vertices[mesh.nodes] = False
+    f = evaluate(surface.monomials, p[surface_vertices])
+    distance = np.abs(f) / np.linalg.norm(gradient(surface, p[surface_vertices]), axis=1)
+    assert np.max(distance) <= 1e-6 * r
+    assert np.all(on_boundary(surface, p[cap_only])), "a cap vertex off the volume's boundary"
+    if not solid:
+        assert not mesh.cap.any()
+
+
+def test_the_open_surface_is_closed_except_along_the_volume_boundary():
+    surface = preset_surface("barth_sextic")
+    mesh = bake(surface, 48)
+    keys, counts = edge_counts(mesh.triangles)
+    assert set(np.unique(counts)) <= {1, 2}
+    rim = keys[counts == 1]
+    ends = np.concatenate([rim >> 32, rim & 0xFFFFFFFF])
+    assert np.all(on_boundary(surface, mesh.vertices[ends]))
+
+
+CAYLEY_NODES = np.array([[1, 1, -1], [1, -1, 1], [-1, 1, 1], [-1, -1, -1]], float)  # x^2+y^2+z^2+2xyz = 1
+
+
+@pytest.mark.parametrize("solid", [False, True], ids=["open", "solid"])
+def test_the_cayley_cubic_nodes_are_vertices_where_two_cones_meet(solid):
+    surface = preset_surface("cayley_cubic")
+    assert np.allclose(evaluate(surface.monomials, CAYLEY_NODES), 0)
+    mesh = bake(surface, 128, solid)
+    assert len(mesh.nodes) == 4
+    for node in CAYLEY_NODES:
+        nearest = np.argmin(np.linalg.norm(mesh.vertices - node, axis=1))
+        assert np.linalg.norm(mesh.vertices[nearest] - node) <= 1e-6 * surface.radius
+        assert nearest in mesh.nodes
+        assert_double_cone(mesh, nearest)
+
+
+@pytest.mark.parametrize(
+    "name, count",
+    [("kummer", 16), ("barth_sextic", 50)],  # the maxima for degree 4 (Kummer) and 6 (65, 15 at infinity)
+)
+def test_record_surfaces_have_every_node_as_one_vertex_of_a_double_cone(name, count):
+    surface = preset_surface(name)
+    mesh = bake(surface, 128)
+    assert len(mesh.nodes) == count
+    apexes = mesh.vertices[mesh.nodes]
+    typical = np.median(np.linalg.norm(gradient(surface, mesh.vertices[:5000]), axis=1))
+    assert np.all(np.linalg.norm(gradient(surface, apexes), axis=1) <= 1e-6 * typical), (
+        "a joined point is not singular"
+    )
+    assert np.min(np.linalg.norm(apexes[:, None] - apexes[None], axis=2) + np.eye(count) * 9) > 1e-3
+    for vertex in mesh.nodes:
+        assert_double_cone(mesh, vertex)
+
+
+def signed_volume(mesh):
+    p = mesh.vertices[mesh.triangles]
+    return np.sum(np.einsum("ij,ij->i", p[:, 0], np.cross(p[:, 1], p[:, 2]))) / 6.0
+
+
+def monte_carlo_volume(surface, samples=400_000, seed=5):
+    r = surface.radius
+    p = np.random.default_rng(seed).uniform(-r, r, (samples, 3))
+    inside = np.linalg.norm(p, axis=1) <= r if surface.clip == "sphere" else np.ones(samples, bool)
+    return (2 * r) ** 3 * np.mean(inside & (evaluate(surface.monomials, p) <= 0))
+
+
+@pytest.mark.parametrize(
+    "surface, exact",
+    [
+        (Surface("x^2+y^2-0.5", {}, 1.0, "box"), np.pi),  # a cylinder of radius sqrt(1/2), height 2
+        (Surface("x^2+y^2+z^2-0.64", {}, 1.0, "sphere"), 4 / 3 * np.pi * 0.512),
+        (Surface("x^2+y^2+z^2-0.64", {}, 1.0, "box"), 4 / 3 * np.pi * 0.512),
+        (preset_surface("kummer"), None),
+        (preset_surface("barth_sextic"), None),
+    ],
+    ids=["cylinder_in_box", "ball", "ball_in_box", "kummer", "barth_sextic"],
+)
+def test_the_solid_is_watertight_outward_and_holds_the_volume_of_f_at_most_zero(surface, exact):
+    mesh = bake(surface, 64, solid=True)
+    _, counts = edge_counts(mesh.triangles)
+    assert np.all(counts == 2), "an edge without exactly two faces"
+    t = mesh.triangles
+    directed = np.concatenate([t[:, [0, 1]], t[:, [1, 2]], t[:, [2, 0]]]).astype(np.int64)
+    assert len(np.unique(directed[:, 0] << 32 | directed[:, 1])) == len(directed), "faces not oriented alike"
+    truth = exact if exact is not None else monte_carlo_volume(surface)
+    tolerance = 0.002 if exact is not None else 0.01
+    assert signed_volume(mesh) == pytest.approx(truth, rel=tolerance)
+
+
+def test_the_mesh_of_a_sphere_has_the_sphere_s_area():
+    mesh = bake(Surface("x^2+y^2+z^2-0.64", {}, 1.0, "sphere"), 64)
+    p = mesh.vertices[mesh.triangles]
+    area = 0.5 * np.sum(np.linalg.norm(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), axis=1))
+    assert area == pytest.approx(4 * np.pi * 0.64, rel=2e-3)
+
+
+def test_normals_are_the_gradient_s_direction_and_the_cap_s_outward_normal():
+    surface = preset_surface("kummer")
+    mesh = bake(surface, 48, solid=True)
+    corners = mesh.vertices[mesh.triangles]
+    at_node = np.isin(mesh.triangles, mesh.nodes)
+    surface_corners = ~mesh.cap[:, None] & ~at_node
+    g = gradient(surface, corners[surface_corners])
+    g /= np.linalg.norm(g, axis=1, keepdims=True)
+    assert np.min(np.einsum("ij,ij->i", g, mesh.normals[surface_corners])) > 1 - 1e-6
+    radial = corners[mesh.cap] / surface.radius
+    assert np.allclose(mesh.normals[mesh.cap], radial, atol=1e-9)
+
+
+def test_the_hull_test_skips_cells_but_no_crossing():
+    surface = preset_surface("barth_sextic")
+    exhaustive, pruned = bake(surface, 64, hull=False), bake(surface, 64, hull=True)
+    assert pruned.stats["cells_visited"] < exhaustive.stats["cells_visited"] == 64**3
+    assert pruned.stats["cells_crossed"] == exhaustive.stats["cells_crossed"]
+    assert np.array_equal(np.sort(pruned.vertices, axis=0), np.sort(exhaustive.vertices, axis=0))
+
+
+def test_bad_requests_are_refused_with_a_clear_error():
+    with pytest.raises(EquationError, match="does not meet the view volume"):
+        bake(Surface("x^2+y^2+z^2-100", {}, 1.0, "sphere"), 16)
+    with pytest.raises(ValueError, match="resolution"):
+        bake(Surface("x^2+y^2+z^2-0.5", {}, 1.0, "sphere"), 2)
+    with pytest.raises(EquationError, match="repeated factor"):
+        Surface("(x^2+y^2+z^2-0.5)^2", {}, 1.0, "sphere")
+
+
+def test_a_parameter_rounded_to_float32_still_gives_every_record_node():
+    """Blender stores parameters in float32: the Barth sextic's golden ratio is then 3e-8 off and
+    its nodes open into necks far thinner than a cell; they are still joined, each within
+    1e-4 R of the exact node (the other nodes of the float64 surface)."""
+    p = presets.get("barth_sextic")
+    values = p.param_values() | {"p": float(np.float32(p.param_values()["p"]))}
+    rounded = Surface(p.equation, values, p.radius, p.clip)
+    exact_nodes = bake(preset_surface("barth_sextic"), 128)
+    mesh = bake(rounded, 128)
+    assert len(mesh.nodes) == 50
+    exact = exact_nodes.vertices[exact_nodes.nodes]
+    gaps = np.min(np.linalg.norm(mesh.vertices[mesh.nodes][:, None] - exact[None], axis=2), axis=1)
+    assert np.max(gaps) <= 1e-4 * p.radius

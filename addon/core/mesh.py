@@ -61,24 +61,13 @@ def _scaled(steps, lo, hi):
 def bake_steps(surface, resolution, solid=False, hull=True):
     """Generator: yields progress in [0, 1], returns the Mesh of the surface in its volume."""
     n = check_resolution(resolution)
-    start = time.perf_counter()
-    mono, clip = surface.normalized_monomials(), surface.clip
+    mono, clip, cell = surface.normalized_monomials(), surface.clip, 2.0 / n
     clock = _Clock()
     raw, _, stats = yield from _scaled(polygonize_steps(mono, n, clip, solid, hull), 0.0, 0.6)
     clock("polygonize")
     if not len(raw.triangles):
         raise EquationError("the surface does not meet the view volume: there is nothing to mesh")
-    cell = 2.0 / n
-    q = to_volume(raw.u, clip)
-    moving = np.nonzero(raw.edge[:, 0] != raw.edge[:, 1])[0]  # crossings; the rest: the cap's lattice points
-    boundary = np.any(np.abs(raw.u[moving]) == 1.0, axis=1)
-    grad = np.zeros_like(q)
-    for s in range(0, len(moving), PROJECT_CHUNK):
-        part = moving[s : s + PROJECT_CHUNK]
-        q[part], grad[part] = split_rows(
-            lambda p, b: project(mono, p, b, clip, cell), q[part], boundary[s : s + PROJECT_CHUNK]
-        )
-        yield 0.6 + 0.25 * min(1.0, (s + PROJECT_CHUNK) / len(moving))
+    q, grad, moving = yield from _scaled(_project_crossings(mono, raw, clip, cell), 0.6, 0.85)
     clock("project")
     points = find_singular(mono, q[moving], grad[moving], clip, cell)
     clock("singular points")
@@ -89,38 +78,58 @@ def bake_steps(surface, resolution, solid=False, hull=True):
     triangles, cap = _drop_degenerate(triangles, cap)
     q, triangles, nodes, grad = _compact(q, triangles, nodes, grad)
     normals = corner_normals(q, grad, triangles, cap, nodes, clip)
-    on_surface = np.ones(len(q), bool)
-    on_surface[np.unique(triangles[cap])] = False
-    on_surface[nodes] = False
-    with np.errstate(divide="ignore", invalid="ignore"):
-        value = split_rows(lambda p: value_and_gradient(mono, p, False)[0], q[on_surface])
-        far = np.abs(value) / np.linalg.norm(grad[on_surface], axis=1)
+    farthest = _farthest(mono, q, grad, triangles[~cap], nodes)
     clock("normals")
     stats.update(
-        resolution=n,
-        solid=bool(solid),
-        hull=bool(hull),
-        vertices=int(len(q)),
-        faces=int(len(triangles)),
-        singular_points_found=int(len(points)),
-        singular_points_joined=int(len(nodes)),
-        singular_points_left=int(skipped),
-        max_distance=float(np.max(far, initial=0.0)) * surface.radius,
-        seconds=time.perf_counter() - start,
-        seconds_by_step=clock.seconds,
-    )
+        resolution=n, solid=bool(solid), hull=bool(hull), vertices=int(len(q)), faces=int(len(triangles)),
+        singular_points_found=int(len(points)), singular_points_joined=int(len(nodes)),
+        singular_points_left=int(skipped), max_distance=farthest * surface.radius,
+        seconds=clock.total(), seconds_by_step=clock.seconds,
+    )  # fmt: skip
     yield 1.0
     return Mesh(q * surface.radius, triangles.astype(np.int32), normals.astype(np.float32), cap, nodes, stats)
 
 
+def _project_crossings(mono, raw, clip, cell):
+    """Generator: every crossing onto f = 0 (those on the boundary held there), in chunks shared
+    among the cores; returns (q, grad f at q, the crossings' indices). The cap's lattice points
+    are on the boundary already and stay."""
+    q = to_volume(raw.u, clip)
+    moving = np.nonzero(raw.edge[:, 0] != raw.edge[:, 1])[0]
+    boundary = np.any(np.abs(raw.u[moving]) == 1.0, axis=1)
+    grad = np.zeros_like(q)
+    for s in range(0, len(moving), PROJECT_CHUNK):
+        part, held = moving[s : s + PROJECT_CHUNK], boundary[s : s + PROJECT_CHUNK]
+        q[part], grad[part] = split_rows(lambda p, b: project(mono, p, b, clip, cell), q[part], held)
+        yield min(1.0, (s + PROJECT_CHUNK) / len(moving))
+    return q, grad, moving
+
+
+def _farthest(mono, q, grad, surface_triangles, nodes):
+    """Largest |f| / |grad f| (in R) over the vertices of the surface's triangles, nodes aside."""
+    on_surface = np.zeros(len(q), bool)
+    on_surface[surface_triangles.ravel()] = True
+    on_surface[nodes] = False
+    value = split_rows(lambda p: value_and_gradient(mono, p, False)[0], q[on_surface])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        far = np.abs(value) / np.linalg.norm(grad[on_surface], axis=1)
+    return float(np.max(far, initial=0.0))
+
+
 class _Clock:
+    """Seconds per step of the bake (its stats)."""
+
     def __init__(self):
-        self.seconds, self.last = {}, time.perf_counter()
+        self.seconds, self.start = {}, time.perf_counter()
+        self.last = self.start
 
     def __call__(self, step):
         now = time.perf_counter()
         self.seconds[step] = round(now - self.last, 3)
         self.last = now
+
+    def total(self):
+        return time.perf_counter() - self.start
 
 
 def bake(surface, resolution, solid=False, hull=True):

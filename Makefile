@@ -78,6 +78,7 @@ zip: setup
 bench: setup
 	$(PY) -m bench.run
 	$(PY) -m bench.bake
+	$(PY) -m bench.redraw
 
 gallery: setup
 	$(PY) -m bench.gallery docs/gallery.png

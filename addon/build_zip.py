@@ -9,13 +9,18 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 EXCLUDED_PARTS = {"__pycache__", ".pytest_cache"}
+# Development tools that run from the checkout, not inside Blender: the command line, the
+# standalone moderngl renderer and this builder.
+DEVELOPMENT_ONLY = {"__main__.py", "cli.py", "render_moderngl.py", "build_zip.py"}
 
 
 def files():
     addon = ROOT / "addon"
     for path in sorted(addon.rglob("*")):
+        relative = path.relative_to(addon)
         if path.is_file() and not EXCLUDED_PARTS & set(path.parts) and path.suffix != ".pyc":
-            yield path, path.relative_to(addon)
+            if str(relative) not in DEVELOPMENT_ONLY:
+                yield path, relative
     for folder in ("shaders", "presets"):
         for path in sorted((ROOT / folder).rglob("*")):
             if path.is_file() and not EXCLUDED_PARTS & set(path.parts):

@@ -91,6 +91,14 @@ def _positive(text):
     return value
 
 
+def _fov(text):
+    """A vertical field of view: 0 < fov < 180 degrees (180 has no perspective projection)."""
+    value = _positive(text)
+    if not value < 180:
+        raise argparse.ArgumentTypeError(f"expected degrees between 0 and 180 (exclusive), got {text!r}")
+    return value
+
+
 def _surface_args(p, with_volume=True, shading=True):
     src = p.add_mutually_exclusive_group(required=True)
     src.add_argument("--preset", help="a preset's name (`presets` lists them)")
@@ -106,10 +114,14 @@ def _surface_args(p, with_volume=True, shading=True):
         )
     if not shading:
         return
-    p.add_argument("--root-finder", default=generator.DEFAULT_ROOT_FINDER)
+    finders = ", ".join(sorted(generator.ROOT_FINDERS))
+    p.add_argument("--root-finder", default=generator.DEFAULT_ROOT_FINDER, metavar="NAME",
+                   help=f"how each ray's first root is found: {finders} (default "
+                   f"{generator.DEFAULT_ROOT_FINDER}; seed is the 2007 paper's baseline)")  # fmt: skip
     p.add_argument("--set", action="append", type=_setting, default=[], metavar="NAME=VALUE",
-                   help="a root finder setting, e.g. ISOLATE_MAX_LEVEL=14")  # fmt: skip
-    p.add_argument("--effects")
+                   help="a root finder setting, e.g. ISOLATE_MAX_LEVEL=14 (`shader` lists them)")  # fmt: skip
+    p.add_argument("--effects", metavar="LIST",
+                   help="comma-separated effects to compile in (contours,curvature...) or none")  # fmt: skip
 
 
 def build_parser():
@@ -117,21 +129,26 @@ def build_parser():
     verbs = parser.add_subparsers(dest="verb", required=True, parser_class=_Parser)
     render = verbs.add_parser("render", help="render a surface to PNG (and depth, stats)")
     _surface_args(render)
-    render.add_argument("--size", type=_size, default=(512, 512))
-    render.add_argument("--eye", type=_vector)
-    render.add_argument("--target", type=_vector)
-    render.add_argument("--up", type=_vector)
+    render.add_argument("--size", type=_size, default=(512, 512), metavar="WxH", help="default 512x512")
+    render.add_argument("--eye", type=_vector, metavar="X,Y,Z", help="camera position (default 3R,-2R,2R)")
+    render.add_argument("--target", type=_vector, metavar="X,Y,Z", help="point looked at (default 0,0,0)")
+    render.add_argument("--up", type=_vector, metavar="X,Y,Z", help="up direction (default 0,0,1)")
     view = render.add_mutually_exclusive_group()
-    view.add_argument("--fov", type=_positive)
-    view.add_argument("--ortho", type=_positive)
-    render.add_argument("--engine", choices=("moderngl", "blender"), default="moderngl")
-    render.add_argument("--frames", type=int, default=1)
-    render.add_argument("--out", required=True)
-    render.add_argument("--depth")
-    render.add_argument("--stats")
+    view.add_argument(
+        "--fov", type=_fov, metavar="DEGREES", help="vertical field of view, 0..180 (default 40)"
+    )
+    view.add_argument("--ortho", type=_positive, metavar="HEIGHT",
+                      help="an orthographic view HEIGHT world units tall")  # fmt: skip
+    render.add_argument("--engine", choices=("moderngl", "blender"), default="moderngl",
+                        help="moderngl: the reference renderer; blender: the add-on's draw code")  # fmt: skip
+    render.add_argument("--frames", type=int, default=1, help="timed frames after one warm-up (default 1)")
+    render.add_argument("--out", required=True, metavar="IMAGE.png", help="the picture (sRGB PNG)")
+    render.add_argument("--depth", metavar="DEPTH.npy", help="per-pixel distance to the surface (NaN: miss)")
+    render.add_argument("--stats", metavar="STATS.json", help="degree, frame time, compile time, ...")
     shader = verbs.add_parser("shader", help="print the generated fragment shader")
     _surface_args(shader, with_volume=False)
-    shader.add_argument("--target", choices=generator.TARGETS, default="moderngl")
+    shader.add_argument("--target", choices=generator.TARGETS, default="moderngl",
+                        help="the host the shader is generated for")  # fmt: skip
     bake = verbs.add_parser("bake", help="write the exact surface as a mesh (OBJ, STL or PLY)")
     _surface_args(bake, shading=False)
     bake.add_argument("--resolution", type=int, required=True,
@@ -141,7 +158,7 @@ def build_parser():
     bake.add_argument("--out", required=True, help="MESH.obj, MESH.stl or MESH.ply (Blender's exporters)")
     bake.add_argument("--stats", help="write vertices, faces, seconds and more as JSON")
     listing = verbs.add_parser("presets", help="list the presets")
-    listing.add_argument("--json", action="store_true")
+    listing.add_argument("--json", action="store_true", help="a JSON list with equations and volumes")
     return parser
 
 

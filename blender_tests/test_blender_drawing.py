@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from blender_helpers import add_surface, camera_for, hit_agreement, linear8, render
 
+from addon.blender.surface_cache import object_key
 from addon.core import presets, reference
 
 pytestmark = pytest.mark.blender
@@ -247,7 +248,7 @@ def test_viewport_handler_draws_with_the_regions_matrices_and_the_views_shading(
             data = headless._read(fb, 48, 48)
     finally:
         offscreen.free()
-    assert set(drawing.state().effect_reasons[obj.name]) == {"matcap", "two_sided"}
+    assert set(drawing.state().effect_reasons[object_key(obj)]) == {"matcap", "two_sided"}
     assert np.mean((data[..., 3] > 0) == np.isfinite(want)) > 0.999
 
 
@@ -267,7 +268,7 @@ def test_viewport_state_selects_effects_and_records_why(clean_scene):
         drawing.draw_scene(bpy.context.evaluated_depsgraph_get(), cam.view_matrix(),
                            cam.projection_matrix(near, far), state_of_view=state)  # fmt: skip
     offscreen.free()
-    reasons = drawing.state().effect_reasons[obj.name]
+    reasons = drawing.state().effect_reasons[object_key(obj)]
     assert set(reasons) == {"contours", "two_sided"} and "Contours" in reasons["contours"]
     assert headless  # the same draw path as the headless engine
 

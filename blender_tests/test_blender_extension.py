@@ -53,7 +53,8 @@ def test_manifest_declares_the_contract_id_and_minimum_version():
     assert manifest["id"] == "algebraic_surfaces"
     assert manifest["blender_version_min"] == "4.2.0"
     assert manifest["license"][0].startswith("SPDX:GPL")
-    assert "permissions" not in manifest
+    assert ".jsurf" in manifest["permissions"]["files"]  # it reads and writes files (Blender's rule)
+    assert "example" not in manifest.get("website", "")  # no placeholder
 
 
 def test_zip_holds_shaders_and_presets_and_no_tests_or_caches(tmp_path):
@@ -68,6 +69,7 @@ def test_zip_holds_shaders_and_presets_and_no_tests_or_caches(tmp_path):
     assert "shaders/effects/lighting.glsl" in names
     assert any(n.startswith("presets/") and n.endswith(".toml") for n in names)
     assert not any("__pycache__" in n or n.endswith(".pyc") or "test" in n for n in names)
+    assert not {"cli.py", "__main__.py", "render_moderngl.py", "build_zip.py"} & set(names)  # dev tools
 
 
 INSTALL_SCRIPT = r"""

@@ -88,6 +88,8 @@ def test_equation_starting_with_minus_is_accepted(tmp_path):
         (["render", "--equation", "x^2-1", "--size", "0x3", "--out", "x.png"], "size"),
         (["render", "--equation", "x^2-1", "--eye", "1,2", "--out", "x.png"], "X,Y,Z"),
         (["render", "--equation", "x^2-1", "--root-finder", "magic", "--out", "x.png"], "root finder"),
+        (["render", "--equation", "x^2-1", "--fov", "180", "--out", "x.png"], "between 0 and 180"),
+        (["render", "--equation", "x^2-1", "--fov", "0", "--out", "x.png"], "positive"),
         (["render", "--equation", "x^2-1", "--effects", "glitter", "--out", "x.png"], "effect"),
         (["render", "--equation", "x^2-1"], "--out"),
         (["render", "--jsurf", "/no/such/file.jsurf", "--out", "x.png"], "--jsurf"),
@@ -208,3 +210,14 @@ def test_bake_refuses_bad_requests_with_one_error_line(tmp_path, args, message):
     run = cli("bake", *args)
     assert run.returncode == 2
     assert message in run.stderr and run.stderr.startswith("error:")
+
+
+@pytest.mark.parametrize("verb", ["render", "shader", "bake", "presets"])
+def test_every_option_of_every_verb_says_what_it_does(verb):
+    """`--help` describes each option, not just its name."""
+    from addon.cli import build_parser
+
+    parser = build_parser()
+    sub = next(a for a in parser._actions if a.dest == "verb").choices[verb]
+    for action in sub._actions:
+        assert action.help, f"{verb} {action.option_strings}: no description"

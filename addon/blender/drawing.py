@@ -9,6 +9,9 @@ import numpy as np
 
 from ..core import jsurf
 from ..shadergen import effects, generator, uniforms
+from .surface_cache import object_key
+
+UNSEEN_CALLS = 200  # draw calls an instance may go undrawn before its uniform buffer is freed
 
 # The screen rectangle's corners (vertex_blender.glsl places them), two counter-clockwise
 # triangles.
@@ -22,8 +25,19 @@ class _State:
         self.ubos = {}
         self.reported = set()
         self.errors = {}
-        self.effect_reasons = {}  # object name -> {effect: why}, for the panel
+        self.effect_reasons = {}  # object key -> {effect: why}, for the panel
         self.matcaps = {}  # image path -> GPU texture
+        self.draws, self.seen = 0, {}  # draw calls so far; instance -> the last call that drew it
+
+    def forget_unseen(self, calls=UNSEEN_CALLS):
+        """Free the uniform buffers of instances not drawn in the last `calls` draw calls
+        (deleted, renamed before keys were stable, hidden for long): one sweep per `calls`."""
+        self.draws += 1
+        if self.draws % calls:
+            return
+        for ident in [i for i, last in self.seen.items() if self.draws - last > calls]:
+            self.seen.pop(ident)
+            self.ubos.pop(ident, None)
 
 
 _state = None
@@ -253,6 +267,7 @@ def draw_surface(ident, surface, props, object_matrix, view, projection, effect_
     data = block_data(
         surface, key, props, object_matrix, view, projection, output_distance, lighting, layer_alpha
     )
+    st.seen[ident] = st.draws
     ubo = st.ubos.get(ident)
     if ubo is None or ubo[0] != data.nbytes:
         ubo = (data.nbytes, gpu.types.GPUUniformBuf(data))
@@ -287,7 +302,7 @@ def surface_instances(depsgraph, viewport=None):
         original = owner.original
         if viewport is not None and not original.visible_get(viewport=viewport):
             continue
-        ident = (obj.original.name, inst.persistent_id[:] if inst.is_instance else ())
+        ident = (object_key(obj), inst.persistent_id[:] if inst.is_instance else ())
         yield ident, obj, props, inst.matrix_world.copy()
 
 
@@ -309,7 +324,8 @@ def draw_scene(depsgraph, view, projection, viewport=None, output_distance=False
             chosen, reasons = object_effects(props, state_of_view or {})
         else:
             chosen, reasons = effect_set, {name: "asked for explicitly" for name in effect_set}
-        st.effect_reasons[obj.original.name] = reasons
+        name = object_key(obj)
+        st.effect_reasons[name] = reasons
         lit = surfer_lighting(props, view, matrix) if props.lighting_style == "SURFER" else lighting
         try:
             draw_surface(
@@ -325,14 +341,15 @@ def draw_scene(depsgraph, view, projection, viewport=None, output_distance=False
                 layer_alpha,
                 matcap,
             )
-            st.errors.pop(obj.original.name, None)
+            st.errors.pop(name, None)
             count += 1
         except Exception as exc:  # a broken driver or shader must not break every redraw
             message = f"{type(exc).__name__}: {exc}"
-            st.errors[obj.original.name] = message
-            if (obj.original.name, message) not in st.reported:
-                st.reported.add((obj.original.name, message))
-                print(f"algebraic_surfaces: drawing {obj.original.name!r} failed: {message}")
+            st.errors[name] = message
+            if (name, message) not in st.reported:
+                st.reported.add((name, message))
+                print(f"algebraic_surfaces: drawing {obj.original.name_full!r} failed: {message}")
+    st.forget_unseen()
     return count
 
 
@@ -349,9 +366,11 @@ def draw_view(context):
     returns the count drawn."""
     import bpy
 
+    from . import registry
+
     region_data = context.region_data
-    if region_data is None:
-        return 0
+    if region_data is None or not registry.any_surfaces():
+        return 0  # a file without surfaces: nothing walked
     depsgraph = context.evaluated_depsgraph_get()
     view, projection = region_data.view_matrix, region_data.window_matrix
     state_of_view = view_state(context)

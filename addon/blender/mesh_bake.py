@@ -7,6 +7,7 @@ import bpy
 import numpy as np
 
 from ..core.surface import Surface
+from . import animation
 
 MESH_SUFFIX = " Mesh"
 
@@ -120,30 +121,14 @@ def set_live(target, source, live):
     target.hide_render = False
 
 
-def fcurves(obj):
-    """{(data_path, index): F-curve} of the object's action (legacy and slotted actions)."""
-    anim = obj.animation_data
-    if anim is None or anim.action is None:
-        return {}
-    action = anim.action
-    if hasattr(action, "fcurves"):
-        curves = action.fcurves
-    else:
-        from bpy_extras import anim_utils
-
-        bag = anim_utils.action_get_channelbag_for_slot(action, anim.action_slot)
-        curves = bag.fcurves if bag else ()
-    return {(c.data_path, c.array_index): c for c in curves}
-
-
 def surface_at_frame(source, frame):
     """The core Surface of source with its keyframed values at frame (what the ray caster shows
     when the frame is played); the render depsgraph has not evaluated them when render_pre runs."""
     props = source.algebraic_surface
-    curves = fcurves(source)
+    curves = animation.fcurves(source)
 
-    def value(owner, attr):
-        curve = curves.get((owner.path_from_id(attr), 0))
+    def value(owner, attr, path=None):
+        curve = curves.get((path or owner.path_from_id(attr), 0)) or curves.get((owner.path_from_id(attr), 0))
         return curve.evaluate(frame) if curve else getattr(owner, attr)
 
     radius, clip = value(props, "radius"), props.clip.lower()
@@ -153,4 +138,5 @@ def surface_at_frame(source, frame):
         for c in props.coefficients:
             mono[c.i, c.j, c.k] += value(c, "value")
         return Surface("", {}, radius, clip, monomials=mono)
-    return Surface(props.valid_equation, {p.name: value(p, "value") for p in props.params}, radius, clip)
+    params = {p.name: value(p, "value", animation.name_path(p.name)) for p in props.params}
+    return Surface(props.valid_equation, params, radius, clip)

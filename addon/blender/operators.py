@@ -5,6 +5,7 @@ from bpy.props import BoolProperty, IntProperty, StringProperty
 
 from ..core import mesh as core_mesh
 from ..core import presets
+from ..core.multiplicity import check_square_free
 from ..core.parser import EquationError
 from ..core.polygonize import run as core_run
 from ..core.polynomial import expand
@@ -36,6 +37,12 @@ def new_surface_object(context, name):
     return obj
 
 
+def _preset_search(_self, _context, edit_text):
+    """The redo panel's preset field suggests the presets' names as the user types."""
+    text = edit_text.lower()
+    return [name for name, p in presets.all_presets().items() if text in name or text in p.title.lower()]
+
+
 class OBJECT_OT_algebraic_surface_add(bpy.types.Operator):
     """Add an algebraic surface from a preset or an equation"""
 
@@ -43,8 +50,27 @@ class OBJECT_OT_algebraic_surface_add(bpy.types.Operator):
     bl_label = "Add Algebraic Surface"
     bl_options = {"REGISTER", "UNDO"}
 
-    preset: StringProperty(name="Preset", default="")
-    equation: StringProperty(name="Equation", default="")
+    # SKIP_SAVE: each call starts from what it is given (Blender remembers operator properties
+    # between calls otherwise: "From Equation" after a preset would add the preset again).
+    preset: StringProperty(
+        name="Preset", default="", options={"SKIP_SAVE"}, search=_preset_search,
+        description="The preset to add (empty: the equation below)",
+    )  # fmt: skip
+    equation: StringProperty(
+        name="Equation", default="", options={"SKIP_SAVE"},
+        description="f(x, y, z) of the surface f = 0, used when no preset is given",
+    )  # fmt: skip
+
+    @classmethod
+    def description(cls, _context, properties):
+        """Each preset's own tooltip in the menus."""
+        if properties.preset:
+            try:
+                p = presets.get(properties.preset)
+            except KeyError:
+                return cls.__doc__
+            return f"{p.title} (degree {p.degree}): {p.description}"
+        return cls.__doc__
 
     def execute(self, context):
         if self.preset:
@@ -58,7 +84,7 @@ class OBJECT_OT_algebraic_surface_add(bpy.types.Operator):
             return {"FINISHED"}
         equation = self.equation or "x^2+y^2+z^2-1"
         try:
-            expand(equation, {name: 1.0 for name in _names(equation)})
+            check_square_free(expand(equation, {name: 1.0 for name in _names(equation)}).to_array())
         except EquationError as exc:
             self.report({"ERROR"}, f"equation: {exc}")
             return {"CANCELLED"}
@@ -87,7 +113,8 @@ class OBJECT_OT_algebraic_surface_apply_preset(bpy.types.Operator):
     bl_label = "Apply Surface Preset"
     bl_options = {"REGISTER", "UNDO"}
 
-    preset: StringProperty(name="Preset")
+    preset: StringProperty(name="Preset", search=_preset_search,
+                           description="The preset whose equation, parameters and volume to use")  # fmt: skip
 
     @classmethod
     def poll(cls, context):

@@ -12,10 +12,11 @@ from bpy.props import (
     StringProperty,
 )
 
+from ..core.multiplicity import check_square_free
 from ..core.parser import EquationError
 from ..core.polynomial import expand, parameters
 from ..shadergen import generator
-from . import surface_cache
+from . import animation, surface_cache
 
 _syncing = set()  # objects whose coefficients are being rewritten (no "user edit" then)
 
@@ -41,6 +42,8 @@ def apply_equation(props, equation=None):
         for name in names:
             values.setdefault(name, 1.0)
         poly = expand(equation, {n: values[n] for n in names})
+        check_square_free(poly.to_array(), props.radius)
+        _check_override_params(props, names)
     except EquationError as exc:
         props.error_message = str(exc)
         _tag_redraw()
@@ -60,6 +63,7 @@ def load_surface(props, equation, params):
     """Set the equation and its parameters [(name, value, min, max)] with one validation,
     without a callback per parameter; returns whether the equation is valid."""
     key = _owner(props).name
+    animation.follow_names(_owner(props), [p.name for p in props.params])
     _syncing.add(key)
     try:
         props.params.clear()
@@ -72,8 +76,22 @@ def load_surface(props, equation, params):
     return apply_equation(props)
 
 
+def _check_override_params(props, names):
+    """A library override can change parameter values, not which parameters there are (Blender
+    cannot remove the library's items from an overridden collection)."""
+    owner = _owner(props)
+    if getattr(owner, "override_library", None) and [p.name for p in props.params] != list(names):
+        raise EquationError(
+            "this surface is a library override: its equation may change only with the same "
+            "parameters; edit the equation in the library file"
+        )
+
+
 def _sync_params(props, names, values):
+    if [p.name for p in props.params] == list(names):
+        return  # the same parameters: values, ranges and their animation stay as they are
     existing = {p.name: (p.value, p.min, p.max) for p in props.params}
+    animation.follow_names(_owner(props), [p.name for p in props.params])
     key = _owner(props).name
     _syncing.add(key)
     try:
@@ -111,6 +129,12 @@ def _update_display(props):
         obj.empty_display_size = props.radius
 
 
+def _on_is_surface(self, context):
+    from . import registry
+
+    registry.note(_owner(self))
+
+
 def _on_equation(self, context):
     apply_equation(self)
 
@@ -121,6 +145,7 @@ def _on_param(self, context):
         return
     try:
         poly = expand(props.valid_equation, {p.name: p.value for p in props.params})
+        check_square_free(poly.to_array(), props.radius)
     except EquationError as exc:
         props.error_message = str(exc)
         _tag_redraw()
@@ -151,17 +176,28 @@ def _on_look(self, context):
 
 
 class AlgebraicSurfaceParam(bpy.types.PropertyGroup):
-    name: StringProperty(name="Name")
-    value: FloatProperty(name="Value", default=1.0, soft_min=-10.0, soft_max=10.0, update=_on_param)
-    min: FloatProperty(name="Min", default=-10.0)
-    max: FloatProperty(name="Max", default=10.0)
+    name: StringProperty(name="Name", description="The parameter's name in the equation")
+    value: FloatProperty(
+        name="Value",
+        default=1.0,
+        soft_min=-10.0,
+        soft_max=10.0,
+        update=_on_param,
+        description="The parameter's value (animatable; the surface follows it)",
+    )
+    min: FloatProperty(name="Min", default=-10.0, description="The low end of the parameter's usual range")
+    max: FloatProperty(name="Max", default=10.0, description="The high end of the parameter's usual range")
 
 
 class AlgebraicSurfaceCoefficient(bpy.types.PropertyGroup):
-    i: IntProperty(name="x exponent", min=0)
-    j: IntProperty(name="y exponent", min=0)
-    k: IntProperty(name="z exponent", min=0)
-    value: FloatProperty(name="Coefficient", update=_on_coefficient)
+    i: IntProperty(name="x exponent", min=0, description="The power of x in this monomial")
+    j: IntProperty(name="y exponent", min=0, description="The power of y in this monomial")
+    k: IntProperty(name="z exponent", min=0, description="The power of z in this monomial")
+    value: FloatProperty(
+        name="Coefficient",
+        update=_on_coefficient,
+        description="The coefficient of x^i y^j z^k (an edit draws the edited polynomial)",
+    )
 
 
 class AlgebraicSurfaceLight(bpy.types.PropertyGroup):
@@ -184,15 +220,20 @@ _ROOT_FINDER_ITEMS = [(name, name, f.summary) for name, f in generator.ROOT_FIND
 
 
 class AlgebraicSurfaceProps(bpy.types.PropertyGroup):
-    is_surface: BoolProperty(name="Is Algebraic Surface", default=False, options={"HIDDEN"})
+    is_surface: BoolProperty(
+        name="Is Algebraic Surface", default=False, options={"HIDDEN"}, update=_on_is_surface
+    )
     equation: StringProperty(
         name="Equation", description="f(x, y, z) = 0", default="x^2+y^2+z^2-1", update=_on_equation
     )
     valid_equation: StringProperty(options={"HIDDEN"})
     error_message: StringProperty(options={"HIDDEN"})
     degree_value: IntProperty(options={"HIDDEN"})
-    error: StringProperty(name="Error", get=lambda self: self.error_message)
-    degree: IntProperty(name="Degree", get=lambda self: self.degree_value)
+    error: StringProperty(name="Error", get=lambda self: self.error_message,
+                          description="Why the equation was refused (empty when it is valid); the last "
+                          "valid surface stays drawn")  # fmt: skip
+    degree: IntProperty(name="Degree", get=lambda self: self.degree_value,
+                        description="The polynomial's total degree")  # fmt: skip
     radius: FloatProperty(
         name="Radius",
         description="View volume radius",
@@ -206,10 +247,13 @@ class AlgebraicSurfaceProps(bpy.types.PropertyGroup):
         name="Volume",
         items=[("SPHERE", "Sphere", "|p| <= R"), ("BOX", "Box", "max |p_i| <= R")],
         default="SPHERE",
+        description="The view volume the surface is cut to: a ball or a box of radius R",
         update=_on_volume,
     )
-    params: CollectionProperty(type=AlgebraicSurfaceParam)
-    coefficients: CollectionProperty(type=AlgebraicSurfaceCoefficient)
+    params: CollectionProperty(type=AlgebraicSurfaceParam, description="The equation's named parameters")
+    coefficients: CollectionProperty(
+        type=AlgebraicSurfaceCoefficient, description="The expanded polynomial's monomial coefficients"
+    )
     coefficient_index: IntProperty(options={"HIDDEN"})
     use_coefficients: BoolProperty(
         name="Use Edited Coefficients",
@@ -219,6 +263,7 @@ class AlgebraicSurfaceProps(bpy.types.PropertyGroup):
     )
     front_color: FloatVectorProperty(
         name="Front",
+        description="Colour of the side where f > 0 faces the viewer",
         subtype="COLOR",
         size=4,
         min=0.0,
@@ -228,6 +273,7 @@ class AlgebraicSurfaceProps(bpy.types.PropertyGroup):
     )
     back_color: FloatVectorProperty(
         name="Back",
+        description="Colour of the side where f < 0 faces the viewer (with Two-Sided)",
         subtype="COLOR",
         size=4,
         min=0.0,
@@ -244,8 +290,10 @@ class AlgebraicSurfaceProps(bpy.types.PropertyGroup):
                ("DISTANCE", "Distance", "distance from the object's origin")],
         default="Z",
         update=_on_look,
+        description="What the contour lines are level lines of",
     )  # fmt: skip
-    contour_spacing: FloatProperty(name="Spacing", default=0.25, min=1e-4, soft_max=10.0, update=_on_look)
+    contour_spacing: FloatProperty(name="Spacing", default=0.25, min=1e-4, soft_max=10.0, update=_on_look,
+                                   description="Distance between neighbouring contour lines")  # fmt: skip
     show_singular_glow: BoolProperty(
         name="Singular Glow", description="Highlight where the gradient vanishes (nodes)", update=_on_look
     )
@@ -285,7 +333,14 @@ class AlgebraicSurfaceProps(bpy.types.PropertyGroup):
         name="Clip Cap", description="Draw the cut of the volume boundary", update=_on_look
     )
     cap_color: FloatVectorProperty(
-        name="Cap", subtype="COLOR", size=4, min=0.0, max=1.0, default=(0.85, 0.85, 0.8, 1.0), update=_on_look
+        name="Cap",
+        subtype="COLOR",
+        size=4,
+        min=0.0,
+        max=1.0,
+        default=(0.85, 0.85, 0.8, 1.0),
+        update=_on_look,
+        description="Colour of the cut where the volume's boundary passes through the solid f < 0",
     )
     lighting_style: EnumProperty(
         name="Lighting",
@@ -299,13 +354,19 @@ class AlgebraicSurfaceProps(bpy.types.PropertyGroup):
         default="VIEWPORT",
         update=_on_look,
     )  # fmt: skip
-    surfer_lights: CollectionProperty(type=AlgebraicSurfaceLight)
+    surfer_lights: CollectionProperty(
+        type=AlgebraicSurfaceLight, description="SURFER's lights, fixed to the view (from a .jsurf file)"
+    )
     surfer_front: FloatVectorProperty(name="Front Material", size=4, default=(0.4, 0.8, 0.5, 30.0),
                                       description=_MATERIAL + ", front side", update=_on_look)  # fmt: skip
     surfer_back: FloatVectorProperty(name="Back Material", size=4, default=(0.4, 0.8, 0.5, 30.0),
                                      description=_MATERIAL + ", back side", update=_on_look)  # fmt: skip
     root_finder: EnumProperty(
-        name="Root Finder", items=_ROOT_FINDER_ITEMS, default=generator.DEFAULT_ROOT_FINDER, update=_on_look
+        name="Root Finder",
+        items=_ROOT_FINDER_ITEMS,
+        default=generator.DEFAULT_ROOT_FINDER,
+        update=_on_look,
+        description="How each pixel's ray finds its first root (seed: the 2007 paper's baseline)",
     )
     quality: IntProperty(
         name="Subdivision",
@@ -353,9 +414,26 @@ CLASSES = (
 )
 
 
+def overridable(cls):
+    """Every property of a group editable on a library override (a linked, overridden surface):
+    Blender refuses edits of properties without LIBRARY_OVERRIDABLE there and drops them on
+    reload; collections also accept inserted items (parameters an equation edit adds)."""
+    for deferred in cls.__annotations__.values():
+        flags = {"LIBRARY_OVERRIDABLE"}
+        if deferred.function is CollectionProperty:
+            flags.add("USE_INSERTION")
+        deferred.keywords["override"] = flags
+    return cls
+
+
+for _cls in CLASSES:
+    overridable(_cls)
+
+
 def register_properties():
-    bpy.types.Object.algebraic_surface = bpy.props.PointerProperty(type=AlgebraicSurfaceProps)
-    bpy.types.Object.algebraic_bake = bpy.props.PointerProperty(type=AlgebraicBakeProps)
+    pointer, override = bpy.props.PointerProperty, {"LIBRARY_OVERRIDABLE"}
+    bpy.types.Object.algebraic_surface = pointer(type=AlgebraicSurfaceProps, override=override)
+    bpy.types.Object.algebraic_bake = pointer(type=AlgebraicBakeProps, override=override)
 
 
 def unregister_properties():

@@ -3,7 +3,7 @@
 import bpy
 from bpy.app.handlers import persistent
 
-from . import drawing, jsurf_io, live, operators, properties, surface_cache, ui
+from . import drawing, jsurf_io, live, operators, properties, registry, surface_cache, ui
 
 CLASSES = properties.CLASSES + operators.CLASSES + jsurf_io.CLASSES + ui.CLASSES
 MENUS = (
@@ -37,6 +37,7 @@ def register():
     if _on_load not in bpy.app.handlers.load_post:
         bpy.app.handlers.load_post.append(_on_load)
     live.register()
+    registry.register()
     if _draw_handle is None:
         _draw_handle = bpy.types.SpaceView3D.draw_handler_add(drawing.draw_handler, (), "WINDOW", "POST_VIEW")
 
@@ -49,6 +50,7 @@ def unregister():
     if _on_load in bpy.app.handlers.load_post:
         bpy.app.handlers.load_post.remove(_on_load)
     live.unregister()
+    registry.unregister()
     for menu, func in MENUS:
         getattr(bpy.types, menu).remove(func)
     properties.unregister_properties()

@@ -35,10 +35,16 @@ def _build(props):
     return Surface(props.valid_equation, {p.name: p.value for p in props.params}, props.radius, clip)
 
 
+def object_key(id_data):
+    """A key for an object that no other object shares and a rename does not change: its
+    session id (Blender 3.5+), else its library-qualified name ("Name [lib.blend]")."""
+    original = getattr(id_data, "original", None) or id_data
+    return getattr(original, "session_uid", None) or original.name_full
+
+
 def surface_for(props):
     """The surface now, or the last valid one of this object; None if there never was one."""
-    owner = props.id_data
-    ident = owner.original.name if hasattr(owner, "original") else owner.name
+    ident = object_key(props.id_data)
     if not props.valid_equation and not props.use_coefficients:
         return None
     key = surface_key(props)
@@ -52,7 +58,18 @@ def surface_for(props):
         if len(_surfaces) > _MAX_ENTRIES:
             _surfaces.popitem(last=False)
     _last_valid[ident] = surface
+    if len(_last_valid) > _MAX_ENTRIES:
+        prune()
     return surface
+
+
+def prune():
+    """Forget the last valid surfaces of objects that are gone (deleted, or a file closed)."""
+    import bpy
+
+    alive = {object_key(o) for o in bpy.data.objects if o.type == "EMPTY"}
+    for ident in [i for i in _last_valid if i not in alive]:
+        del _last_valid[ident]
 
 
 def clear():

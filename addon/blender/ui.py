@@ -5,6 +5,7 @@ import bpy
 from ..core import presets
 from ..shadergen import generator
 from . import drawing, mesh_bake
+from .surface_cache import object_key
 
 
 def _groups():
@@ -131,7 +132,7 @@ class VIEW3D_PT_algebraic_surface(_Panel, bpy.types.Panel):
             box.alert = True
             wrapped_label(box, props.error, context, icon="ERROR")
             wrapped_label(box, "Drawing the last valid equation.", context)
-        failure = drawing.state().errors.get(obj.name) if drawing._state else None
+        failure = drawing.state().errors.get(object_key(obj)) if drawing._state else None
         if failure:
             wrapped_label(layout, f"Draw failed: {failure}", context, icon="ERROR")
         layout.menu(VIEW3D_MT_algebraic_surface_presets.bl_idname, icon="PRESET")
@@ -199,7 +200,7 @@ class VIEW3D_PT_algebraic_surface_effects(_Panel, bpy.types.Panel):
             sub.active = getattr(props, toggle)
             for name in options:
                 sub.prop(props, name)
-        reasons = drawing.state().effect_reasons.get(obj.name, {}) if drawing._state else {}
+        reasons = drawing.state().effect_reasons.get(object_key(obj), {}) if drawing._state else {}
         box = self.layout.box()
         box.label(text="Compiled in now:" if reasons else "Not drawn yet")
         for name, why in sorted(reasons.items()):

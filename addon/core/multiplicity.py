@@ -49,3 +49,16 @@ def repeated_factor_degree(monomials, radius, lines=3, seed=11):
         roots = _line_roots(np.asarray(monomials, float), a, b, 3.0 * radius)
         found.append(_double_roots(roots, 1e-5))
     return min(found)
+
+
+def check_square_free(monomials, radius=1.0):
+    """Raise EquationError (the one message the panel, the add operator and the CLI all show)
+    where the polynomial has a repeated factor."""
+    from .parser import EquationError
+
+    repeated = repeated_factor_degree(np.asarray(monomials, float), radius)
+    if repeated:
+        raise EquationError(
+            f"the polynomial has a repeated factor (a squared factor of degree {repeated}): "
+            "sign-change root finding cannot see where it vanishes; enter that factor once"
+        )

@@ -14,7 +14,7 @@ from .bernstein import (
     packed_index,
 )
 from .fan import fan_tetrahedra, frame
-from .multiplicity import repeated_factor_degree
+from .multiplicity import check_square_free
 from .parser import EquationError
 from .polynomial import evaluate, expand
 
@@ -48,12 +48,7 @@ class Surface:
             raise EquationError("coefficients must be finite")
         if self.degree < 1:
             raise EquationError("the polynomial is constant: it has no zero set")
-        repeated = repeated_factor_degree(self.monomials, self.radius)
-        if repeated:
-            raise EquationError(
-                f"the polynomial has a repeated factor (a squared factor of degree {repeated}): "
-                "sign-change root finding cannot see where it vanishes; enter that factor once"
-            )
+        check_square_free(self.monomials, self.radius)
 
     def normalized_monomials(self):
         """Monomials of f(R q): the volume becomes the unit sphere or cube in q."""

@@ -2,8 +2,9 @@
 
 In headless bpy: N objects that are not surfaces; per redraw, the draw handler used to walk every
 depsgraph instance in Python to find the surfaces (surface_instances); now it asks the registry
-(registry.any_surfaces) and returns. With one surface among them, the walk still happens (it
-finds collection instances too). Median of repeated calls, in the same run.
+(registry.any_surfaces) and returns. With a surface among them it visits that surface only,
+unless some object instances others (then the walk finds the instanced surfaces). Medians of
+repeated calls, in the same run.
 
     python -m bench.redraw
 """
@@ -36,13 +37,20 @@ def measure(count):
         collection.objects.link(bpy.data.objects.new(f"object {n}", None))
     bpy.context.view_layer.update()
     depsgraph = bpy.context.evaluated_depsgraph_get()
-    walk = _median_ms(lambda: list(drawing.surface_instances(depsgraph)))
+    walk = _median_ms(lambda: list(drawing.walk_instances(depsgraph)))
     check = _median_ms(registry.any_surfaces)
     bpy.ops.object.algebraic_surface_add(preset="sphere")
     bpy.context.view_layer.update()
     depsgraph = bpy.context.evaluated_depsgraph_get()
     with_surface = _median_ms(lambda: list(drawing.surface_instances(depsgraph)))
-    return {"objects": count, "walk_ms": walk, "check_ms": check, "with_surface_ms": with_surface}
+    holder = bpy.data.objects.new("holder", None)  # a collection instancer: the walk is needed
+    holder.instance_type = "COLLECTION"
+    collection.objects.link(holder)
+    bpy.context.view_layer.update()
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    with_instancer = _median_ms(lambda: list(drawing.surface_instances(depsgraph)))
+    return {"objects": count, "walk_ms": walk, "check_ms": check, "with_surface_ms": with_surface,
+            "with_instancer_ms": with_instancer}  # fmt: skip
 
 
 def main():
@@ -52,13 +60,14 @@ def main():
         "",
         "`make bench` (`python -m bench.redraw`), headless bpy 5.3, this two-core machine; medians of 15.",
         "",
-        "| objects (none a surface) | before: walk every instance | now: registry check "
-        "| with one surface: walk |",
-        "|---|---|---|---|",
+        "| objects | no surface: walk every instance (before) | no surface: registry check (now) "
+        "| one surface: visit it (now) | one surface and a collection instancer: walk |",
+        "|---|---|---|---|---|",
     ]
     for r in rows:
         cells = [str(r["objects"]), f"{r['walk_ms']:.2f} ms", f"{r['check_ms'] * 1000:.1f} µs"]
-        lines.append("| " + " | ".join(cells + [f"{r['with_surface_ms']:.2f} ms"]) + " |")
+        cells += [f"{r['with_surface_ms']:.3f} ms", f"{r['with_instancer_ms']:.2f} ms"]
+        lines.append("| " + " | ".join(cells) + " |")
     (OUT / "redraw.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 

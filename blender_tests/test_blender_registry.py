@@ -45,3 +45,33 @@ def test_without_surfaces_the_draw_handler_walks_nothing(clean_scene, monkeypatc
     monkeypatch.setattr(drawing, "surface_instances", lambda *a, **k: walked.append(1) or iter(()))
     assert drawing.draw_view(_View()) == 0
     assert walked == []
+
+
+def test_with_surfaces_and_no_instancer_only_the_surfaces_are_visited(clean_scene):
+    bpy = clean_scene
+    from addon.blender import drawing, registry
+
+    for n in range(200):
+        bpy.context.scene.collection.objects.link(bpy.data.objects.new(f"empty {n}", None))
+    shown = add_surface(bpy, preset="sphere")
+    orphan = bpy.data.objects.new("not in the scene", None)  # in the file, in no scene
+    orphan.algebraic_surface.is_surface = True
+    hidden_collection = bpy.data.collections.new("excluded")
+    bpy.context.scene.collection.children.link(hidden_collection)
+    hidden = bpy.data.objects.new("in an excluded collection", None)
+    hidden_collection.objects.link(hidden)
+    hidden.algebraic_surface.is_surface = True
+    bpy.context.view_layer.layer_collection.children["excluded"].exclude = True
+    bpy.context.view_layer.update()
+    assert registry.surface_objects() is not None and len(registry.surface_objects()) == 3
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    drawn = [obj.original for _, obj, _, _ in drawing.surface_instances(depsgraph)]
+    assert drawn == [shown]
+    holder = bpy.data.objects.new("holder", None)  # an instancer: back to walking the instances
+    holder.instance_type = "COLLECTION"
+    bpy.context.scene.collection.objects.link(holder)
+    bpy.context.view_layer.update()
+    assert registry.surface_objects() is None
+    assert [
+        obj.original for _, obj, _, _ in drawing.surface_instances(bpy.context.evaluated_depsgraph_get())
+    ] == [shown]

@@ -292,7 +292,20 @@ def draw_surface(ident, surface, props, object_matrix, view, projection, effect_
 
 
 def surface_instances(depsgraph, viewport=None):
-    """(ident, object, props, matrix) for every visible surface, instances included."""
+    """(ident, object, props, matrix) for every visible surface, instances included: from the
+    registry's surface objects where nothing instances objects, else from every depsgraph
+    instance."""
+    from . import registry
+
+    direct = registry.surface_objects()
+    if direct is not None:
+        yield from _direct_surfaces(depsgraph, direct, viewport)
+    else:
+        yield from walk_instances(depsgraph, viewport)
+
+
+def walk_instances(depsgraph, viewport=None):
+    """Every depsgraph instance visited in Python: what finds surfaces that are instanced."""
     for inst in depsgraph.object_instances:
         obj = inst.object
         props = getattr(obj, "algebraic_surface", None)
@@ -304,6 +317,17 @@ def surface_instances(depsgraph, viewport=None):
             continue
         ident = (object_key(obj), inst.persistent_id[:] if inst.is_instance else ())
         yield ident, obj, props, inst.matrix_world.copy()
+
+
+def _direct_surfaces(depsgraph, objects, viewport):
+    """The surface objects visible in the depsgraph's view layer (and in the viewport: local
+    view, hidden collections), evaluated."""
+    view_layer = depsgraph.view_layer
+    for original in objects:
+        if not original.visible_get(view_layer=view_layer, viewport=viewport):
+            continue
+        obj = original.evaluated_get(depsgraph)
+        yield (object_key(original), ()), obj, obj.algebraic_surface, obj.matrix_world.copy()
 
 
 def draw_scene(depsgraph, view, projection, viewport=None, output_distance=False, state_of_view=None,

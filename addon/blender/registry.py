@@ -1,5 +1,6 @@
-"""Which objects are surfaces, kept up to date as the file changes, so that a redraw of a file
-without surfaces costs a set lookup instead of a walk over every object instance.
+"""Which objects are surfaces, kept up to date as the file changes, so that a redraw costs a
+set lookup where the file has no surface, and visits only the surfaces where nothing instances
+objects (else the depsgraph's instances are walked: collection instances draw their surfaces).
 
 Adding or removing objects updates a collection in the depsgraph: then the objects are scanned
 once (moving an object names only the object: nothing is scanned). An object made or unmade a
@@ -12,16 +13,31 @@ from bpy.app.handlers import persistent
 
 from .surface_cache import object_key
 
-_known = {"stale": True, "surfaces": set()}
+_known = {"stale": True, "surfaces": {}, "instancers": False}
 
 
 def _is_surface(obj):
     return obj.type == "EMPTY" and obj.algebraic_surface.is_surface
 
 
+def _may_instance(obj):
+    """Whether obj can put copies of other objects in the scene (collection instances, particles,
+    geometry nodes): then surfaces may be drawn where no surface object is."""
+    return (
+        obj.instance_type != "NONE"
+        or len(obj.particle_systems)
+        or any(m.type == "NODES" for m in obj.modifiers)
+    )
+
+
 def rescan():
-    _known["surfaces"] = {object_key(o) for o in bpy.data.objects if _is_surface(o)}
-    _known["stale"] = False
+    surfaces, instancers = {}, False
+    for obj in bpy.data.objects:
+        if _is_surface(obj):
+            surfaces[object_key(obj)] = obj
+        elif not instancers and _may_instance(obj):
+            instancers = True
+    _known.update(surfaces=surfaces, instancers=instancers, stale=False)
 
 
 def any_surfaces():
@@ -31,10 +47,31 @@ def any_surfaces():
     return bool(_known["surfaces"])
 
 
+def surface_objects():
+    """The surface objects, when they are all there is to draw (no object instances anything);
+    None when the depsgraph's instances must be walked."""
+    if _known["stale"]:
+        rescan()
+    if _known["instancers"]:
+        return None
+    try:
+        return [obj for obj in _known["surfaces"].values() if obj.name is not None]
+    except ReferenceError:  # an object freed without an update we saw
+        rescan()
+        return None if _known["instancers"] else list(_known["surfaces"].values())
+
+
 def note(obj):
-    """An object made or unmade a surface in place (is_surface's update callback)."""
-    if isinstance(obj, bpy.types.Object):
-        (_known["surfaces"].add if _is_surface(obj) else _known["surfaces"].discard)(object_key(obj))
+    """An object changed in place: made or unmade a surface (is_surface's update callback), or
+    given something that instances."""
+    if not isinstance(obj, bpy.types.Object):
+        return
+    if _is_surface(obj):
+        _known["surfaces"][object_key(obj)] = obj
+    else:
+        _known["surfaces"].pop(object_key(obj), None)
+        if _may_instance(obj):
+            _known["instancers"] = True
 
 
 @persistent

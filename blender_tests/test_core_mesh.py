@@ -235,3 +235,17 @@ def test_a_parameter_rounded_to_float32_still_gives_every_record_node():
     exact = exact_nodes.vertices[exact_nodes.nodes]
     gaps = np.min(np.linalg.norm(mesh.vertices[mesh.nodes][:, None] - exact[None], axis=2), axis=1)
     assert np.max(gaps) <= 1e-4 * p.radius
+
+
+def test_a_node_closer_to_the_boundary_than_its_cut_is_still_joined_in_the_open_surface():
+    """Cayley's nodes lie 0.07 R inside the sphere of R = 1.8, 1.2 lattice cells at N = 64: the
+    cut around each reaches the boundary, and the rim runs along the surface's border there."""
+    surface = preset_surface("cayley_cubic")
+    mesh = bake(surface, 64)
+    assert len(mesh.nodes) == 4
+    for vertex in mesh.nodes:
+        assert_double_cone(mesh, vertex)
+    keys, counts = edge_counts(mesh.triangles)
+    rim = keys[counts == 1]
+    assert set(np.unique(counts)) == {1, 2}
+    assert np.all(on_boundary(surface, mesh.vertices[np.concatenate([rim >> 32, rim & 0xFFFFFFFF])]))

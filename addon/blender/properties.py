@@ -219,6 +219,14 @@ _MATERIAL = "SURFER's ambient, diffuse and specular intensities and shininess"
 _ROOT_FINDER_ITEMS = [(name, name, f.summary) for name, f in generator.ROOT_FINDERS.items()]
 
 
+def _colour(name, description, default):
+    """An RGBA colour the look follows."""
+    return FloatVectorProperty(
+        name=name, description=description, subtype="COLOR", size=4, min=0.0, max=1.0, default=default,
+        update=_on_look,
+    )  # fmt: skip
+
+
 class AlgebraicSurfaceProps(bpy.types.PropertyGroup):
     is_surface: BoolProperty(
         name="Is Algebraic Surface", default=False, options={"HIDDEN"}, update=_on_is_surface
@@ -261,25 +269,9 @@ class AlgebraicSurfaceProps(bpy.types.PropertyGroup):
         default=False,
         update=_on_look,
     )
-    front_color: FloatVectorProperty(
-        name="Front",
-        description="Colour of the side where f > 0 faces the viewer",
-        subtype="COLOR",
-        size=4,
-        min=0.0,
-        max=1.0,
-        default=(0.95, 0.62, 0.18, 1.0),
-        update=_on_look,
-    )
-    back_color: FloatVectorProperty(
-        name="Back",
-        description="Colour of the side where f < 0 faces the viewer (with Two-Sided)",
-        subtype="COLOR",
-        size=4,
-        min=0.0,
-        max=1.0,
-        default=(0.25, 0.45, 0.85, 1.0),
-        update=_on_look,
+    front_color: _colour("Front", "Colour of the side where f > 0 faces the viewer", (0.95, 0.62, 0.18, 1.0))
+    back_color: _colour(
+        "Back", "Colour of the side where f < 0 faces the viewer (with Two-Sided)", (0.25, 0.45, 0.85, 1.0)
     )
     two_sided: BoolProperty(name="Two-Sided", description="Front and back colours", default=True,
                             update=_on_look)  # fmt: skip
@@ -332,15 +324,10 @@ class AlgebraicSurfaceProps(bpy.types.PropertyGroup):
     show_clip_cap: BoolProperty(
         name="Clip Cap", description="Draw the cut of the volume boundary", update=_on_look
     )
-    cap_color: FloatVectorProperty(
-        name="Cap",
-        subtype="COLOR",
-        size=4,
-        min=0.0,
-        max=1.0,
-        default=(0.85, 0.85, 0.8, 1.0),
-        update=_on_look,
-        description="Colour of the cut where the volume's boundary passes through the solid f < 0",
+    cap_color: _colour(
+        "Cap",
+        "Colour of the cut where the volume's boundary passes through the solid f < 0",
+        (0.85, 0.85, 0.8, 1.0),
     )
     lighting_style: EnumProperty(
         name="Lighting",

@@ -109,8 +109,9 @@ def join(mono, q, triangles, cap, points, cell, clip):
     tri_of, starts = _incidence(triangles, len(q))
     drop, added, node_ids, node_points, skipped = [], [], [], [], 0
     taken = np.zeros(len(triangles), bool)  # cut out for a node already: balls' triangles may touch
+    solid = bool(cap.any())
     for n, s in enumerate(points):
-        limit = _rim_radius(s, np.delete(points, n, axis=0), clip, cell)
+        limit = _rim_radius(s, np.delete(points, n, axis=0), clip, cell, solid)
         cut = None
         for r in (limit * f for f in RETRY_SHARES if limit * f >= MIN_RIM_CELLS * cell):
             cut = _cut(mono, s, r, q, triangles, cap, taken, grid, tri_of, starts)
@@ -152,12 +153,16 @@ def _cut(mono, s, r, q, triangles, cap, taken, grid, tri_of, starts):
     return tris, rim
 
 
-def _rim_radius(s, others, clip, cell):
-    """RIM_CELLS cells, less where another singular point or the boundary is nearer (the cut-out
-    balls stay apart and inside); under MIN_RIM_CELLS the point is left alone."""
-    gap = 1.0 - (np.max(np.abs(s)) if clip == "box" else np.linalg.norm(s))
+def _rim_radius(s, others, clip, cell, solid):
+    """RIM_CELLS cells, less where another singular point is nearer (the cut-out balls stay
+    apart) and, for the solid, where the boundary is (its cap is not cut); under MIN_RIM_CELLS
+    the point is left alone. In the open surface a cut may reach the boundary: its rim then runs
+    along the surface's own border there, and the fan closes it just the same."""
     apart = np.min(np.linalg.norm(others - s, axis=1)) if len(others) else np.inf
-    return min(RIM_CELLS * cell, 0.4 * apart, gap / 1.25)
+    r = min(RIM_CELLS * cell, 0.4 * apart)
+    if solid:
+        r = min(r, (1.0 - (np.max(np.abs(s)) if clip == "box" else np.linalg.norm(s))) / 1.25)
+    return r
 
 
 def _cones(mono, s, q, loops, r):

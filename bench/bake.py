@@ -11,6 +11,7 @@ by the same sphere; its vertices on that cap are left out of its distances.
 """
 
 import argparse
+import functools
 import json
 import resource
 import subprocess
@@ -103,8 +104,7 @@ def _field(tree, surface):
     xyz = tree.nodes.new("ShaderNodeSeparateXYZ")
     tree.links.new(tree.nodes.new("GeometryNodeInputPosition").outputs[0], xyz.inputs[0])
 
-    def math(op, a, b):
-        return _math(tree, op, a, b)
+    math = functools.partial(_math, tree)
 
     powers = {}
 
@@ -137,8 +137,7 @@ def measure_geometry_nodes(name, n):
     f, xyz = _field(tree, surface)
     nodes, links = tree.nodes, tree.links
 
-    def math(op, a, b):
-        return _math(tree, op, a, b)
+    math = functools.partial(_math, tree)
 
     squares = [math("MULTIPLY", xyz.outputs[a], xyz.outputs[a]) for a in range(3)]
     ball = math("SUBTRACT", r * r, math("ADD", math("ADD", squares[0], squares[1]), squares[2]))

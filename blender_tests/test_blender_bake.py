@@ -209,3 +209,18 @@ def test_a_saved_file_reopened_renders_its_live_surface_frame_by_frame(clean_sce
     scene.frame_set(24)
     surface_obj = next(o for o in bpy.data.objects if o.algebraic_surface.is_surface)  # the file's
     assert iou(rendered, _ray_cast_coverage(bpy, scene.camera, surface_obj)) >= 0.98
+
+
+def test_a_live_render_reads_a_parameter_s_keys_after_an_equation_edit_moved_it(clean_scene):
+    """render_pre evaluates the curves itself; after an edit the curve of "r" has a name path."""
+    bpy = clean_scene
+    from addon.blender import mesh_bake
+
+    props = add_surface(bpy, equation="r*x^2+y^2+z^2-1").algebraic_surface
+    for frame, value in ((1, 0.5), (24, 2.0)):
+        props.params["r"].value = value
+        props.params["r"].keyframe_insert("value", frame=frame)
+    props.equation = "a*x^2+r*y^2+z^2-1"
+    surface = mesh_bake.surface_at_frame(props.id_data, 24)
+    assert surface.params == pytest.approx({"a": 1.0, "r": 2.0})
+    assert mesh_bake.surface_at_frame(props.id_data, 1).params == pytest.approx({"a": 1.0, "r": 0.5})

@@ -24,7 +24,7 @@ def rebuild(obj, frame):
     link = obj.algebraic_bake
     try:
         surface = mesh_bake.surface_at_frame(link.source, frame)
-        wanted = f"{mesh_bake.digest(surface)} {link.resolution} {int(link.solid)}"
+        wanted = mesh_bake.bake_key(surface, link.resolution, link.solid)
         if wanted == link.baked:
             return False
         mesh = core_mesh.bake(surface, link.resolution, link.solid)

@@ -6,8 +6,8 @@ import hashlib
 import bpy
 import numpy as np
 
-from ..core.surface import Surface
 from . import animation
+from .surface_cache import build
 
 MESH_SUFFIX = " Mesh"
 
@@ -80,10 +80,10 @@ def baked_objects(source):
     return [o for o in bpy.data.objects if o.type == "MESH" and o.algebraic_bake.source == source]
 
 
-def digest(surface):
-    """What a baked mesh depends on, stable across sessions (stored in the .blend)."""
+def bake_key(surface, resolution, solid):
+    """What a baked mesh shows, stable across sessions (stored in the .blend as its `baked`)."""
     data = surface.monomials.tobytes() + repr((surface.radius, surface.clip)).encode()
-    return hashlib.sha1(data).hexdigest()
+    return f"{hashlib.sha1(data).hexdigest()} {resolution} {int(solid)}"
 
 
 def store(context, source, surface, mesh, resolution, solid, live, target=None):
@@ -98,7 +98,7 @@ def store(context, source, surface, mesh, resolution, solid, live, target=None):
     write_mesh(target.data, mesh)
     link = target.algebraic_bake
     link.source, link.resolution, link.solid, link.live = source, resolution, solid, live
-    link.baked = f"{digest(surface)} {resolution} {int(solid)}"
+    link.baked = bake_key(surface, resolution, solid)
     set_live(target, source, live)
     return target
 
@@ -107,7 +107,6 @@ def set_live(target, source, live):
     """Live: parented to the surface (it follows the surface's transform), hidden and unselectable
     in the viewport, where the ray caster draws the surface; rendered. Otherwise a plain object
     where the surface is."""
-    world = source.matrix_world.copy()
     if live:
         target.parent = source
         target.matrix_parent_inverse.identity()
@@ -115,7 +114,7 @@ def set_live(target, source, live):
     else:
         if target.parent == source:
             target.parent = None
-        target.matrix_world = world
+        target.matrix_world = source.matrix_world.copy()
     target.hide_viewport = live
     target.hide_select = live
     target.hide_render = False
@@ -123,20 +122,15 @@ def set_live(target, source, live):
 
 def surface_at_frame(source, frame):
     """The core Surface of source with its keyframed values at frame (what the ray caster shows
-    when the frame is played); the render depsgraph has not evaluated them when render_pre runs."""
-    props = source.algebraic_surface
+    when the frame is played); the render depsgraph has not evaluated them when render_pre runs.
+    A parameter's curve is found under its name path or its index path (animation.py)."""
     curves = animation.fcurves(source)
 
-    def value(owner, attr, path=None):
-        curve = curves.get((path or owner.path_from_id(attr), 0)) or curves.get((owner.path_from_id(attr), 0))
+    def value(owner, attr):
+        paths = [owner.path_from_id(attr)]
+        if animation.INDEX_PATH.match(paths[0]):  # a parameter: its name path first
+            paths.insert(0, animation.name_path(owner.name, attr))
+        curve = next((curves[p, 0] for p in paths if (p, 0) in curves), None)
         return curve.evaluate(frame) if curve else getattr(owner, attr)
 
-    radius, clip = value(props, "radius"), props.clip.lower()
-    if props.use_coefficients:
-        d = max((c.i + c.j + c.k for c in props.coefficients), default=0)
-        mono = np.zeros((d + 1,) * 3)
-        for c in props.coefficients:
-            mono[c.i, c.j, c.k] += value(c, "value")
-        return Surface("", {}, radius, clip, monomials=mono)
-    params = {p.name: value(p, "value", animation.name_path(p.name)) for p in props.params}
-    return Surface(props.valid_equation, params, radius, clip)
+    return build(source.algebraic_surface, value)

@@ -24,15 +24,17 @@ def surface_key(props):
     return source + (props.radius, props.clip)
 
 
-def _build(props):
-    clip = props.clip.lower()
+def build(props, value=getattr):
+    """The core Surface the properties describe; value(owner, name) reads each number (the
+    properties as they are, or their keyframes at some frame)."""
+    clip, radius = props.clip.lower(), value(props, "radius")
     if props.use_coefficients:
         d = max((c.i + c.j + c.k for c in props.coefficients), default=0)
         mono = np.zeros((d + 1,) * 3)
         for c in props.coefficients:
-            mono[c.i, c.j, c.k] += c.value
-        return Surface("", {}, props.radius, clip, monomials=mono)
-    return Surface(props.valid_equation, {p.name: p.value for p in props.params}, props.radius, clip)
+            mono[c.i, c.j, c.k] += value(c, "value")
+        return Surface("", {}, radius, clip, monomials=mono)
+    return Surface(props.valid_equation, {p.name: value(p, "value") for p in props.params}, radius, clip)
 
 
 def object_key(id_data):
@@ -51,7 +53,7 @@ def surface_for(props):
     surface = _surfaces.get(key)
     if surface is None:
         try:
-            surface = _build(props)
+            surface = build(props)
         except EquationError:
             return _last_valid.get(ident)
         _surfaces[key] = surface

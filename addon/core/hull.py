@@ -50,12 +50,11 @@ def box_coefficients(c, lo, hi):
 
 
 def may_vanish(c, lo, hi, chunk=2048):
-    """(B,) bool: the box's Bernstein coefficients do not all have one sign (a zero is possible),
-    and the sign (+1, -1, 0 where undecided) of the polynomial on the others."""
+    """(B,) bool: the box's Bernstein coefficients do not all have one sign (a zero is possible)."""
     c = np.asarray(c, float)
     tol = 1e-12 * float(np.sum(np.abs(c)))
-    sign = np.zeros(len(lo), int)
+    out = np.zeros(len(lo), bool)
     for s in range(0, len(lo), chunk):
         b = box_coefficients(c, lo[s : s + chunk], hi[s : s + chunk]).reshape(min(chunk, len(lo) - s), -1)
-        sign[s : s + chunk] = np.where(b.min(axis=1) > tol, 1, np.where(b.max(axis=1) < -tol, -1, 0))
-    return sign == 0, sign
+        out[s : s + chunk] = ~((b.min(axis=1) > tol) | (b.max(axis=1) < -tol))
+    return out

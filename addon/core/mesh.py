@@ -95,7 +95,7 @@ def _project_crossings(mono, raw, clip, cell):
     among the cores; returns (q, grad f at q, the crossings' indices). The cap's lattice points
     are on the boundary already and stay."""
     q = to_volume(raw.u, clip)
-    moving = np.nonzero(raw.edge[:, 0] != raw.edge[:, 1])[0]
+    moving = np.nonzero(~raw.lattice_point)[0]
     boundary = np.any(np.abs(raw.u[moving]) == 1.0, axis=1)
     grad = np.zeros_like(q)
     for s in range(0, len(moving), PROJECT_CHUNK):

@@ -30,12 +30,21 @@ def find_singular(mono, q, grad, clip, cell):
     least |grad f| in each box of side SEED_CELL (or two cells, if larger). A node is where
     |grad f| falls to 0, so its box's least is beside it; a global threshold would not do, as
     |grad f| spans orders of magnitude across the volume at high degree."""
-    box = max(2 * cell, SEED_CELL)
-    cells = np.floor(q / box).astype(np.int64) + (1 << 20)
-    keys = (cells[:, 0] << 42) | (cells[:, 1] << 21) | cells[:, 2]
+    keys = _box_keys(q, max(2 * cell, SEED_CELL))
     order = np.lexsort((np.linalg.norm(grad, axis=1), keys))
     first = order[np.concatenate([[True], keys[order][1:] != keys[order][:-1]])]
     return refine(mono, 1.0, clip, q[first], iterations=30, tolerance=NEAR_SINGULAR)
+
+
+def _cell_keys(cells):
+    """One int64 per integer box index (..., 3), |index| < 2^20."""
+    c = cells + (1 << 20)
+    return (c[..., 0] << 42) | (c[..., 1] << 21) | c[..., 2]
+
+
+def _box_keys(q, side):
+    """The key of the box of the given side holding each point."""
+    return _cell_keys(np.floor(q / side).astype(np.int64))
 
 
 class _VertexGrid:
@@ -43,21 +52,15 @@ class _VertexGrid:
 
     def __init__(self, q, r):
         self.q, self.r = q, r
-        cells = np.floor(q / r).astype(np.int64)
-        self.keys = self._key(cells)
+        self.keys = _box_keys(q, r)
         self.order = np.argsort(self.keys)
         self.sorted = self.keys[self.order]
-
-    @staticmethod
-    def _key(cells):
-        c = cells + (1 << 20)
-        return (c[..., 0] << 42) | (c[..., 1] << 21) | c[..., 2]
 
     def near(self, p, radius):
         """Indices of the vertices within radius (<= r) of p."""
         base = np.floor(p / self.r).astype(np.int64)
         offsets = np.stack(np.meshgrid([-1, 0, 1], [-1, 0, 1], [-1, 0, 1], indexing="ij"), -1).reshape(-1, 3)
-        keys = self._key(base + offsets)
+        keys = _cell_keys(base + offsets)
         lo, hi = np.searchsorted(self.sorted, keys), np.searchsorted(self.sorted, keys, side="right")
         idx = np.concatenate([self.order[a:b] for a, b in zip(lo, hi, strict=True)])
         return idx[np.sum((self.q[idx] - p) ** 2, axis=1) <= radius**2]

@@ -101,7 +101,7 @@ def candidate_blocks(mono, lattice, hull=True):
     while len(blocks):
         if hull:
             lo, hi = image_bounds(lattice.u(blocks[:, 0]), lattice.u(blocks[:, 1]), lattice.clip)
-            keep = may_vanish(mono, lo, hi)[0]
+            keep = may_vanish(mono, lo, hi)
             tested += len(blocks)
             blocks = blocks[keep]
         size = blocks[:, 1] - blocks[:, 0]
@@ -140,12 +140,13 @@ def block_values(mono, lattice, size, lower, parallel=True):
     local = np.stack(np.meshgrid(*(np.arange(s + 1) for s in size), indexing="ij"), -1).reshape(-1, 3)
     out = np.empty((len(lower), len(local)))
     step = max(1, 400_000 // len(local))
+
+    def values(points):
+        return value_and_gradient(mono, points, False)[0]
+
     for s in range(0, len(lower), step):
-        q = to_volume(lattice.u(lower[s : s + step, None, :] + local[None]), lattice.clip)
-        evaluate = split_rows if parallel else (lambda func, *arrays: func(*arrays))
-        out[s : s + step] = evaluate(
-            lambda p: value_and_gradient(mono, p, False)[0], q.reshape(-1, 3)
-        ).reshape(q.shape[:-1])
+        q = to_volume(lattice.u(lower[s : s + step, None, :] + local[None]), lattice.clip).reshape(-1, 3)
+        out[s : s + step] = (split_rows(values, q) if parallel else values(q)).reshape(-1, len(local))
     return out.reshape((len(lower),) + tuple(int(s) + 1 for s in size))
 
 
@@ -175,31 +176,29 @@ def boundary_squares(mono, lattice):
 
 @dataclass
 class RawMesh:
-    """Marching-tetrahedra output before projection: cube coordinates u of each vertex, the
-    lattice edge (a, b) it lies on (a == b: a lattice point of the cap), triangles, and which
-    triangles are the cap."""
+    """Marching-tetrahedra output before projection: cube coordinates u of each vertex, whether
+    it is a lattice point (of the cap: it stays) rather than an edge's crossing (it is moved onto
+    f = 0), triangles, and which triangles are the cap; keys: each vertex's lattice edge
+    a (N+1)^3 + b (a == b for a lattice point), sorted, what merges the chunks' vertices."""
 
     u: np.ndarray
-    edge: np.ndarray
+    lattice_point: np.ndarray
     triangles: np.ndarray
     cap: np.ndarray
-
-
-@dataclass
-class _Part:
-    """One chunk's vertices (sorted unique keys), triangles indexing them, cap flags."""
-
     keys: np.ndarray
-    u: np.ndarray
-    edges: np.ndarray
-    triangles: np.ndarray
-    cap: np.ndarray
+
+
+def _unique_vertices(keys, u, lattice_point, slots, cap):
+    """One vertex per key (a crossing is met by every tetrahedron around its edge, and by the
+    chunks on both sides of a block's face), the triangles' slots renumbered to them."""
+    keys, first, inverse = np.unique(keys, return_index=True, return_inverse=True)
+    return RawMesh(u[first], lattice_point[first], inverse[slots], cap, keys)
 
 
 class _Builder:
     def __init__(self, lattice):
         self.lattice = lattice
-        self.keys, self.u, self.edges = [], [], []
+        self.keys, self.u, self.fixed = [], [], []
         self.tris, self.cap = [], []
         self.count = 0
 
@@ -210,18 +209,18 @@ class _Builder:
         ua, ub = lat.u(lat.ijk(a)), lat.u(lat.ijk(b))
         u = ua + t[:, None] * (ub - ua)
         lo, hi = np.minimum(a, b), np.maximum(a, b)
-        return self._add(lo * lat.points + hi, u, np.stack([lo, hi], 1))
+        return self._add(lo * lat.points + hi, u, False)
 
     def lattice_points(self, ids):
         lat = self.lattice
-        return self._add(ids * lat.points + ids, lat.u(lat.ijk(ids)), np.stack([ids, ids], 1))
+        return self._add(ids * lat.points + ids, lat.u(lat.ijk(ids)), True)
 
-    def _add(self, keys, u, edges):
+    def _add(self, keys, u, fixed):
         slots = np.arange(self.count, self.count + len(keys))
         self.count += len(keys)
         self.keys.append(keys)
         self.u.append(u)
-        self.edges.append(edges)
+        self.fixed.append(np.full(len(keys), fixed))
         return slots
 
     def triangles(self, slots, cap=False):
@@ -229,27 +228,29 @@ class _Builder:
         self.cap.append(np.full(len(slots), cap))
 
     def part(self):
-        """This chunk's vertices, each once (a crossing is met by every tetrahedron around its edge)."""
+        """This chunk's mesh, each vertex once; None if it has no triangle."""
         if not self.tris:
             return None
-        keys, first, inverse = np.unique(np.concatenate(self.keys), return_index=True, return_inverse=True)
-        u, edges = np.concatenate(self.u)[first], np.concatenate(self.edges)[first]
-        return _Part(keys, u, edges, inverse[np.concatenate(self.tris)], np.concatenate(self.cap))
+        return _unique_vertices(
+            np.concatenate(self.keys), np.concatenate(self.u), np.concatenate(self.fixed),
+            np.concatenate(self.tris), np.concatenate(self.cap),
+        )  # fmt: skip
 
 
 def merge(parts):
     """One RawMesh of the chunks' parts: vertices shared across chunks (same lattice edge) merged."""
     parts = [p for p in parts if p is not None]
     if not parts:
-        return RawMesh(np.zeros((0, 3)), np.zeros((0, 2), int), np.zeros((0, 3), int), np.zeros(0, bool))
+        return RawMesh(
+            np.zeros((0, 3)), np.zeros(0, bool), np.zeros((0, 3), int), np.zeros(0, bool), np.zeros(0, int)
+        )
     offsets = np.cumsum([0] + [len(p.keys) for p in parts[:-1]])
-    _, first, inverse = np.unique(
-        np.concatenate([p.keys for p in parts]), return_index=True, return_inverse=True
-    )
-    u = np.concatenate([p.u for p in parts])[first]
-    edges = np.concatenate([p.edges for p in parts])[first]
-    tris = inverse[np.concatenate([p.triangles + o for p, o in zip(parts, offsets, strict=True)])]
-    return RawMesh(u, edges, tris, np.concatenate([p.cap for p in parts]))
+    return _unique_vertices(
+        np.concatenate([p.keys for p in parts]), np.concatenate([p.u for p in parts]),
+        np.concatenate([p.lattice_point for p in parts]),
+        np.concatenate([p.triangles + o for p, o in zip(parts, offsets, strict=True)]),
+        np.concatenate([p.cap for p in parts]),
+    )  # fmt: skip
 
 
 def _crossed_cells(values, size):

@@ -55,18 +55,13 @@ def project_free(mono, q, limit):
     return q, grad
 
 
-def held_axes(q, clip):
-    """(N, 3) bool: the coordinates a boundary vertex keeps at +-1 (the box's faces)."""
-    return np.abs(q) >= 1.0 if clip == "box" else np.zeros(q.shape, bool)
-
-
 def project_held(mono, q, clip, limit):
     """Onto f = 0 on the boundary: q must lie on it (|q| = 1, or some |q_i| = 1)."""
     q = q.copy()
     for _ in range(ITERATIONS):
         f, g = value_and_gradient(mono, q)
         if clip == "box":
-            held = held_axes(q, clip)
+            held = np.abs(q) >= 1.0  # the coordinates the vertex keeps at +-1 (the box's faces)
             g = np.where(held, 0.0, g)
             q -= _limited(_newton_step(f, g), limit)
             q = np.where(held, np.sign(q), np.clip(q, -1.0, 1.0))

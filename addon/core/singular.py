@@ -8,6 +8,7 @@ merged. This checks the facts the presets claim (node counts) instead of copying
 import numpy as np
 
 from .threads import split_rows
+from .volume_map import inside
 
 
 def _power_tables(points, d):
@@ -50,12 +51,6 @@ def value_gradient_hessian(c, points):
         h[:, 1, 2] += a * j * k * xi * p(Y, j - 1) * p(Z, k - 1)
     h[:, 1, 0], h[:, 2, 0], h[:, 2, 1] = h[:, 0, 1], h[:, 0, 2], h[:, 1, 2]
     return f, g, h
-
-
-def _inside(points, radius, clip):
-    if clip == "box":
-        return np.max(np.abs(points), axis=1) <= radius
-    return np.linalg.norm(points, axis=1) <= radius
 
 
 def _random_points(count, radius, clip, rng):
@@ -106,9 +101,7 @@ def _newton(c, radius, clip, starts, iterations, tolerance):
     size = value_gradient_hessian(np.abs(c), np.abs(pts))[0]  # sum of |terms|: the float64 scale
     tol = tolerance * np.maximum(size, 1e-300)
     ok = (
-        (np.abs(f) <= tol)
-        & (np.linalg.norm(g, axis=1) <= tol * (1 + 1 / radius))
-        & _inside(pts, radius, clip)
+        (np.abs(f) <= tol) & (np.linalg.norm(g, axis=1) <= tol * (1 + 1 / radius)) & inside(pts, clip, radius)
     )
     return pts[ok]
 

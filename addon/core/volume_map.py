@@ -45,8 +45,8 @@ def image_bounds(lo, hi, clip):
     return products.min(axis=0), products.max(axis=0)
 
 
-def inside(q, clip, slack=0.0):
-    """Whether points q (..., 3) lie in the volume (grown by slack)."""
+def inside(p, clip, radius=1.0):
+    """Whether points p (..., 3) lie in the volume of that radius (the unit one in q)."""
     if clip == "box":
-        return np.max(np.abs(q), axis=-1) <= 1.0 + slack
-    return np.linalg.norm(q, axis=-1) <= 1.0 + slack
+        return np.max(np.abs(p), axis=-1) <= radius
+    return np.linalg.norm(p, axis=-1) <= radius

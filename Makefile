@@ -9,17 +9,20 @@ PYTHON311 := $(if $(PYENV_311),$(PYENV_311)/bin/python3.11,$(shell command -v py
 VENV := .venv
 VENV42 := .venv-bpy42
 PY := $(VENV)/bin/python
-APT_PACKAGES := libegl1 libegl-mesa0 libgl1-mesa-dri mesa-vulkan-drivers
+# bpy's module links libXi, libXfixes, libXrender, libxkbcommon, libSM, libICE and libGL.
+APT_PACKAGES := libegl1 libegl-mesa0 libgl1-mesa-dri mesa-vulkan-drivers \
+	libxi6 libxfixes3 libxrender1 libxkbcommon0 libsm6 libice6 libgl1
 # The real-window test (blender_tests/test_window.py): Debian's Blender under Xvfb; its own
 # Python needs numpy, which Debian's blender package does not pull in.
 WINDOW_PACKAGES := blender xvfb xauth python3-numpy
 VERSION := $(shell sed -n 's/^version = "\(.*\)"/\1/p' addon/blender_manifest.toml)
 
-.PHONY: help setup setup-bpy42 system-deps window-deps test test-fast test-bpy42 lint demo zip bench gallery clean
+.PHONY: help setup setup-bpy42 system-deps window-deps test test-fast test-bpy42 mutants lint demo zip bench gallery clean
 
 help:
 	@echo "make demo    render the Dervish through headless Blender into out/dervish.png"
 	@echo "make test    set up, lint and run the whole test suite (bpy 5.3 and bpy 4.2)"
+	@echo "make mutants break the renderer in scratch copies: the tests must catch every breakage"
 	@echo "make bench   accuracy/time, compile-time and mesh-bake benchmarks into bench/"
 	@echo "make zip     build dist/algebraic_surfaces-$(VERSION).zip"
 
@@ -62,12 +65,20 @@ lint: setup
 test-fast: setup
 	$(PY) -m pytest -q blender_tests
 
+# Under `make test` no test may be skipped but for jsurf's files absent beside the checkout, and a
+# bpy that cannot be imported is an error (blender_tests/conftest.py).
+STRICT := ALGEBRAIC_SURFACES_STRICT=1
+
 test-bpy42: setup-bpy42 zip
-	$(VENV42)/bin/python -m pytest -q blender_tests/test_blender_*.py
+	$(STRICT) $(VENV42)/bin/python -m pytest -q blender_tests/test_blender_*.py
 
 test: lint zip window-deps
-	$(PY) -m pytest -q blender_tests
+	$(STRICT) $(PY) -m pytest -q blender_tests
 	$(MAKE) --no-print-directory test-bpy42
+
+# Realistic breakages, each in a scratch copy: the tests named for each must fail (out/mutants.md).
+mutants: setup
+	$(PY) -m blender_tests.mutants --report out/mutants.md
 
 demo: setup
 	$(PY) -m addon render --preset dervish --engine blender --out out/dervish.png --stats out/dervish.json

@@ -8,12 +8,24 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 
-def _has_bpy():
+# `make test` sets this: there a test may be skipped only for a reason in ALLOWED_SKIPS (the
+# files of other projects, which stay out of the repository, absent beside the checkout); any
+# other skip fails, and a bpy that cannot be imported stops the run.
+STRICT = os.environ.get("ALGEBRAIC_SURFACES_STRICT") == "1"
+ALLOWED_SKIPS = ("../shared",)
+
+
+def _bpy_import_error():
+    """Why bpy cannot be imported (a missing system library names itself), or None."""
     try:
         import bpy  # noqa: F401
-    except ImportError:
-        return False
-    return True
+    except ImportError as exc:
+        return f"{type(exc).__name__}: {exc}"
+    return None
+
+
+def _has_bpy():
+    return _bpy_import_error() is None
 
 
 def bpy_crashes_at_exit():
@@ -36,12 +48,27 @@ def pytest_sessionfinish(session, exitstatus):
 
 
 def pytest_collection_modifyitems(config, items):
-    if _has_bpy():
+    error = _bpy_import_error()
+    if error is None or not any("blender" in item.keywords for item in items):
         return
-    skip_bpy = pytest.mark.skip(reason="bpy is not importable in this interpreter")
+    if STRICT:
+        raise pytest.UsageError(f"bpy cannot be imported ({error}): `make test` runs every Blender test")
+    skip_bpy = pytest.mark.skip(reason=f"bpy is not importable in this interpreter ({error})")
     for item in items:
         if "blender" in item.keywords:
             item.add_marker(skip_bpy)
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item, call):
+    """Under STRICT, a skip for any reason but ALLOWED_SKIPS is a failure."""
+    outcome = yield
+    report = outcome.get_result()
+    if STRICT and report.skipped and not hasattr(report, "wasxfail"):
+        reason = str(report.longrepr[-1] if isinstance(report.longrepr, tuple) else report.longrepr)
+        if not any(allowed in reason for allowed in ALLOWED_SKIPS):
+            report.outcome = "failed"
+            report.longrepr = f"skipped under `make test`, where skips are not allowed: {reason}"
 
 
 @pytest.fixture(scope="session")

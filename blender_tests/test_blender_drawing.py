@@ -8,6 +8,7 @@ from blender_helpers import add_surface, camera_for, hit_agreement, linear8, ren
 
 from addon.blender.surface_cache import object_key
 from addon.core import presets, reference
+from addon.core.compare import judge
 
 pytestmark = pytest.mark.blender
 
@@ -21,7 +22,6 @@ def test_offscreen_draw_matches_moderngl_renderer(clean_scene, name):
     agree within 1e-3 relative on >= 99.9% of the pixels both hit (a few pixels at nodes and
     tangencies may pick another root: the compilers round differently). Measured at 128x128,
     llvmpipe GL against lavapipe Vulkan: hits >= 99.98%, depths >= 99.92% (Barth's decic)."""
-    moderngl = pytest.importorskip("moderngl")  # noqa: F841 (absent from the bpy 4.2 venv)
     from addon.shadergen import generator
 
     bpy = clean_scene
@@ -57,9 +57,9 @@ def test_offscreen_draw_matches_float64_reference(clean_scene, name, ortho):
     cam = camera_for(r, size=128, ortho_height=ortho * r if ortho else None)
     _, depth, _ = render(cam, r, preset.clip)
     ref = reference.render(preset.surface().monomials, cam, r, preset.clip)
-    ok = ~ref.ambiguous
-    assert np.mean((np.isfinite(depth) == ref.hit)[ok]) >= 0.995
-    both = ok & np.isfinite(depth) & ref.hit
+    verdict = judge(depth, ref, r)
+    assert verdict.passes(), str(verdict)
+    both = ~ref.ambiguous & np.isfinite(depth) & ref.hit
     assert np.median(np.abs(depth[both] - ref.depth[both])) / r <= 1e-4
 
 
@@ -134,16 +134,17 @@ ALL_PRESETS = sorted(presets.all_presets())
 
 
 @pytest.mark.parametrize("name", ALL_PRESETS)
-def test_every_preset_draws_like_the_reference_in_blender(clean_scene, name):
+def test_every_preset_draws_like_the_reference_in_blender_from_three_directions(clean_scene, name):
+    """The preset test's views (test_presets.preset_views) and measure, on the Blender engine."""
+    from test_presets import judged, preset_views
+
     bpy = clean_scene
     preset = presets.get(name)
     add_surface(bpy, preset=name)
-    direction = np.array(preset.camera) / np.linalg.norm(preset.camera)
-    cam = camera_for(preset.radius, size=48, eye=tuple(direction * np.sqrt(17.0) * preset.radius))
-    _, depth, _ = render(cam, preset.radius, preset.clip)
-    ref = reference.render(preset.surface().monomials, cam, preset.radius, preset.clip)
-    ok = ~ref.ambiguous
-    assert np.mean((np.isfinite(depth) == ref.hit)[ok]) >= 0.995
+    for cam in preset_views(preset):
+        _, depth, _ = render(cam, preset.radius, preset.clip)
+        verdict, ok = judged(name, depth, cam)
+        assert ok, (cam.eye, str(verdict))
 
 
 @pytest.mark.parametrize("name", ["cayley_cubic", "kummer", "dervish", "barth_sextic", "labs_septic",
@@ -160,9 +161,10 @@ def test_nodes_leave_no_holes_or_speckles_in_blender_either(clean_scene, name):
     cam = camera_for(preset.radius, size=SIZE)
     _, depth, _ = render(cam, preset.radius, preset.clip)
     ref = reference.render(preset.surface().monomials, cam, preset.radius, preset.clip)
-    wrong = wrong_pixels(depth, ref)
+    wrong = wrong_pixels(depth, ref, preset.radius)
     min_agree, max_isolated = NODE_LIMITS
-    assert 1 - wrong[~ref.ambiguous].mean() >= min_agree
+    verdict = judge(depth, ref, preset.radius)
+    assert verdict.passes(share=1 - min_agree), str(verdict)
     assert isolated_wrong(wrong) <= max_isolated
 
 
@@ -253,7 +255,7 @@ def test_viewport_handler_draws_with_the_regions_matrices_and_the_views_shading(
 
 
 def test_viewport_state_selects_effects_and_records_why(clean_scene):
-    from addon.blender import drawing, headless
+    from addon.blender import drawing
 
     bpy = clean_scene
     obj = add_surface(bpy, preset="kummer")
@@ -270,7 +272,6 @@ def test_viewport_state_selects_effects_and_records_why(clean_scene):
     offscreen.free()
     reasons = drawing.state().effect_reasons[object_key(obj)]
     assert set(reasons) == {"contours", "two_sided"} and "Contours" in reasons["contours"]
-    assert headless  # the same draw path as the headless engine
 
 
 def test_scene_lights_of_the_blend_file_light_the_surface(clean_scene):

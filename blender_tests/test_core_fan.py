@@ -51,12 +51,14 @@ def test_a_ray_from_the_eye_stays_in_one_wedge_along_its_whole_segment(eye):
     eye = np.array(eye)
     view = -eye if np.linalg.norm(eye) > 0 else np.array([0.0, 0.0, -1.0])
     axis = fan.view_axis(eye, view, orthographic=False)
-    for _ in range(200):
-        direction = view / np.linalg.norm(view) + 0.6 * RNG.normal(size=3)
-        t = np.linspace(0.01, 6.0, 400)[:, None]
-        points = eye + t * direction
+    met = 0
+    for target in points_in_ball(200):  # every ray aimed at a point of the ball meets it
+        t = np.linspace(0.01, 8.0, 800)[:, None]  # not the eye itself: on the axis, in every wedge
+        points = eye + t * (target - eye) / np.linalg.norm(target - eye)
         inside = np.linalg.norm(points, axis=1) <= 1
+        met += inside.sum() > 10
         assert len(set(fan.wedge_of(points[inside], axis))) <= 1
+    assert met >= 190
     ortho_axis = fan.view_axis(eye, view, orthographic=True)
     start = eye + np.cross(view, [0.3, 0.1, 0.9]) * 0.2
     points = start + np.linspace(0, 6, 400)[:, None] * view / np.linalg.norm(view)
@@ -67,7 +69,7 @@ def test_a_ray_from_the_eye_stays_in_one_wedge_along_its_whole_segment(eye):
 @pytest.mark.parametrize("degree", [2, 5, 9, 12, 16])
 def test_coefficients_by_collocation_reproduce_f_inside_each_wedge(degree):
     """de Casteljau on the converted form against direct float64 evaluation, relative to the
-    terms' size (what float64 itself resolves) times the collocation's conditioning."""
+    terms' size: within 1e-13 of it (measured: 6e-17 to 8e-15, the highest at degree 16)."""
     c = np.zeros((degree + 1,) * 3)
     i, j, k = np.indices(c.shape)
     c[i + j + k <= degree] = RNG.normal(size=np.count_nonzero(i + j + k <= degree))
@@ -80,4 +82,4 @@ def test_coefficients_by_collocation_reproduce_f_inside_each_wedge(degree):
     got = np.array([bb.de_casteljau(blocks[w], b[None])[0] for w, b in zip(index, beta, strict=True)])
     want = evaluate(c, q)
     scale = evaluate(np.abs(c), np.full((1, 3), fan.reach()))[0]
-    assert np.max(np.abs(got - want)) <= 1e-9 * scale
+    assert np.max(np.abs(got - want)) <= 1e-13 * scale

@@ -127,7 +127,9 @@ def test_no_python_evaluation_of_user_text():
         parse("__import__('os').system('true')")
 
 
-@pytest.mark.skipif(not SAMPLES.is_dir(), reason="shared/ samples not beside the checkout")
+@pytest.mark.skipif(
+    not SAMPLES.is_dir(), reason="jsurf's sample files (../shared/reference) are not beside the checkout"
+)
 def test_every_jsurf_sample_equation_parses():
     from addon.core import jsurf
 

@@ -67,3 +67,28 @@ def test_mutated_equations_never_crash(text, position, char):
         expand(mutated)
     except EquationError:
         pass
+
+
+def _linear_form():
+    """a x + b y + c z + e with small whole coefficients, not all of a, b, c zero."""
+    coefficient = st.integers(-4, 4)
+    return (
+        st.tuples(coefficient, coefficient, coefficient, coefficient)
+        .filter(lambda t: any(t[:3]))
+        .map(lambda t: f"({t[0]}*x+{t[1]}*y+{t[2]}*z+{t[3]})")
+    )
+
+
+@settings(max_examples=400, deadline=None)
+@given(st.lists(_linear_form(), min_size=1, max_size=12), st.tuples(*[st.floats(-1.5, 1.5)] * 3))
+def test_products_of_linear_forms_expand_to_their_degree_and_value(factors, point):
+    """Every example is accepted and of degree 1-12 (the free-form fuzz above mostly ends in
+    the error branch or at low degree): the degree is the number of factors and the value is
+    Python's product at the point."""
+    text = "*".join(factors)
+    poly = expand(text)
+    assert poly.degree == len(factors)
+    expected = _python_value(text, *point)
+    got = float(evaluate(poly.to_array(), [point])[0])
+    scale = math.prod(4 * 1.5 * 3 + 4 for _ in factors)  # each factor's largest size on the box
+    assert abs(got - expected) <= 1e-12 * scale

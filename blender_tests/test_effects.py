@@ -39,14 +39,33 @@ def test_minimal_shader_is_flat_colour_with_correct_depth(gl_renderer):
     assert np.median(np.abs(depth[both] - ref.depth[both])) < 1e-5 * s.radius
 
 
+@pytest.mark.parametrize("eye, side", [((2.4, -1.6, 1.6), "front"), ((0.1, -0.05, 0.1), "back")])
+def test_two_sided_shows_the_front_colour_outside_a_sphere_and_the_back_colour_inside(gl_renderer, eye, side):
+    """SURFER's front is the side grad f points away from along the ray: for x^2+y^2+z^2-0.5,
+    whose gradient points outwards, a camera outside sees the front, one inside the back."""
+    s = Surface("x^2+y^2+z^2-0.5", radius=1.0)
+    cam = Camera(eye, target=(0.0, 0.0, -1.0) if side == "back" else (0.0, 0.0, 0.0), width=24, height=24)
+    colors = {"front": (1.0, 0.0, 0.0, 1.0), "back": (0.0, 0.0, 1.0, 1.0)}
+    color, depth, _ = gl_renderer.render(s, cam, generator.make_key(2, None, ("two_sided",)),
+                                         front=colors["front"], back=colors["back"])  # fmt: skip
+    hit = np.isfinite(depth)
+    assert hit.sum() > 100
+    want = np.array(colors[side][:3]) * 255
+    assert np.all(np.abs(color[hit][:, :3].astype(int) - want) <= 1)
+
+
 def test_switching_between_variants_compiles_each_once(gl_renderer):
+    """From an empty program cache (the session's may hold these programs already; a second
+    context would unsettle the first): two variants drawn three times each, two compiles."""
+    renderer = gl_renderer
+    renderer.cache.clear()
+    before = renderer.cache.compile_count
     s = presets.get("kummer").surface()
     cam = Camera((6.0, -4.0, 4.0), width=8, height=8)
     keys = [generator.make_key(4, None, e) for e in [("contours",), ("lighting", "two_sided"), ("contours",)]]
-    before = gl_renderer.cache.compile_count
     for key in keys * 2:
-        gl_renderer.render(s, cam, key)
-    assert gl_renderer.cache.compile_count - before <= 2
+        renderer.render(s, cam, key)
+    assert renderer.cache.compile_count - before == 2
 
 
 def test_selection_follows_the_viewport_and_the_object():

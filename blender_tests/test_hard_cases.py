@@ -1,6 +1,7 @@
 """Hard cases stay stable with the default root finder (issue 5). Each test states its numbers:
-on non-ambiguous pixels (the float64 reference flags near-double roots), >= 99.5% agree on
-hit/miss, and at most 3 isolated wrong pixels ("white dots") at 96x96; except where stated."""
+compare.judge over the rays entering the volume, not ambiguous (the float64 reference flags
+near-double roots): <= 0.5% wrong (hit/miss, or depth off by more than 1e-3 R), p99 depth error
+<= 1e-3 R, and at most 3 isolated wrong pixels ("white dots") at 96x96; except where stated."""
 
 import subprocess
 import sys
@@ -11,7 +12,7 @@ import pytest
 
 from addon.core import presets, reference
 from addon.core.camera import Camera
-from addon.core.compare import isolated_wrong, wrong_pixels
+from addon.core.compare import isolated_wrong, judge, wrong_pixels
 from addon.core.parser import EquationError
 from addon.core.surface import Surface
 from addon.shadergen import generator
@@ -22,11 +23,9 @@ SIZE = 96
 def check(renderer, surface, camera, min_agree=0.995, max_isolated=3, root_finder=None):
     _, depth, _ = renderer.render(surface, camera, generator.make_key(surface.degree, root_finder))
     ref = reference.render(surface.monomials, camera, surface.radius, surface.clip)
-    ok = ~ref.ambiguous
-    wrong = wrong_pixels(depth, ref)
-    agree = 1 - wrong[ok].mean()
-    assert agree >= min_agree, agree
-    assert isolated_wrong(wrong) <= max_isolated
+    verdict = judge(depth, ref, surface.radius)
+    assert verdict.passes(share=1 - min_agree), str(verdict)
+    assert isolated_wrong(wrong_pixels(depth, ref, surface.radius)) <= max_isolated
     return depth, ref
 
 
@@ -45,11 +44,28 @@ NODES = ["cayley_cubic", "kummer", "dervish", "barth_sextic", "labs_septic", "en
 NODE_LIMITS = (0.999, 2)
 
 
+def node_views(surface, name, size=SIZE):
+    """The default view, a seeded random perspective one, a seeded orthographic one and one from
+    inside the volume (at 0.4 R, looking across the centre)."""
+    r = surface.radius
+    rng = np.random.default_rng(sum(map(ord, name)) + 5)
+    yield default_view(surface, size)
+    for k in range(2):
+        d = rng.normal(size=3)
+        eye = tuple(d / np.linalg.norm(d) * np.sqrt(17.0) * r)
+        yield Camera(eye, width=size, height=size, ortho_height=2.4 * r if k else None)
+    d = rng.normal(size=3)
+    d /= np.linalg.norm(d)
+    yield Camera(tuple(0.4 * r * d), target=tuple(-0.4 * r * d), fov=70, width=size, height=size)
+
+
 @pytest.mark.parametrize("name", NODES)
-def test_no_holes_or_speckles_around_nodes(gl_renderer, name):
-    """4 to 300 nodes in view: >= 99.9% agreement at 96x96, <= 2 isolated wrong pixels."""
+def test_no_holes_or_speckles_around_nodes_from_four_views(gl_renderer, name):
+    """4 to 300 nodes in view, outside (perspective, orthographic) and inside the volume: <= 0.1%
+    of the entering rays wrong at 96x96, <= 2 isolated wrong pixels."""
     s = presets.get(name).surface()
-    check(gl_renderer, s, default_view(s), *NODE_LIMITS)
+    for cam in node_views(s, name):
+        check(gl_renderer, s, cam, *NODE_LIMITS)
 
 
 @pytest.mark.parametrize("name", ["sphere", "torus", "seed_quartic"])
@@ -59,8 +75,9 @@ def test_tangent_rays_at_silhouettes_leave_no_white_dots(gl_renderer, name):
     check(gl_renderer, s, default_view(s, 128), max_isolated=1)
 
 
-def test_seed_quartic_of_the_papers_figure_3_is_clean_where_the_seed_shows_dots(gl_renderer):
-    """The paper's view: its root finder shows white dots; ours has none in this view."""
+def test_seed_quartic_in_the_papers_figure_3_view_is_clean(gl_renderer):
+    """The paper's Figure 3 view, where its GPU showed white dots (on llvmpipe our `seed` shows
+    none here either, so this checks the default alone): no isolated wrong pixel."""
     s = presets.get("seed_quartic").surface()
     cam = Camera((0.0, -15.0, 6.0), width=128, height=128)
     check(gl_renderer, s, cam, max_isolated=0)

@@ -26,7 +26,8 @@ MAX_P90_COLOUR = 2  # and its 90th percentile (measured: at most 1)
 
 def _files():
     if not FILES:
-        return [pytest.param(None, marks=pytest.mark.skip(reason=f"jsurf's examples are not at {EXAMPLES}"))]
+        reason = f"jsurf's examples (../shared/reference/jsurf-examples) are not at {EXAMPLES}"
+        return [pytest.param(None, marks=pytest.mark.skip(reason=reason))]
     return [pytest.param(path, id=path.stem) for path in FILES]
 
 

@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from addon.core import presets, reference
+from addon.core import compare, presets, reference
 from addon.core.camera import Camera
-from addon.core.singular import singular_points
+from addon.core.singular import points_at_infinity, singular_points
 from addon.shadergen import generator
 
 ALL = sorted(presets.all_presets())
@@ -20,6 +20,21 @@ def test_library_has_the_reference_surfaces_and_teaching_ones():
         "hyperboloid_one_sheet hyperboloid_two_sheets whitney_umbrella cross_cap".split()
     )
     assert required <= set(ALL) and len(ALL) >= 30
+
+
+WITH_PROJECTIVE = [n for n in ALL if "projective_nodes" in presets.get(n).facts]
+
+
+@pytest.mark.parametrize("name", WITH_PROJECTIVE)
+def test_affine_and_infinite_nodes_add_up_to_the_literatures_count(name):
+    """An independent truth for the counts: the number the literature gives for projective space
+    (Barth's 65 and 345, Endrass' 168, ...) is the affine nodes the volume holds (Newton on
+    grad f = 0) plus those on the plane at infinity (a second method: grad f_d = f_(d-1) = 0 on
+    the sphere of directions), for the presets whose affine nodes all lie in the volume."""
+    p = presets.get(name)
+    s = p.surface()
+    affine = singular_points(s.monomials, s.radius, s.clip, starts=int(p.facts.get("singular_starts", 20000)))
+    assert len(affine) + len(points_at_infinity(s.monomials)) == p.facts["projective_nodes"]
 
 
 @pytest.mark.parametrize("name", ALL)
@@ -42,13 +57,38 @@ def test_claimed_singular_point_count_is_found_numerically(name):
     assert len(found) == p.facts["singular_points"]
 
 
+def preset_views(preset, size=48):
+    """The preset's own camera and two more, seeded by its name: a perspective one from a random
+    direction and an orthographic one from another, all at sqrt(17) R."""
+    r = preset.radius
+    rng = np.random.default_rng(sum(map(ord, preset.name)))
+    own = np.array(preset.camera, float)
+    directions = [own, rng.normal(size=3), rng.normal(size=3)]
+    for k, d in enumerate(directions):
+        eye = tuple(d / np.linalg.norm(d) * np.sqrt(17.0) * r)
+        yield Camera(eye, width=size, height=size, ortho_height=2.4 * r if k == 2 else None)
+
+
+# The heart is a cubed ellipsoid perturbed, (x^2 + 9/4 y^2 + z^2 - 1)^3 - ..., so its roots are
+# nearly triple wherever the perturbation is small: float32 places a triple root within about
+# eps^(1/3) ~ 5e-3 of its scale. Measured: 8 of 847 rays off by 1.1-1.7e-3 R in one view.
+DEPTH_TOLERANCE = {"heart": 1e-2}
+
+
+def judged(name, depth, cam):
+    """compare.judge with the preset's depth tolerance."""
+    s = presets.get(name).surface()
+    tolerance = DEPTH_TOLERANCE.get(name, compare.DEPTH_TOLERANCE)
+    verdict = compare.judge(depth, reference.render(s.monomials, cam, s.radius, s.clip), s.radius, tolerance)
+    return verdict, verdict.passes(tail=tolerance)
+
+
 @pytest.mark.parametrize("name", ALL)
-def test_every_preset_draws_like_the_reference(gl_renderer, name):
-    p = presets.get(name)
-    s = p.surface()
-    direction = np.array(p.camera) / np.linalg.norm(p.camera)
-    cam = Camera(tuple(direction * np.sqrt(17.0) * s.radius), width=48, height=48)
-    _, depth, _ = gl_renderer.render(s, cam, generator.make_key(s.degree))
-    ref = reference.render(s.monomials, cam, s.radius, s.clip)
-    ok = ~ref.ambiguous
-    assert np.mean((np.isfinite(depth) == ref.hit)[ok]) >= 0.995
+def test_every_preset_draws_like_the_reference_from_three_directions(gl_renderer, name):
+    """compare.judge in each view: <= 0.5% of the entering rays wrong (hit/miss, or depth off by
+    more than 1e-3 R, the heart 1e-2 R), p99 depth error within that tolerance."""
+    s = presets.get(name).surface()
+    for cam in preset_views(presets.get(name)):
+        _, depth, _ = gl_renderer.render(s, cam, generator.make_key(s.degree))
+        verdict, ok = judged(name, depth, cam)
+        assert ok, (cam.eye, str(verdict))

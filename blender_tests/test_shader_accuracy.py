@@ -1,25 +1,24 @@
-"""The moderngl renderer's depth maps against the float64 reference (issue 3 thresholds):
-at least 99.5% of non-ambiguous pixels agree on hit/miss, median depth error <= 1e-5 R."""
+"""The moderngl renderer's depth maps against the float64 reference: compare.judge (<= 0.5% of
+the entering rays wrong — hit/miss, or depth off by more than 1e-3 R — and p99.9 depth error
+<= 1e-3 R at 256x256), and a median depth error <= 1e-5 R."""
 
 import numpy as np
 import pytest
 
-from addon.core import presets, reference
+from addon.core import compare, presets, reference
 from addon.core.camera import Camera
 from addon.shadergen import generator
 
 SIZE = 256
 
 
-def compare(renderer, surface, camera, root_finder=None):
+def judged(renderer, surface, camera, root_finder=None):
     key = generator.make_key(surface.degree, root_finder)
     _, depth, _ = renderer.render(surface, camera, key)
     ref = reference.render(surface.monomials, camera, surface.radius, surface.clip)
-    ok = ~ref.ambiguous
-    agree = np.mean((np.isfinite(depth) == ref.hit)[ok])
-    both = ok & np.isfinite(depth) & ref.hit
+    both = ~ref.ambiguous & np.isfinite(depth) & ref.hit
     err = np.abs(depth[both] - ref.depth[both]) / surface.radius
-    return agree, float(np.median(err)) if err.size else 0.0, int(both.sum())
+    return compare.judge(depth, ref, surface.radius), float(np.median(err)) if err.size else 0.0
 
 
 def views(radius):
@@ -50,9 +49,9 @@ def test_default_finder_matches_reference_in_every_view(gl_renderer, name, clip)
     surface = preset.surface()
     surface.clip = clip
     for view, camera in views(surface.radius):
-        agree, median, count = compare(gl_renderer, surface, camera)
-        assert count > 500, (view, count)
-        assert agree >= 0.995, (view, agree)
+        verdict, median = judged(gl_renderer, surface, camera)
+        assert verdict.common > 500, (view, str(verdict))
+        assert verdict.passes(), (view, str(verdict))
         assert median <= 1e-5, (view, median)
 
 
@@ -60,5 +59,5 @@ def test_default_finder_matches_reference_in_every_view(gl_renderer, name, clip)
 def test_seed_finder_matches_reference(gl_renderer, name):
     surface = presets.get(name).surface()
     camera = Camera((3 * surface.radius, -2 * surface.radius, 2 * surface.radius), width=SIZE, height=SIZE)
-    agree, median, _ = compare(gl_renderer, surface, camera, "seed")
-    assert agree >= 0.995 and median <= 1e-5
+    verdict, median = judged(gl_renderer, surface, camera, "seed")
+    assert verdict.passes() and median <= 1e-5, str(verdict)

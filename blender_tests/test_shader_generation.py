@@ -1,39 +1,66 @@
-"""Generated GLSL: every supported degree compiles and draws; sources are what the key says."""
+"""Generated GLSL: every supported degree compiles and draws a surface that needs every one of
+its coefficients, checked in depth; sources are what the key says."""
 
 import numpy as np
 import pytest
 
-from addon.core import reference
+from addon.core import compare, reference
 from addon.core.camera import Camera
 from addon.core.parser import MAX_DEGREE
 from addon.core.surface import Surface
 from addon.shadergen import generator
 
+SIZE = 24
+FLOAT32_DEGREE = 18  # the highest degree float32 draws within compare's tolerance (below)
+
 
 def surface_of_degree(d):
-    """x^d + y^2 + z^2 = 1/2 (a plane for d = 1): visible and of exactly degree d."""
-    return Surface("x+y+z-0.2" if d == 1 else f"x^{d}+y^2+z^2-0.5", radius=1.0)
+    """The product of d planes with seeded random normals, 0.7 or less from the centre: every
+    monomial of every degree up to d is there (dropping any moves sheets), no factor repeats,
+    and each plane is a sheet a ray meets in order."""
+    rng = np.random.default_rng(d)
+    factors = []
+    for _ in range(d):
+        n = rng.normal(size=3)
+        n /= np.linalg.norm(n)
+        factors.append(f"({n[0]:.4f}*x+{n[1]:.4f}*y+{n[2]:.4f}*z-({rng.uniform(-0.7, 0.7):.4f}))")
+    return Surface("*".join(factors), radius=1.0)
 
 
-def draws_like_reference(renderer, d, root_finder):
+def judged(renderer, d, root_finder):
     s = surface_of_degree(d)
-    cam = Camera((3.0, -2.0, 2.0), width=12, height=12)
+    assert s.degree == d
+    cam = Camera((3.0, -2.0, 2.0), width=SIZE, height=SIZE)
     _, depth, _ = renderer.render(s, cam, generator.make_key(d, root_finder))
-    ref = reference.render(s.monomials, cam, 1.0)
-    ok = ~ref.ambiguous
-    return np.mean((np.isfinite(depth) == ref.hit)[ok]), int(ref.hit.sum())
+    return compare.judge(depth, reference.render(s.monomials, cam, 1.0), 1.0)
 
 
-@pytest.mark.parametrize("degree", range(1, MAX_DEGREE + 1))
-def test_default_finder_compiles_and_draws_every_degree(gl_renderer, degree):
-    agree, hits = draws_like_reference(gl_renderer, degree, None)
-    assert hits > 10 and agree >= 0.97
+@pytest.mark.parametrize("degree", range(1, FLOAT32_DEGREE + 1))
+def test_default_finder_draws_a_product_of_d_planes_in_depth(gl_renderer, degree):
+    """compare.judge: <= 0.5% of the entering rays wrong (hit/miss or 1e-3 R off), p99 within
+    1e-3 R. From degree 10 this needs the frustum form (frustum.HIGH_DEGREE): the volume's own
+    form put 1-4% of these rays off at degrees 10-12."""
+    verdict = judged(gl_renderer, degree, None)
+    assert verdict.common > 10 and verdict.passes(), str(verdict)
+
+
+@pytest.mark.parametrize("degree", range(FLOAT32_DEGREE + 1, MAX_DEGREE + 1))
+def test_degrees_above_18_compile_and_find_the_sheets_of_a_product_of_planes(gl_renderer, degree):
+    """Measured on the planes: from degree 19 float32 puts 2-40% of the rays on a wrong sheet
+    (a double-float path is issue 14's next step); hit/miss still agrees on >= 97%."""
+    verdict = judged(gl_renderer, degree, None)
+    assert verdict.common > 10 and verdict.hit_miss <= 0.03 * verdict.rays, str(verdict)
 
 
 @pytest.mark.parametrize("degree", range(1, generator.SEED_MAX_DEGREE + 1))
 def test_seed_finder_compiles_and_draws_to_degree_12(gl_renderer, degree):
-    agree, hits = draws_like_reference(gl_renderer, degree, "seed")
-    assert hits > 10 and agree >= 0.97
+    """The 2007 baseline: in depth to degree 5; above, its volume form puts 0.5-53% of the rays
+    on a wrong sheet of the planes (measured), but it finds where they are (hit/miss >= 97%)."""
+    verdict = judged(gl_renderer, degree, "seed")
+    assert verdict.common > 10
+    if degree <= 5:
+        assert verdict.passes(), str(verdict)
+    assert verdict.hit_miss <= 0.03 * verdict.rays, str(verdict)
 
 
 @pytest.mark.parametrize("degree, domain", [(2, "tetrahedron"), (12, "adaptive"), (22, "adaptive"),
@@ -56,12 +83,18 @@ def test_seed_refuses_above_its_degree_with_a_clear_message():
         generator.make_key(13, "seed")
 
 
-def test_source_depends_only_on_the_key_not_on_coefficients():
-    a = Surface("x^2+y^2+z^2-1")
-    b = Surface("3*x^2-y^2+z*x-0.1")
-    key = generator.make_key(a.degree)
-    assert generator.make_key(b.degree) == key
-    assert generator.fragment_source(key) == generator.fragment_source(generator.make_key(2))
+def test_two_surfaces_of_one_degree_share_one_compiled_program(gl_renderer):
+    """Coefficients travel in the uniform block: a second quadric draws (differently) with the
+    first one's program, no compile (counted from an empty cache)."""
+    renderer = gl_renderer
+    renderer.cache.clear()
+    before = renderer.cache.compile_count
+    cam = Camera((3.0, -2.0, 2.0), width=16, height=16)
+    a, b = Surface("x^2+y^2+z^2-1"), Surface("3*x^2-y^2+z*x-0.1")
+    _, depth_a, _ = renderer.render(a, cam, generator.make_key(a.degree))
+    _, depth_b, _ = renderer.render(b, cam, generator.make_key(b.degree))
+    assert renderer.cache.compile_count - before == 1
+    assert not np.array_equal(np.isfinite(depth_a), np.isfinite(depth_b))
 
 
 def test_generated_source_is_readable_and_named():

@@ -63,8 +63,8 @@ def window():
     absent = _missing()
     if absent:
         message = f"real-window test needs {', '.join(absent)}: run `make window-deps` as root"
-        if os.environ.get("CI"):
-            pytest.fail(message + " (CI must not skip it)")
+        if os.environ.get("CI") or os.environ.get("ALGEBRAIC_SURFACES_STRICT") == "1":
+            pytest.fail(message + " (CI and `make test` must not skip it)")
         pytest.skip(message)
     if ARTIFACTS.exists():
         shutil.rmtree(ARTIFACTS)
@@ -130,8 +130,8 @@ def test_the_window_shows_whichever_of_surface_and_mesh_is_nearer(window, name):
 
 
 def test_a_selected_surface_draws_the_same_under_the_overlays(window):
-    """The surface selected and active, overlays on: judged away from the overlay's lines (the
-    pixels where the same view without overlays differs)."""
+    """The surface selected and active, overlays on: judged away from the overlay's lines and
+    the selection's outline (the pixels where the same view without overlays differs)."""
     region = _shot(window, "persp_selected")["regions"][0]
     t, rgb = _pixels(window, "persp_selected", region)
     _, bare = _pixels(window, "persp_selected_no_overlay", region)
@@ -140,6 +140,26 @@ def test_a_selected_surface_draws_the_same_under_the_overlays(window):
     surface, mesh, n_surface, n_mesh = judge.opaque_scores(t, rgb, no_overlay)
     assert n_surface >= MIN_PIXELS and n_mesh >= MIN_PIXELS
     assert surface >= SHARE and mesh >= SHARE, (surface, mesh)
+
+
+def _orange(rgb):
+    """Blender's default theme's Active Object colour, (255, 160, 40), within a margin."""
+    r, g, b = rgb[..., 0], rgb[..., 1], rgb[..., 2]
+    return (r > 200) & (g > 100) & (g < 210) & (b < 120) & (r - b > 120)
+
+
+def test_a_selected_surface_is_outlined_in_the_themes_colour_only_with_the_overlays(window):
+    """Along the surface's silhouette against the background (the float64 truth's edge, the
+    surface's side of it, 2 px deep) most pixels take the theme's orange with the overlays on,
+    almost none without them (Blender hides selection outlines with the overlays)."""
+    region = _shot(window, "persp_selected")["regions"][0]
+    t, rgb = _pixels(window, "persp_selected", region)
+    _, bare = _pixels(window, "persp_selected_no_overlay", region)
+    background = ~np.isfinite(t.surface) & ~np.isfinite(t.mesh)
+    rim = t.surface_nearer & ~t.ambiguous & judge._dilate(background, 2)
+    assert rim.sum() >= 100, rim.sum()
+    with_overlays, without = np.mean(_orange(rgb[rim])), np.mean(_orange(bare[rim]))
+    assert with_overlays >= 0.6 and without <= 0.05, (with_overlays, without)
 
 
 def _tint(a, b, channel):

@@ -27,6 +27,8 @@ struct SurfaceData {
   vec4 ambient;       /* world colour, the ambient light of scene lighting */
   vec4 surfer_front;  /* SURFER lighting (scene_lights.z = 1): ambient, diffuse, specular, shininess */
   vec4 surfer_back;
+  vec4 selection;     /* rgb: the theme's colour of a selected (or the active) object, w: a pixel's width
+                       * in NDC; w = 0: not selected (shaders/selection.glsl) */
   vec4 light_position[MAX_SCENE_LIGHTS];  /* xyz: world position (direction towards a sun), w: 0 sun, 1 point, 2 spot */
   vec4 light_color[MAX_SCENE_LIGHTS];     /* rgb: colour times energy (W, or W/m^2 for a sun), w: spot cos(half angle) */
   vec4 light_direction[MAX_SCENE_LIGHTS]; /* spot direction (world) */

@@ -250,7 +250,7 @@ def frustum_texture(ident, form, degree):
 
 
 def block_data(surface, key, props, object_matrix, view, projection, output_distance=False, lighting=None,
-               layer_alpha=None):  # fmt: skip
+               layer_alpha=None, selection=None):  # fmt: skip
     """The uniform block and this view's frustum form (None where the shader reads none)."""
     world_from_q = _matrix(object_matrix) @ np.diag([surface.radius] * 3 + [1.0])
     view, projection = _matrix(view), _matrix(projection)
@@ -274,23 +274,26 @@ def block_data(surface, key, props, object_matrix, view, projection, output_dist
         contour_axis=props.contour_axis,
         weighted=generator.weighted_coefficients(key),
         frustum_form=form,
+        selection=selection,
         **(lighting or {}),
     )
     return data, form
 
 
 def draw_surface(ident, surface, props, object_matrix, view, projection, effect_set, output_distance=False,
-                 lighting=None, layer_alpha=None, matcap=None):  # fmt: skip
+                 lighting=None, layer_alpha=None, matcap=None, selection=None):  # fmt: skip
     """Draw one surface instance; GPU state is set here and restored after. matcap: the
-    MatCap image's path, for the `matcap` effect."""
+    MatCap image's path, for the `matcap` effect; selection: (theme colour, NDC pixel) of a
+    selected object (shaders/selection.glsl)."""
     import gpu
 
     st = state()
     key = shader_key(props, surface.degree, effect_set)
     shader, batch = st.cache.get(key)
     data, form = block_data(
-        surface, key, props, object_matrix, view, projection, output_distance, lighting, layer_alpha
-    )
+        surface, key, props, object_matrix, view, projection, output_distance, lighting, layer_alpha,
+        selection,
+    )  # fmt: skip
     st.seen[ident] = st.draws
     ubo = st.ubos.get(ident)
     if ubo is None or ubo[0] != data.nbytes:
@@ -357,12 +360,12 @@ def _direct_surfaces(depsgraph, objects, viewport):
 
 
 def draw_scene(depsgraph, view, projection, viewport=None, output_distance=False, state_of_view=None,
-               effect_set=None, lighting=None, layer_alpha=None, matcap=None):  # fmt: skip
+               effect_set=None, lighting=None, layer_alpha=None, matcap=None, selection=None):  # fmt: skip
     """Draw every visible surface of the depsgraph for the given view; returns the count.
     The effects come from the view's state and each object's settings, unless given;
     `lighting` (scene lights and world colour) replaces the camera rig when given;
     `layer_alpha` (X-ray's) is the opacity of transparent layers; `matcap` the MatCap image
-    (else the view state's)."""
+    (else the view state's); `selection` (selection_look) marks the selected objects."""
     st = state()
     matcap = matcap or (state_of_view or {}).get("matcap")
     count = 0
@@ -377,6 +380,7 @@ def draw_scene(depsgraph, view, projection, viewport=None, output_distance=False
         name = object_key(obj)
         st.effect_reasons[name] = reasons
         lit = surfer_lighting(props, view, matrix) if props.lighting_style == "SURFER" else lighting
+        selected = selection_of(selection, ident)
         try:
             draw_surface(
                 ident,
@@ -390,6 +394,7 @@ def draw_scene(depsgraph, view, projection, viewport=None, output_distance=False
                 lit,
                 layer_alpha,
                 matcap,
+                selected,
             )
             st.errors.pop(name, None)
             count += 1
@@ -401,6 +406,34 @@ def draw_scene(depsgraph, view, projection, viewport=None, output_distance=False
                 print(f"algebraic_surfaces: drawing {obj.original.name_full!r} failed: {message}")
     st.forget_unseen()
     return count
+
+
+def selection_look(context, width):
+    """How the selected objects look in a view `width` pixels wide: {object key: theme colour}
+    (the theme's Active Object colour for the active one, Object Selected for the others, as
+    Blender outlines meshes) and a pixel's width in NDC. Theme colours are display values: they
+    are made scene-linear, as the shader's output passes the view's display transform."""
+    from ..core.colour import srgb_decode
+    from . import registry
+
+    theme = context.preferences.themes[0].view_3d
+    layer = context.view_layer
+    active = layer.objects.active
+    colors = {}
+    for obj in registry.every_surface():
+        if obj.select_get(view_layer=layer):
+            color = theme.object_active if obj == active else theme.object_selected
+            colors[object_key(obj)] = tuple(srgb_decode(tuple(color)[:3]))
+    return {"colors": colors, "pixel": 2.0 / max(width, 1)}
+
+
+def selection_of(selection, ident):
+    """(colour, NDC pixel) of a selected object's own instance (not of its instances, which
+    Blender does not outline either), else None."""
+    if not selection or ident[1]:
+        return None
+    color = selection["colors"].get(ident[0])
+    return None if color is None else (color, selection["pixel"])
 
 
 def draw_handler():
@@ -432,5 +465,15 @@ def draw_view(context):
     viewport = context.space_data if isinstance(context.space_data, bpy.types.SpaceView3D) else None
     return draw_scene(
         depsgraph, view, projection, viewport, state_of_view=state_of_view, lighting=lighting,
-        layer_alpha=xray_alpha(context),
+        layer_alpha=xray_alpha(context), selection=_outlines(context),
     )  # fmt: skip
+
+
+def _outlines(context):
+    """The selection's look where the view outlines selected objects (Overlays on, their
+    Outline Selected option on), as Blender does for meshes; else None."""
+    overlay = getattr(context.space_data, "overlay", None)
+    region = getattr(context, "region", None)
+    if region is None or overlay is None or not (overlay.show_overlays and overlay.show_outline_selected):
+        return None
+    return selection_look(context, region.width)

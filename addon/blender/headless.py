@@ -89,11 +89,13 @@ def _read(fb, width, height):
     return np.array(buf.to_list(), np.float32).reshape(height, width, 4)[::-1]
 
 
-def render_scene(camera, frames=1, radius=1.0, clip="sphere", effect_set=None, lighting=None, matcap=None):
+def render_scene(camera, frames=1, radius=1.0, clip="sphere", effect_set=None, lighting=None, matcap=None,
+                 selection=None):  # fmt: skip
     """Colour (H, W, 4) uint8 (sRGB, as the viewport displays it), distance (H, W) float32 (NaN
     on a miss), frame times (ms).
     Without an explicit effect set, the view is treated as Solid shading, Studio lighting;
-    matcap: the MatCap image's path for the `matcap` effect."""
+    matcap: the MatCap image's path for the `matcap` effect; selection: how selected objects
+    look (drawing.selection_look; F12 and the CLI draw none)."""
     if effect_set is None:
         from ..shadergen import effects
 
@@ -116,8 +118,9 @@ def render_scene(camera, frames=1, radius=1.0, clip="sphere", effect_set=None, l
                 start = time.perf_counter()
                 fb.clear(color=(1.0, 1.0, 1.0, 0.0), depth=1.0)
                 drawing.draw_scene(
-                    depsgraph, view, proj, effect_set=effect_set, lighting=lighting, matcap=matcap
-                )
+                    depsgraph, view, proj, effect_set=effect_set, lighting=lighting, matcap=matcap,
+                    selection=selection,
+                )  # fmt: skip
                 fb.read_color(0, 0, 1, 1, 4, 0, "FLOAT")  # waits for the GPU
                 if frame:
                     times.append((time.perf_counter() - start) * 1000)

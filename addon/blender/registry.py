@@ -50,15 +50,19 @@ def any_surfaces():
 def surface_objects():
     """The surface objects, when they are all there is to draw (no object instances anything);
     None when the depsgraph's instances must be walked."""
+    objects = every_surface()
+    return None if _known["instancers"] else objects
+
+
+def every_surface():
+    """Every surface object of the file (instanced or not)."""
     if _known["stale"]:
         rescan()
-    if _known["instancers"]:
-        return None
     try:
         return [obj for obj in _known["surfaces"].values() if obj.name is not None]
     except ReferenceError:  # an object freed without an update we saw
         rescan()
-        return None if _known["instancers"] else list(_known["surfaces"].values())
+        return list(_known["surfaces"].values())
 
 
 def note(obj):

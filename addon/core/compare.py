@@ -1,6 +1,70 @@
 """Comparing a depth map with the float64 reference: the measures tests and bench share."""
 
+from dataclasses import dataclass
+
 import numpy as np
+
+DEPTH_TOLERANCE = 1e-3  # in units of R: a hit farther off than this from float64 is wrong
+WRONG_SHARE = 0.005  # of the rays entering the volume: what an accuracy test allows
+TAIL_DEPTH = 1e-3  # in units of R (relative to the distance for close-ups): the depth error
+# allowed at the tail's quantile: p99.9 from 5000 common hits on (128^2 and up), p99 below that
+# (at 48^2, ~1000 hits, p99.9 is the single worst pixel, which the wrong share already counts)
+TAIL_HITS = 5000
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """How a depth map compares with the float64 reference, over the rays that enter the volume
+    (the only ones that can hit) and whose answer float32 can be sure of (not ambiguous)."""
+
+    rays: int  # rays judged
+    wrong: int  # of them: hit/miss differs, or the depth is off by more than the tolerance
+    hit_miss: int  # of them: hit/miss alone differs
+    common: int  # of them: hits in both
+    tail: float  # depth error of common hits at p99.9 (p99 under TAIL_HITS), in R (or relative)
+
+    @property
+    def wrong_share(self):
+        return self.wrong / max(self.rays, 1)
+
+    def passes(self, share=WRONG_SHARE, tail=TAIL_DEPTH):
+        return self.rays > 0 and self.wrong_share <= share and self.tail <= tail
+
+    def __str__(self):
+        q = "p99.9" if self.common >= TAIL_HITS else "p99"
+        return (
+            f"{self.wrong}/{self.rays} entering rays wrong ({self.hit_miss} hit/miss), "
+            f"{q} depth error {self.tail:.2e} over {self.common} common hits"
+        )
+
+
+def wrong_pixels(depth, ref, radius=None, tolerance=DEPTH_TOLERANCE, relative=False):
+    """The one accuracy measure, per pixel: judged (entering, not ambiguous) and hit/miss differs
+    from the reference, or the depth differs by more than tolerance * R (relative=True: times the
+    reference distance, for close-ups). radius None: hit/miss alone (the bench's older measure)."""
+    judged = ref.entering & ~ref.ambiguous
+    hit = np.isfinite(depth)
+    wrong = judged & (hit != ref.hit)
+    if radius is not None:
+        both = judged & hit & ref.hit
+        with np.errstate(invalid="ignore"):
+            error = np.abs(depth - ref.depth) / (np.abs(ref.depth) if relative else radius)
+        wrong |= both & (error > tolerance)
+    return wrong
+
+
+def judge(depth, ref, radius, tolerance=DEPTH_TOLERANCE, relative=False):
+    """wrong_pixels counted over the judged rays, with the depth error's tail (Verdict)."""
+    judged = ref.entering & ~ref.ambiguous
+    hit = np.isfinite(depth)
+    both = judged & hit & ref.hit
+    scale = np.abs(ref.depth[both]) if relative else radius
+    error = np.abs(depth[both] - ref.depth[both]) / scale
+    wrong = wrong_pixels(depth, ref, radius, tolerance, relative)
+    q = 0.999 if error.size >= TAIL_HITS else 0.99
+    tail = float(np.quantile(error, q)) if error.size else 0.0
+    hit_miss = int(np.count_nonzero(judged & (hit != ref.hit)))
+    return Verdict(int(np.count_nonzero(judged)), int(np.count_nonzero(wrong)), hit_miss, error.size, tail)
 
 
 def isolated_wrong(wrong):
@@ -13,8 +77,3 @@ def isolated_wrong(wrong):
         if di or dj
     )
     return int(np.sum(wrong & (neighbours == 0)))
-
-
-def wrong_pixels(depth, ref):
-    """Non-ambiguous pixels where hit/miss differs from the reference."""
-    return (np.isfinite(depth) != ref.hit) & ~ref.ambiguous

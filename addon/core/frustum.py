@@ -34,7 +34,7 @@ import numpy as np
 from .polynomial import evaluate
 
 NEVER, WHEN_ZOOMED, ALWAYS = 0, 1, 2  # when a view uses the frustum form (the FRUSTUM setting)
-HIGH_DEGREE = 13  # from here on WHEN_ZOOMED uses the form in every view (wanted)
+HIGH_DEGREE = 10  # from here on WHEN_ZOOMED uses the form in every view (wanted)
 MIN_SLABS, MAX_SLABS = 6, 64  # depth slabs per view (slab_count)
 MAX_TILES = 16  # the screen rectangle is cut into at most MAX_TILES x MAX_TILES
 BOX_BUDGET = 200_000  # float64 box coefficients computed per view (1.6 MB): sets the tiles
@@ -206,10 +206,11 @@ def _slab_blocks(monomials, q_from_view, projection, rect, depths):
 def wanted(mode, q_from_view, projection, degree):
     """Whether a view reads the frustum form: ALWAYS, or WHEN_ZOOMED at degrees from
     HIGH_DEGREE on and where the volume covers the whole screen. There the volume's own form
-    runs out of float32's digits — above degree 12 it picks wrong roots among close sheets
-    (concentric spheres, degree 14: 26% of the hits), and a close-up spends them on parts out of
-    view — while an overview of a lower degree is drawn faster from the volume's form on a CPU
-    rasterizer (bench/closeup.md)."""
+    runs out of float32's digits — from degree 10 it picks wrong roots among close sheets
+    (products of 10-12 random planes: up to 1%, 3% and 4% of the rays 1e-3 R or more off, none
+    with this form; concentric spheres, degree 14: 26% of the hits) and a close-up spends them on
+    parts out of view — while an overview of a lower degree is drawn faster from the volume's
+    form on a CPU rasterizer (bench/closeup.md)."""
     if mode == ALWAYS:
         return True
     if mode != WHEN_ZOOMED:

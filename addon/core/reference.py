@@ -22,6 +22,7 @@ AMBIGUOUS_EDGE = 1e-5  # first root this close to the segment ends: at the volum
 class ReferenceImage:
     depth: np.ndarray  # (H, W) float64 distance from ray start, NaN on a miss
     ambiguous: np.ndarray  # (H, W) bool
+    entering: np.ndarray  # (H, W) bool: the ray enters the volume (only there can it hit)
 
     @property
     def hit(self):
@@ -131,7 +132,7 @@ def cast(poly_array, starts, dirs, radius, clip="sphere", ambiguous_gap=AMBIGUOU
         t = _newton(poly_array, starts[chunk], dirs[chunk], t, a, b)
         depth[chunk] = np.where(hit, t, np.nan)
         flags[chunk] = amb
-    return ReferenceImage(depth.reshape(shape), flags.reshape(shape))
+    return ReferenceImage(depth.reshape(shape), flags.reshape(shape), (t1 > t0).reshape(shape))
 
 
 def render(poly_array, camera, radius, clip="sphere", ambiguous_gap=AMBIGUOUS_ROOT_GAP):

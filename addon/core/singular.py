@@ -122,3 +122,37 @@ def _dedupe(points, tol):
             cells.setdefault(key, []).append(len(found))
             found.append(p)
     return np.array(found).reshape(-1, 3)
+
+
+def points_at_infinity(c, starts=4000, iterations=80, seed=2):
+    """Distinct singular points (M, 3: unit directions, one of each pair +-u) of the projective
+    closure F(x, y, z, w) = sum c_ijk x^i y^j z^k w^(d-i-j-k) on the plane at infinity w = 0:
+    there grad F = 0 reads grad f_d(u) = 0 and f_(d-1)(u) = 0 (f_m: the part of degree m; F = 0
+    follows by Euler's identity). Gauss-Newton on those four equations and |u|^2 = 1 from random
+    directions; a second method beside `singular_points`, for affine + infinite = projective."""
+    c = np.asarray(c, float)
+    d = c.shape[0] - 1
+    degree = np.indices(c.shape).sum(0)
+    top, below = np.where(degree == d, c, 0.0), np.where(degree == d - 1, c, 0.0)
+    rng = np.random.default_rng(seed)
+    u = rng.normal(size=(starts, 3))
+    u /= np.linalg.norm(u, axis=1, keepdims=True)
+    for _ in range(iterations):
+        _, g_top, h_top = value_gradient_hessian(top, u)
+        f_below, g_below, _ = value_gradient_hessian(below, u)
+        residual = np.concatenate([g_top, f_below[:, None], (np.sum(u * u, axis=1) - 1)[:, None]], axis=1)
+        jacobian = np.concatenate([h_top, g_below[:, None, :], 2 * u[:, None, :]], axis=1)
+        with np.errstate(all="ignore"):
+            step = (np.linalg.pinv(jacobian, rcond=1e-12) @ residual[..., None])[..., 0]
+        u = u - np.where(np.isfinite(step), step, 0.0)
+        u /= np.maximum(np.linalg.norm(u, axis=1, keepdims=True), 1e-300)
+    _, g_top, _ = value_gradient_hessian(top, u)
+    f_below = value_gradient_hessian(below, u)[0]
+    scale_top = value_gradient_hessian(np.abs(top), np.abs(u))[0]
+    scale_below = value_gradient_hessian(np.abs(below), np.abs(u))[0]
+    ok = (np.linalg.norm(g_top, axis=1) <= 1e-9 * d * np.maximum(scale_top, 1e-300)) & (
+        np.abs(f_below) <= 1e-9 * np.maximum(scale_below, 1e-300)
+    )
+    u = u[ok]
+    u = np.where((u @ np.array([0.577, 0.513, 0.634]))[:, None] < 0, -u, u)  # one of +-u
+    return _dedupe(u, 1e-6)

@@ -150,5 +150,6 @@ def shade_source(effects):
         lines.append("  color = effect_contours(hit, color);")
     if "singular_glow" in effects:
         lines.append("  color = hit.cap ? color : effect_singular_glow(hit, color);")
+    lines.append("  color = hit.cap ? color : selection_rim(hit, color);")
     lines += ["  return vec4(color, surf.front_color.a);", "}"]
     return "\n".join(lines)

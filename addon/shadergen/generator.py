@@ -209,6 +209,7 @@ def fragment_source(key):
         read_shader("trace.glsl"),
         effects.macros(key.effects),
         *[read_shader(name) for name in effects.sources(key.effects, "early")],
+        read_shader("selection.glsl"),
         effects.shade_source(key.effects),
         *[read_shader(name) for name in effects.sources(key.effects, "shading")],
         read_shader("cast.glsl"),
@@ -220,8 +221,8 @@ def fragment_source(key):
 
 
 UNIFORM_BLOCK_LIMIT = 65536  # bytes: what OpenGL drivers, Vulkan and Metal GPUs commonly allow
-# SurfaceData before its per-tetrahedron arrays (surface_data.glsl): 46 vec4 and the frustum's
-BLOCK_FIXED_BYTES = 16 * (46 + 2 + (frustum.MAX_SLABS + 4) // 4)
+# SurfaceData before its per-tetrahedron arrays (surface_data.glsl): 47 vec4 and the frustum's
+BLOCK_FIXED_BYTES = 16 * (47 + 2 + (frustum.MAX_SLABS + 4) // 4)
 
 
 def block_bytes(degree, slots):

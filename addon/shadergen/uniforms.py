@@ -90,9 +90,12 @@ def pack(
     weighted=False,
     curvature_kind="GAUSSIAN",
     frustum_form=None,
+    selection=None,
 ):
     """float32 array of the block for one surface seen by one camera; frustum_form (from
-    view_frustum_form) fills the frustum's part, else it is left empty."""
+    view_frustum_form) fills the frustum's part, else it is left empty; selection: (rgb, a
+    pixel's width in NDC) of a selected object, whose silhouettes shaders/selection.glsl draws
+    in that colour."""
     world_from_q = np.asarray(world_from_q, float)
     if contour_spacing is None:
         contour_spacing = surface.radius / 8
@@ -154,6 +157,7 @@ def pack(
         np.array([float(len(scene_lights)), 1.0 if xray else 0.0, 1.0 if surfer else 0.0, 0.0]),
         np.array([*ambient[:3], 1.0]),
         *_surfer_materials(surfer),
+        np.array([*selection[0][:3], selection[1]]) if selection else np.zeros(4),
         *_scene_light_arrays(scene_lights),
         _frustum_part(frustum_form),
     ]

@@ -70,10 +70,11 @@ test-fast: setup
 STRICT := ALGEBRAIC_SURFACES_STRICT=1
 
 test-bpy42: setup-bpy42 zip
-	$(STRICT) $(VENV42)/bin/python -m pytest -q blender_tests/test_blender_*.py
+	$(STRICT) $(VENV42)/bin/python -m pytest -q -n 2 --dist loadfile blender_tests/test_blender_*.py
 
+# Two workers (pytest-xdist, one per core of a two-core machine), each test file on one of them.
 test: lint zip window-deps
-	$(STRICT) $(PY) -m pytest -q blender_tests
+	$(STRICT) $(PY) -m pytest -q -n 2 --dist loadfile blender_tests
 	$(MAKE) --no-print-directory test-bpy42
 
 # Realistic breakages, each in a scratch copy: the tests named for each must fail (out/mutants.md).

@@ -5,7 +5,7 @@ On llvmpipe through the moderngl renderer, one process. Writes bench/closeup.{md
 - close-ups: a camera 1e-1 .. 1e-4 R from a node (Cayley's (1, 1, -1), Barth's (1, 1, 1),
   one of Kummer's), fov 40, judged by the float64 reference: hit/miss agreement over all
   pixels, share of common hits within 1e-4 of the reference distance (relative), median;
-  the default (FRUSTUM = 1: the form where the volume fills the screen, and from degree 13 on)
+  the default (FRUSTUM = 1: the form where the volume fills the screen, and from frustum.HIGH_DEGREE on)
   against FRUSTUM = 0;
 - cost: frame time of the form (FRUSTUM = 2, every view) over the volume's form (FRUSTUM = 0)
   in one run, in an overview (perspective, orthographic) and a zoomed view (the volume fills
@@ -127,7 +127,7 @@ def write(close, cost):
         "agreement over all pixels, the share of common hits within 1e-4 of the reference distance "
         "(relative) and their median relative error. *volume*: `FRUSTUM=0`, the volume's Bernstein "
         "form; *default*: `FRUSTUM=1`, the frustum form wherever the volume fills the screen "
-        "(and in every view from degree 13 on).",
+        f"(and in every view from degree {frustum.HIGH_DEGREE} on).",
         "",
         "| surface | distance | volume: agree | within 1e-4 | median "
         "| default: agree | within 1e-4 | median |",

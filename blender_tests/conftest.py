@@ -9,10 +9,11 @@ sys.path.insert(0, str(ROOT))
 
 
 # `make test` sets this: there a test may be skipped only for a reason in ALLOWED_SKIPS (the
-# files of other projects, which stay out of the repository, absent beside the checkout); any
-# other skip fails, and a bpy that cannot be imported stops the run.
+# files of other projects, which stay out of the repository, absent beside the checkout; the
+# moderngl comparison on OpenGL Blender, test_blender_drawing.ONE_GL_PROCESS); any other skip
+# fails, and a bpy that cannot be imported stops the run.
 STRICT = os.environ.get("ALGEBRAIC_SURFACES_STRICT") == "1"
-ALLOWED_SKIPS = ("../shared",)
+ALLOWED_SKIPS = ("../shared", "moderngl beside OpenGL Blender")
 
 
 def _bpy_import_error():

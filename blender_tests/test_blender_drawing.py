@@ -12,12 +12,16 @@ from addon.core.compare import judge
 
 pytestmark = pytest.mark.blender
 
+# A skip conftest.ALLOWED_SKIPS lets through under `make test`: moderngl's EGL context and OpenGL
+# Blender's (4.2) in one process clash (GL errors, then an abort when Blender frees its textures).
+ONE_GL_PROCESS = "moderngl beside OpenGL Blender in one process: their GL contexts clash (runs on bpy 5.3)"
+
 DEGREE_4_TO_12 = ["kummer", "dervish", "barth_sextic", "labs_septic", "endrass_octic", "barth_decic",
                   "sarti_dodecic"]  # fmt: skip
 
 
 @pytest.mark.parametrize("name", DEGREE_4_TO_12)
-def test_offscreen_draw_matches_moderngl_renderer(clean_scene, name):
+def test_offscreen_draw_matches_moderngl_renderer(clean_scene, request, name):
     """Same generated core, two hosts: hit maps agree on >= 99.9% of pixels, and depths
     agree within 1e-3 relative on >= 99.9% of the pixels both hit (a few pixels at nodes and
     tangencies may pick another root: the compilers round differently). Measured at 128x128,
@@ -25,27 +29,19 @@ def test_offscreen_draw_matches_moderngl_renderer(clean_scene, name):
     from addon.shadergen import generator
 
     bpy = clean_scene
+    if bpy.app.version < (5, 0, 0):
+        pytest.skip(ONE_GL_PROCESS)
     preset = presets.get(name)
     add_surface(bpy, preset=name)
     cam = camera_for(preset.radius, size=128)
     _, depth, _ = render(cam, preset.radius, preset.clip)
     surface = preset.surface()
-    _, gl_depth, _ = _renderer().render(surface, cam, generator.make_key(surface.degree))
+    gl_renderer = request.getfixturevalue("gl_renderer")  # the session's: one GL context a process
+    _, gl_depth, _ = gl_renderer.render(surface, cam, generator.make_key(surface.degree))
     assert hit_agreement(depth, gl_depth) >= 0.999
     both = np.isfinite(depth) & np.isfinite(gl_depth)
     close = np.abs(depth[both] - gl_depth[both]) / gl_depth[both] < 1e-3
     assert np.mean(close) >= 0.999
-
-
-_gl = []
-
-
-def _renderer():
-    from addon.render_moderngl import ModernglRenderer
-
-    if not _gl:
-        _gl.append(ModernglRenderer())
-    return _gl[0]
 
 
 @pytest.mark.parametrize("name, ortho", [("torus", None), ("kummer", 3.0), ("dervish", None)])

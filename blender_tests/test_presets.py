@@ -22,21 +22,6 @@ def test_library_has_the_reference_surfaces_and_teaching_ones():
     assert required <= set(ALL) and len(ALL) >= 30
 
 
-WITH_PROJECTIVE = [n for n in ALL if "projective_nodes" in presets.get(n).facts]
-
-
-@pytest.mark.parametrize("name", WITH_PROJECTIVE)
-def test_affine_and_infinite_nodes_add_up_to_the_literatures_count(name):
-    """An independent truth for the counts: the number the literature gives for projective space
-    (Barth's 65 and 345, Endrass' 168, ...) is the affine nodes the volume holds (Newton on
-    grad f = 0) plus those on the plane at infinity (a second method: grad f_d = f_(d-1) = 0 on
-    the sphere of directions), for the presets whose affine nodes all lie in the volume."""
-    p = presets.get(name)
-    s = p.surface()
-    affine = singular_points(s.monomials, s.radius, s.clip, starts=int(p.facts.get("singular_starts", 20000)))
-    assert len(affine) + len(points_at_infinity(s.monomials)) == p.facts["projective_nodes"]
-
-
 @pytest.mark.parametrize("name", ALL)
 def test_preset_file_is_complete_and_its_equation_expands(name):
     p = presets.get(name)
@@ -49,12 +34,18 @@ def test_preset_file_is_complete_and_its_equation_expands(name):
 
 @pytest.mark.parametrize("name", WITH_COUNTS)
 def test_claimed_singular_point_count_is_found_numerically(name):
-    """Newton on grad f = 0 from random starts in the volume, f = 0 checked, duplicates merged."""
+    """Newton on grad f = 0 from random starts in the volume, f = 0 checked, duplicates merged.
+    An independent truth where the preset states the literature's count for projective space
+    (Barth's 65 and 345, Endrass' 168, ...) and all affine nodes lie in the volume: the nodes
+    found plus those on the plane at infinity (a second method: grad f_d = f_(d-1) = 0 on the
+    sphere of directions) make that count."""
     p = presets.get(name)
     s = p.surface()
     starts = int(p.facts.get("singular_starts", 20000))
     found = singular_points(s.monomials, s.radius, s.clip, starts=starts)
     assert len(found) == p.facts["singular_points"]
+    if "projective_nodes" in p.facts:
+        assert len(found) + len(points_at_infinity(s.monomials)) == p.facts["projective_nodes"]
 
 
 def preset_views(preset, size=48):

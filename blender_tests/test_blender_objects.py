@@ -5,6 +5,7 @@ import pytest
 from blender_helpers import add_surface, camera_for, hit_agreement, render
 
 from addon.core import presets, reference
+from addon.core.camera import Camera
 from addon.core.surface import Surface
 
 pytestmark = pytest.mark.blender
@@ -177,3 +178,30 @@ def test_collection_instances_draw_every_instance(clean_scene):
     left, right = np.isfinite(depth[:, :32]).sum(), np.isfinite(depth[:, 32:]).sum()
     assert left > 30 and right > 30
     assert not np.isfinite(depth[:, 30:34]).any(), "nothing drawn at the excluded original"
+
+
+def test_a_parameter_drag_compiles_nothing_and_uploads_one_block_and_form_a_step(clean_scene):
+    """Ten steps of dragging Kummer's mu, seen from inside the volume (the frustum form is
+    drawn): no compile, the uniform buffer updated in place (one object throughout), one new
+    frustum texture a step (the form follows the coefficients) and none for a redraw of a still
+    view."""
+    from addon.blender import drawing
+
+    bpy = clean_scene
+    obj = add_surface(bpy, preset="kummer")
+    r = obj.algebraic_surface.radius
+    cam = Camera((0.3 * r, -0.2 * r, 0.25 * r), target=(r, 0.1, 0.0), fov=80, width=48, height=48)
+    render(cam, r)
+    st = drawing.state()
+    (ident,) = st.ubos
+    compiles, ubo = st.cache.compile_count, st.ubos[ident][1]
+    textures = [st.frustum_textures[ident][1]]
+    for step in range(10):
+        obj.algebraic_surface.params["mu"].value = 1.5 + 0.02 * (step + 1)
+        render(cam, r)
+        textures.append(st.frustum_textures[ident][1])
+    assert st.cache.compile_count == compiles
+    assert st.ubos[ident][1] is ubo
+    assert len({id(t) for t in textures}) == 11
+    render(cam, r)
+    assert st.frustum_textures[ident][1] is textures[-1]

@@ -221,3 +221,14 @@ def test_every_option_of_every_verb_says_what_it_does(verb):
     sub = next(a for a in parser._actions if a.dest == "verb").choices[verb]
     for action in sub._actions:
         assert action.help, f"{verb} {action.option_strings}: no description"
+
+
+def test_presets_piped_into_head_stops_quietly():
+    """`presets | head -1`: the reader closes the pipe after a line; no traceback, status 0."""
+    listing = subprocess.Popen(
+        [sys.executable, "-m", "addon", "presets"], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE
+    )
+    head = subprocess.run(["head", "-c", "1"], stdin=listing.stdout, capture_output=True, timeout=60)
+    listing.stdout.close()
+    _, err = listing.communicate(timeout=60)
+    assert head.stdout and listing.returncode == 0 and b"Traceback" not in err, err.decode()

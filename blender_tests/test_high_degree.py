@@ -1,14 +1,13 @@
 """Close sheets at high degree (issue 14): concentric spheres, r = 0.5 + 0.04 k, the product
 of n of them (degree 2n), from outside and from inside the volume, against the float64
-reference: >= 99.5% hit/miss agreement, <= 0.5% of the common hits more than 1e-3 (relative)
-off. Measured (64x64, llvmpipe): the frustum form (the default from degree 13 on) 100% and 0 at
+reference, judged by compare.judge with a relative tolerance of 1e-3: <= 0.5% of the entering
+rays wrong. Measured (64x64, llvmpipe): the frustum form (the default from degree 10 on) 100% and 0 at
 degrees 14, 16 and 18; the volume's form 26%, 38% and 69% off from outside. Not met yet: degree
 20 from outside (7.8% off) and 24 (44%): float32 cannot hold those roots' slopes whatever the box."""
 
-import numpy as np
 import pytest
 
-from addon.core import reference
+from addon.core import compare, reference
 from addon.core.camera import Camera
 from addon.core.surface import Surface
 from addon.shadergen import generator
@@ -26,20 +25,18 @@ def scores(renderer, surface, view, **settings):
     cam = Camera(eye, target, width=SIZE, height=SIZE)
     _, depth, _ = renderer.render(surface, cam, generator.make_key(surface.degree, **settings))
     ref = reference.render(surface.monomials, cam, surface.radius, surface.clip)
-    both = np.isfinite(depth) & ref.hit
-    off = np.abs(depth[both] - ref.depth[both]) / ref.depth[both] > 1e-3
-    return np.mean(np.isfinite(depth) == ref.hit), np.mean(off), np.count_nonzero(both)
+    return compare.judge(depth, ref, surface.radius, tolerance=1e-3, relative=True)
 
 
 @pytest.mark.parametrize("view", VIEWS)
 @pytest.mark.parametrize("sheets", [7, 8, 9])
 def test_close_sheets_at_high_degree_give_the_first_root(gl_renderer, sheets, view):
-    agree, off, common = scores(gl_renderer, spheres(sheets), view)
-    assert common > SIZE * SIZE / 8
-    assert agree >= 0.995 and off <= 0.005, (agree, off)
+    verdict = scores(gl_renderer, spheres(sheets), view)
+    assert verdict.common > SIZE * SIZE / 8
+    assert verdict.passes(tail=1e-3), str(verdict)
 
 
 def test_the_volumes_own_form_picks_wrong_sheets_at_degree_16(gl_renderer):
     """What the test above guards against."""
-    agree, off, _ = scores(gl_renderer, spheres(8), "outside", FRUSTUM=0)
-    assert off > 0.1
+    verdict = scores(gl_renderer, spheres(8), "outside", FRUSTUM=0)
+    assert verdict.wrong_share > 0.1, str(verdict)

@@ -38,33 +38,37 @@ class Verdict:
         )
 
 
+def _measured(depth, ref, radius, relative):
+    """The judged rays (entering, not ambiguous), the depth map's hits, the common hits among
+    the judged, and the depth error there (NaN elsewhere, and everywhere without a radius)."""
+    judged = ref.entering & ~ref.ambiguous
+    hit = np.isfinite(depth)
+    both = judged & hit & ref.hit
+    error = np.full(np.shape(depth), np.nan)
+    if radius is not None:
+        scale = np.abs(ref.depth[both]) if relative else radius
+        error[both] = np.abs(depth[both] - ref.depth[both]) / scale
+    return judged, hit, both, error
+
+
 def wrong_pixels(depth, ref, radius=None, tolerance=DEPTH_TOLERANCE, relative=False):
     """The one accuracy measure, per pixel: judged (entering, not ambiguous) and hit/miss differs
     from the reference, or the depth differs by more than tolerance * R (relative=True: times the
     reference distance, for close-ups). radius None: hit/miss alone (the bench's older measure)."""
-    judged = ref.entering & ~ref.ambiguous
-    hit = np.isfinite(depth)
-    wrong = judged & (hit != ref.hit)
-    if radius is not None:
-        both = judged & hit & ref.hit
-        with np.errstate(invalid="ignore"):
-            error = np.abs(depth - ref.depth) / (np.abs(ref.depth) if relative else radius)
-        wrong |= both & (error > tolerance)
-    return wrong
+    judged, hit, both, error = _measured(depth, ref, radius, relative)
+    return judged & (hit != ref.hit) | both & (error > tolerance)
 
 
 def judge(depth, ref, radius, tolerance=DEPTH_TOLERANCE, relative=False):
     """wrong_pixels counted over the judged rays, with the depth error's tail (Verdict)."""
-    judged = ref.entering & ~ref.ambiguous
-    hit = np.isfinite(depth)
-    both = judged & hit & ref.hit
-    scale = np.abs(ref.depth[both]) if relative else radius
-    error = np.abs(depth[both] - ref.depth[both]) / scale
-    wrong = wrong_pixels(depth, ref, radius, tolerance, relative)
-    q = 0.999 if error.size >= TAIL_HITS else 0.99
-    tail = float(np.quantile(error, q)) if error.size else 0.0
-    hit_miss = int(np.count_nonzero(judged & (hit != ref.hit)))
-    return Verdict(int(np.count_nonzero(judged)), int(np.count_nonzero(wrong)), hit_miss, error.size, tail)
+    judged, hit, both, error = _measured(depth, ref, radius, relative)
+    hit_miss = judged & (hit != ref.hit)
+    wrong = hit_miss | both & (error > tolerance)
+    common = error[both]
+    q = 0.999 if common.size >= TAIL_HITS else 0.99
+    tail = float(np.quantile(common, q)) if common.size else 0.0
+    count = np.count_nonzero
+    return Verdict(int(count(judged)), int(count(wrong)), int(count(hit_miss)), common.size, tail)
 
 
 def isolated_wrong(wrong):

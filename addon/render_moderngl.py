@@ -74,8 +74,10 @@ class ModernglRenderer:
             back or uniforms.DEFAULT_BACK,
             weighted=generator.weighted_coefficients(key),
             frustum_form=form,
+            exact=True,
             **block_options,
         )
+        exact, data = data, data.astype(np.float32)
         if self._ubo is None or self._ubo.size < data.nbytes:
             self._ubo = self.ctx.buffer(reserve=data.nbytes)
         self._ubo.write(data.tobytes())
@@ -85,6 +87,9 @@ class ModernglRenderer:
             self._bind_matcap(program, default_matcap() if matcap is None else matcap)
         if generator.uses_frustum(key):
             self._bind_frustum(program, uniforms.frustum_texels(form, key.degree))
+        if generator.double_precision(key):
+            slots = generator.tetrahedron_count(generator.domain_of(key), key.degree)
+            self._bind_low(program, uniforms.low_texels(exact, key.degree, slots))
         fb = self._framebuffer(camera.width, camera.height)
         times = []
         for frame in range(frames + 1):
@@ -128,6 +133,20 @@ class ModernglRenderer:
         texture.use(location=1)
         if "frustum_coef" in program:  # a compiler may drop an unread sampler
             program["frustum_coef"].value = 1
+
+    def _bind_low(self, program, texels):
+        """The double path's coefficient residuals (uniforms.low_texels) on texture unit 2."""
+        size = (texels.shape[1], texels.shape[0])
+        texture = getattr(self, "_low", None)
+        if texture is None or texture.size != size:
+            if texture is not None:
+                texture.release()
+            texture = self._low = self.ctx.texture(size, 4, dtype="f4")
+            texture.filter = (self.moderngl.NEAREST, self.moderngl.NEAREST)
+        texture.write(texels.tobytes())
+        texture.use(location=2)
+        if "coef_low" in program:
+            program["coef_low"].value = 2
 
     def _draw(self, fb, vao):
         fb.use()

@@ -142,6 +142,18 @@ MUTANTS = (
         ),
         ("blender_tests/test_hard_cases.py", "blender_tests/test_presets.py", "-k", "node or draws"),
     ),
+    Mutant(
+        "double_without_residuals",
+        "the double path computes in double from the float32 coefficients alone (coef_low zero)",
+        (
+            (
+                "addon/shadergen/uniforms.py",
+                "    low = (tail - tail.astype(np.float32).astype(float)).astype(np.float32)",
+                "    low = np.zeros_like(tail, np.float32)",
+            ),
+        ),
+        ("blender_tests/test_high_degree.py", "-k", "first_root"),
+    ),
 )
 
 

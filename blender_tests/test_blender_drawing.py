@@ -292,3 +292,22 @@ def test_scene_lights_of_the_blend_file_light_the_surface(clean_scene):
     hits = np.nonzero(np.isfinite(depth[24]))[0]
     left, right = row[hits[: len(hits) // 4]], row[hits[-len(hits) // 4 :]]
     assert right.mean() > 40 and left.max() < 10  # red albedo 0.35: at most 0.35 * 3 / pi = 85/255
+
+
+@pytest.mark.blender
+@pytest.mark.parametrize("view", ["outside", "inside"])
+def test_close_sheets_at_degree_24_on_the_blender_engine(clean_scene, view):
+    """The add-on's own draw code: its uniform block and the residuals' texture coef_low in
+    Blender's GPU module (Vulkan on bpy 5.3, OpenGL on 4.2)."""
+    from test_high_degree import camera, judged, spheres
+
+    from addon.blender.surface_cache import surface_for
+
+    obj = add_surface(clean_scene, equation=spheres(12).equation)
+    surface = surface_for(obj.algebraic_surface)
+    assert surface.degree == 24
+    cam = camera(view)
+    _, depth, _ = render(cam, surface.radius, surface.clip)
+    verdict = judged(depth, surface, cam)
+    assert verdict.common > 64 * 64 / 8
+    assert verdict.passes(tail=1e-3), str(verdict)

@@ -11,7 +11,6 @@ from addon.core.surface import Surface
 from addon.shadergen import generator
 
 SIZE = 24
-FLOAT32_DEGREE = 18  # the highest degree float32 draws within compare's tolerance (below)
 
 
 def surface_of_degree(d):
@@ -35,21 +34,25 @@ def judged(renderer, d, root_finder):
     return compare.judge(depth, reference.render(s.monomials, cam, 1.0), 1.0)
 
 
-@pytest.mark.parametrize("degree", range(1, FLOAT32_DEGREE + 1))
+@pytest.mark.parametrize("degree", range(1, MAX_DEGREE + 1))
 def test_default_finder_draws_a_product_of_d_planes_in_depth(gl_renderer, degree):
     """compare.judge: <= 0.5% of the entering rays wrong (hit/miss or 1e-3 R off), p99 within
     1e-3 R. From degree 10 this needs the frustum form (frustum.HIGH_DEGREE): the volume's own
-    form put 1-4% of these rays off at degrees 10-12."""
+    form put 1-4% of these rays off at degrees 10-12; from degree 19 double precision
+    (generator.DOUBLE_FROM_DEGREE, the test below)."""
     verdict = judged(gl_renderer, degree, None)
     assert verdict.common > 10 and verdict.passes(), str(verdict)
 
 
-@pytest.mark.parametrize("degree", range(FLOAT32_DEGREE + 1, MAX_DEGREE + 1))
-def test_degrees_above_18_compile_and_find_the_sheets_of_a_product_of_planes(gl_renderer, degree):
-    """Measured on the planes: from degree 19 float32 puts 2-40% of the rays on a wrong sheet
-    (a double-float path is issue 14's next step); hit/miss still agrees on >= 97%."""
-    verdict = judged(gl_renderer, degree, None)
-    assert verdict.common > 10 and verdict.hit_miss <= 0.03 * verdict.rays, str(verdict)
+@pytest.mark.parametrize("degree", [20, 24])
+def test_single_precision_puts_rays_of_a_product_of_planes_on_wrong_sheets_above_18(gl_renderer, degree):
+    """What the double path guards against: float32 (with the frustum form) puts 2-40% of
+    these rays on a wrong sheet from degree 19 (measured), though hit/miss agrees."""
+    s = surface_of_degree(degree)
+    cam = Camera((3.0, -2.0, 2.0), width=SIZE, height=SIZE)
+    _, depth, _ = gl_renderer.render(s, cam, generator.make_key(degree, ISOLATE_DOUBLE=0))
+    verdict = compare.judge(depth, reference.render(s.monomials, cam, 1.0), 1.0)
+    assert verdict.wrong > 0.02 * verdict.rays and verdict.hit_miss <= 0.03 * verdict.rays, str(verdict)
 
 
 @pytest.mark.parametrize("degree", range(1, generator.SEED_MAX_DEGREE + 1))

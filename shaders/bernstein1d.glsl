@@ -1,9 +1,10 @@
-/* Univariate Bernstein helpers on c[0..DEGREE] (DEGREE is defined by the generator). */
+/* Univariate Bernstein helpers on c[0..DEGREE] (DEGREE is defined by the generator). REAL is
+ * float, or double for the isolate finder's double path (ISOLATE_DOUBLE, generator.py). */
 
-int sign_changes(float c[DEGREE + 1])
+int sign_changes(REAL c[DEGREE + 1])
 {
   int count = 0;
-  float last = c[0];
+  REAL last = c[0];
   for (int k = 1; k <= DEGREE; k++) {
     if (c[k] != 0.0) {
       if (last != 0.0 && (c[k] < 0.0) != (last < 0.0)) {
@@ -16,9 +17,9 @@ int sign_changes(float c[DEGREE + 1])
 }
 
 /* de Casteljau at s: the value, and the two halves' control polygons. */
-float split_bernstein(float c[DEGREE + 1], float s, out float left[DEGREE + 1], out float right[DEGREE + 1])
+REAL split_bernstein(REAL c[DEGREE + 1], REAL s, out REAL left[DEGREE + 1], out REAL right[DEGREE + 1])
 {
-  float w[DEGREE + 1] = c;
+  REAL w[DEGREE + 1] = c;
   left[0] = w[0];
   right[DEGREE] = w[DEGREE];
   for (int level = 1; level <= DEGREE; level++) {
@@ -31,9 +32,9 @@ float split_bernstein(float c[DEGREE + 1], float s, out float left[DEGREE + 1], 
   return w[0];
 }
 
-float eval_bernstein(float c[DEGREE + 1], float s)
+REAL eval_bernstein(REAL c[DEGREE + 1], REAL s)
 {
-  float w[DEGREE + 1] = c;
+  REAL w[DEGREE + 1] = c;
   for (int level = 1; level <= DEGREE; level++) {
     for (int k = 0; k <= DEGREE - level; k++) {
       w[k] = mix(w[k], w[k + 1], s);

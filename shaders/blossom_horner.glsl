@@ -13,7 +13,7 @@
  * compiler keeps the arrays in registers) while the loops over the coefficients stay dynamic. */
 
 /* f times (a s + g t); the zero entries above f's degree make this exact. */
-void form_times_linear(inout float f[DEGREE + 1], float a, float g)
+void form_times_linear(inout REAL f[DEGREE + 1], REAL a, REAL g)
 {
   for (int k = DEGREE; k > 0; k--) {
     f[k] = f[k] * a + f[k - 1] * g;
@@ -21,7 +21,7 @@ void form_times_linear(inout float f[DEGREE + 1], float a, float g)
   f[0] *= a;
 }
 
-void form_set_constant(out float f[DEGREE + 1], float value)
+void form_set_constant(out REAL f[DEGREE + 1], REAL value)
 {
   for (int k = 1; k <= DEGREE; k++) {
     f[k] = 0.0;
@@ -29,21 +29,21 @@ void form_set_constant(out float f[DEGREE + 1], float value)
   f[0] = value;
 }
 
-void form_add_scaled(inout float f[DEGREE + 1], float weight, float g[DEGREE + 1])
+void form_add_scaled(inout REAL f[DEGREE + 1], REAL weight, REAL g[DEGREE + 1])
 {
   for (int k = 0; k <= DEGREE; k++) {
     f[k] += weight * g[k];
   }
 }
 
-void ray_coefficients(int block, vec4 alpha, vec4 gamma, out float c[DEGREE + 1])
+void ray_coefficients(int block, vec4 alpha, vec4 gamma, out REAL c[DEGREE + 1])
 {
   int d = surface_degree();
   int total = (d + 1) * (d + 2) * (d + 3) / 6;
-  float outer[DEGREE + 1];
-  float mid[DEGREE + 1];
-  float inner[DEGREE + 1];
-  float power4[DEGREE + 1];
+  REAL outer[DEGREE + 1];
+  REAL mid[DEGREE + 1];
+  REAL inner[DEGREE + 1];
+  REAL power4[DEGREE + 1];
   float choose1 = 1.0; /* C(d, a1) */
   for (int a1 = d; a1 >= 0; a1--) {
     int n1 = d - a1;
@@ -54,13 +54,13 @@ void ray_coefficients(int block, vec4 alpha, vec4 gamma, out float c[DEGREE + 1]
       int row = plane + (n1 + 1) * (n1 + 2) / 2 - (n2 + 1) * (n2 + 2) / 2;
       /* inner = sum_a3 b_a multinomial(a) L3^a3 L4^(n2-a3), Horner over a3 */
       float choose3 = 1.0; /* C(n2, a3) */
-      form_set_constant(inner, weighted_coefficient(block, row + n2, choose1 * choose2));
+      form_set_constant(inner, weighted_coefficient_exact(block, row + n2, choose1 * choose2));
       form_set_constant(power4, 1.0);
       for (int a3 = n2 - 1; a3 >= 0; a3--) {
         form_times_linear(inner, alpha.z, gamma.z);
         form_times_linear(power4, alpha.w, gamma.w);
         choose3 = choose3 * float(a3 + 1) / float(n2 - a3);
-        form_add_scaled(inner, weighted_coefficient(block, row + a3, choose1 * choose2 * choose3), power4);
+        form_add_scaled(inner, weighted_coefficient_exact(block, row + a3, choose1 * choose2 * choose3), power4);
       }
       /* mid = mid * L2 + inner */
       if (a2 == n1) {
@@ -82,9 +82,9 @@ void ray_coefficients(int block, vec4 alpha, vec4 gamma, out float c[DEGREE + 1]
     }
     choose1 = choose1 * float(a1) / float(d - a1 + 1);
   }
-  float binomial = 1.0;
+  REAL binomial = 1.0; /* C(d, k), exact in the type of c */
   for (int k = 0; k <= DEGREE; k++) {
     c[k] = outer[k] / binomial;
-    binomial = binomial * float(d - k) / float(k + 1);
+    binomial = binomial * REAL(d - k) / REAL(k + 1);
   }
 }

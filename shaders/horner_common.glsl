@@ -17,6 +17,19 @@ float weighted_coefficient(int block, int index, float multinomial)
 #endif
 }
 
+/* The blossom's coefficient in the precision of its arithmetic: with ISOLATE_DOUBLE each float
+ * of the block is completed by its rounding residual b - float(b), read from coef_low (texel
+ * (index / 4, block), uniforms.low_texels), so the sum is the float64 coefficient to 48 bits. */
+REAL weighted_coefficient_exact(int block, int index, float multinomial)
+{
+#if ISOLATE_DOUBLE
+  float low = texelFetch(coef_low, ivec2(index / 4, block), 0)[index % 4];
+  return REAL(weighted_coefficient(block, index, multinomial)) + REAL(low);
+#else
+  return weighted_coefficient(block, index, multinomial);
+#endif
+}
+
 /* The degree comes from the uniform block: a compile-time bound would let compilers unroll
  * these loops into code larger than the unrolled blossom (llvmpipe does). */
 int surface_degree()

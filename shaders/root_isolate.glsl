@@ -5,30 +5,30 @@
  * their midpoint. */
 
 /* f and f' at s by de Casteljau: the last level's two points give f' = d (w1 - w0). */
-float eval_with_slope(float c[DEGREE + 1], float s, out float slope)
+REAL eval_with_slope(REAL c[DEGREE + 1], REAL s, out REAL slope)
 {
-  float w[DEGREE + 1] = c;
+  REAL w[DEGREE + 1] = c;
   for (int level = 1; level < DEGREE; level++) {
     for (int k = 0; k <= DEGREE - level; k++) {
       w[k] = mix(w[k], w[k + 1], s);
     }
   }
-  slope = float(DEGREE) * (w[1] - w[0]);
+  slope = REAL(DEGREE) * (w[1] - w[0]);
   return mix(w[0], w[1], s);
 }
 
 /* The one root in (0, 1): Newton from the chord's zero, kept inside the bracket [a, b] that
  * the signs of f maintain; a step that would leave it bisects instead (so it converges
  * quadratically near the root and never worse than bisection). */
-float solve_bracket(float c[DEGREE + 1], float tolerance)
+REAL solve_bracket(REAL c[DEGREE + 1], REAL tolerance)
 {
-  float a = 0.0;
-  float b = 1.0;
+  REAL a = 0.0;
+  REAL b = 1.0;
   bool negative_at_a = c[0] < 0.0;
-  float s = c[0] / (c[0] - c[DEGREE]);
+  REAL s = c[0] / (c[0] - c[DEGREE]);
   for (int iter = 0; iter < ISOLATE_ITERATIONS; iter++) {
-    float slope;
-    float value = eval_with_slope(c, s, slope);
+    REAL slope;
+    REAL value = eval_with_slope(c, s, slope);
     if (value == 0.0) {
       return s;
     }
@@ -38,7 +38,7 @@ float solve_bracket(float c[DEGREE + 1], float tolerance)
     else {
       b = s;
     }
-    float next = s - value / slope;
+    REAL next = s - value / slope;
     if (!(next > a && next < b)) {
       next = 0.5 * (a + b);
     }
@@ -50,23 +50,32 @@ float solve_bracket(float c[DEGREE + 1], float tolerance)
   return s;
 }
 
-float first_root(float c[DEGREE + 1])
+REAL first_root(REAL c[DEGREE + 1])
 {
-  float stack_c[DEGREE * (DEGREE + 1)];
-  float stack_lo[DEGREE];
+#if ISOLATE_FLOOR
+  /* The bench's floor (bench/performance.py): the coefficients' cost alone. Their sum is read so
+   * that the compiler keeps them; no ray meets a surface. */
+  REAL sum = c[0];
+  for (int k = 1; k <= DEGREE; k++) {
+    sum += c[k];
+  }
+  return sum > 3.0e38 ? REAL(0.5) : REAL(-1.0);
+#endif
+  REAL stack_c[DEGREE * (DEGREE + 1)];
+  REAL stack_lo[DEGREE];
   int stack_level[DEGREE];
   int stack_changes[DEGREE];
   int sp = 0;
-  float cur[DEGREE + 1] = c;
-  float lo = 0.0;
+  REAL cur[DEGREE + 1] = c;
+  REAL lo = 0.0;
   int level = 0;
   int changes = sign_changes(cur);
   if (c[0] == 0.0) {
-    return 0.0;
+    return REAL(0.0);
   }
   for (int iter = 0; iter < ISOLATE_MAX_LEVEL * (DEGREE + 1); iter++) {
     if (changes == 1) {
-      float width = exp2(-float(level));
+      REAL width = exp2(-float(level));
       return lo + width * solve_bracket(cur, ISOLATE_TOLERANCE / width);
     }
     if (changes > 1 && level >= ISOLATE_MAX_LEVEL) {
@@ -74,7 +83,7 @@ float first_root(float c[DEGREE + 1])
     }
     if (changes == 0) {
       if (sp == 0) {
-        return -1.0;
+        return REAL(-1.0);
       }
       sp--;
       for (int k = 0; k <= DEGREE; k++) {
@@ -85,12 +94,12 @@ float first_root(float c[DEGREE + 1])
       changes = stack_changes[sp];
       continue;
     }
-    float left[DEGREE + 1];
-    float right[DEGREE + 1];
+    REAL left[DEGREE + 1];
+    REAL right[DEGREE + 1];
     split_bernstein(cur, 0.5, left, right);
     int changes_left = sign_changes(left);
     int changes_right = sign_changes(right);
-    float half_width = exp2(-float(level + 1));
+    REAL half_width = exp2(-float(level + 1));
     level++;
     if (changes_left > 0) {
       if (changes_right > 0 && sp < DEGREE) {
@@ -111,5 +120,5 @@ float first_root(float c[DEGREE + 1])
       changes = changes_right;
     }
   }
-  return -1.0;
+  return REAL(-1.0);
 }

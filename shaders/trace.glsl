@@ -3,7 +3,7 @@
 /* The piece [a, b] of the ray's segment (inside one tetrahedron): false when it is empty or
  * its tetrahedron's coefficients have one sign (f cannot vanish there: skipped, f_sign is that
  * sign); else its univariate Bernstein coefficients c. */
-bool piece_coefficients(Ray ray, int route, float a, float b, out float c[DEGREE + 1], out float f_sign)
+bool piece_coefficients(Ray ray, int route, float a, float b, out REAL c[DEGREE + 1], out float f_sign)
 {
   int block = route_block(route, ray.start + (0.5 * (a + b)) * ray.dir);
   f_sign = surf.block_info[block].y;
@@ -12,7 +12,7 @@ bool piece_coefficients(Ray ray, int route, float a, float b, out float c[DEGREE
   }
   ray_coefficients(block, barycentric(block, ray.start + a * ray.dir), barycentric(block, ray.start + b * ray.dir),
                    c);
-  f_sign = c[0];
+  f_sign = float(c[0]);
   return true;
 }
 
@@ -44,7 +44,7 @@ bool first_hit_entry(Ray ray, out float t_hit, out float f_entry, out float t_en
   float a = t0;
   for (int i = 0; i < pieces && a < t1; i++) {
     float b;
-    float c[DEGREE + 1];
+    REAL c[DEGREE + 1];
     float f_sign;
     bool searched;
 #if FRUSTUM
@@ -66,7 +66,7 @@ bool first_hit_entry(Ray ray, out float t_hit, out float f_entry, out float t_en
       entered = true;
     }
     if (searched) {
-      float s = first_root(c);
+      float s = float(first_root(c));
       if (s >= 0.0) {
         t_hit = mix(a, b, s);
         return true;

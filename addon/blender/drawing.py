@@ -28,6 +28,7 @@ class _State:
         self.effect_reasons = {}  # object key -> {effect: why}, for the panel
         self.matcaps = {}  # image path -> GPU texture
         self.frustum_textures = {}  # instance -> (its view's frustum form, GPU texture)
+        self.low_textures = {}  # instance -> (the residuals' bytes, GPU texture): the double path
         self.draws, self.seen = 0, {}  # draw calls so far; instance -> the last call that drew it
 
     def forget_unseen(self, calls=UNSEEN_CALLS):
@@ -40,6 +41,7 @@ class _State:
             self.seen.pop(ident)
             self.ubos.pop(ident, None)
             self.frustum_textures.pop(ident, None)
+            self.low_textures.pop(ident, None)
 
 
 _state = None
@@ -74,6 +76,8 @@ def compile_shader(key):
         info.sampler(0, "FLOAT_2D", "matcap_image")
     if generator.uses_frustum(key):
         info.sampler(1, "FLOAT_2D", "frustum_coef")
+    if generator.double_precision(key):
+        info.sampler(2, "FLOAT_2D", "coef_low")
     if hasattr(info, "depth_write"):
         info.depth_write("ANY")
     info.vertex_source(generator.read_shader("vertex_blender.glsl"))
@@ -249,9 +253,25 @@ def frustum_texture(ident, form, degree):
     return held[1]
 
 
+def low_texture(ident, texels):
+    """The double path's coefficient residuals (uniforms.low_texels) as a texture, made again
+    only when they change (with the surface, or the fan's wedges with the view)."""
+    import gpu
+
+    st = state()
+    held = st.low_textures.get(ident)
+    raw = texels.tobytes()
+    if held is None or held[0] != raw:
+        data = gpu.types.Buffer("FLOAT", texels.size, texels.reshape(-1))
+        held = (raw, gpu.types.GPUTexture((texels.shape[1], texels.shape[0]), format="RGBA32F", data=data))
+        st.low_textures[ident] = held
+    return held[1]
+
+
 def block_data(surface, key, props, object_matrix, view, projection, output_distance=False, lighting=None,
                layer_alpha=None, selection=None):  # fmt: skip
-    """The uniform block and this view's frustum form (None where the shader reads none)."""
+    """The uniform block (float64: the double path's residuals come from it) and this view's
+    frustum form (None where the shader reads none)."""
     world_from_q = _matrix(object_matrix) @ np.diag([surface.radius] * 3 + [1.0])
     view, projection = _matrix(view), _matrix(projection)
     form = uniforms.view_frustum_form(surface, world_from_q, view, projection, generator.frustum_mode(key))
@@ -275,6 +295,7 @@ def block_data(surface, key, props, object_matrix, view, projection, output_dist
         weighted=generator.weighted_coefficients(key),
         frustum_form=form,
         selection=selection,
+        exact=True,
         **(lighting or {}),
     )
     return data, form
@@ -290,10 +311,11 @@ def draw_surface(ident, surface, props, object_matrix, view, projection, effect_
     st = state()
     key = shader_key(props, surface.degree, effect_set)
     shader, batch = st.cache.get(key)
-    data, form = block_data(
+    exact, form = block_data(
         surface, key, props, object_matrix, view, projection, output_distance, lighting, layer_alpha,
         selection,
     )  # fmt: skip
+    data = exact.astype(np.float32)
     st.seen[ident] = st.draws
     ubo = st.ubos.get(ident)
     if ubo is None or ubo[0] != data.nbytes:
@@ -307,6 +329,10 @@ def draw_surface(ident, surface, props, object_matrix, view, projection, effect_
         shader.uniform_sampler("matcap_image", matcap_texture(matcap or any_matcap_path()))
     if generator.uses_frustum(key):
         shader.uniform_sampler("frustum_coef", frustum_texture(ident, form, surface.degree))
+    if generator.double_precision(key):
+        slots = generator.tetrahedron_count(generator.domain_of(key), surface.degree)
+        low = uniforms.low_texels(exact, surface.degree, slots)
+        shader.uniform_sampler("coef_low", low_texture(ident, low))
     previous = (gpu.state.depth_test_get(), gpu.state.depth_mask_get(), gpu.state.blend_get())
     gpu.state.depth_test_set("LESS_EQUAL")
     gpu.state.depth_mask_set(True)

@@ -91,11 +91,13 @@ def pack(
     curvature_kind="GAUSSIAN",
     frustum_form=None,
     selection=None,
+    exact=False,
 ):
     """float32 array of the block for one surface seen by one camera; frustum_form (from
     view_frustum_form) fills the frustum's part, else it is left empty; selection: (rgb, a
     pixel's width in NDC) of a selected object, whose silhouettes shaders/selection.glsl draws
-    in that colour."""
+    in that colour. exact: the block in float64 (low_texels takes the coefficients' residuals
+    from it), else float32 as uploaded."""
     world_from_q = np.asarray(world_from_q, float)
     if contour_spacing is None:
         contour_spacing = surface.radius / 8
@@ -162,7 +164,21 @@ def pack(
         _frustum_part(frustum_form),
     ]
     parts.append(domain_part)
-    return np.concatenate(parts).astype(np.float32)
+    block = np.concatenate(parts)
+    return block if exact else block.astype(np.float32)
+
+
+def low_texels(exact_block, degree, slots):
+    """The texture coef_low of the double path (shaders/horner_common.glsl), (slots, COEF_VEC4S,
+    4) float32: each coefficient's rounding residual b - float32(b), from the float64 block (pack
+    with exact=True), whose last slots * COEF_VEC4S vec4 are the coefficients. float32(b) plus
+    the residual holds b to 48 bits (float32's exponent range is the limit, as for b)."""
+    from .generator import coefficient_count
+
+    vec4s = (coefficient_count(degree) + 3) // 4
+    tail = np.asarray(exact_block, float)[-slots * vec4s * 4 :]
+    low = (tail - tail.astype(np.float32).astype(float)).astype(np.float32)
+    return np.ascontiguousarray(low.reshape(slots, vec4s, 4))
 
 
 FRUSTUM_CACHE = 4  # views whose frustum forms a surface keeps

@@ -18,12 +18,12 @@ bool effect_transparency(Ray ray, out vec4 color, out float t_front)
   float a = t0;
   for (int i = 0; i < MAX_PIECES && a < t1 && n < TRANSPARENCY_LAYERS; i++) {
     float b = next_cut(ray, route, a, t1);
-    float c[DEGREE + 1];
+    REAL c[DEGREE + 1];
     float f_sign;
     if (piece_coefficients(ray, route, a, b, c, f_sign)) {
       float lo = 0.0; /* c covers [lo, 1] of this segment */
       for (int k = 0; k < TRANSPARENCY_LAYERS && n < TRANSPARENCY_LAYERS; k++) {
-        float s = first_root(c);
+        float s = float(first_root(c));
         if (s < 0.0) {
           break;
         }
@@ -33,8 +33,8 @@ bool effect_transparency(Ray ray, out vec4 color, out float t_front)
         if (next >= 1.0) {
           break;
         }
-        float left[DEGREE + 1];
-        float right[DEGREE + 1];
+        REAL left[DEGREE + 1];
+        REAL right[DEGREE + 1];
         split_bernstein(c, next, left, right);
         c = right;
         lo = lo + (1.0 - lo) * next;

@@ -57,12 +57,12 @@ def timed_render(renderer, surface, camera, key):
     return depth, statistics.median(times)
 
 
-def paired_ratio(renderer, surface, camera, key, baseline_key):
+def paired_ratio(renderer, surface, camera, key, baseline_key, rounds=ROUNDS):
     """Frame time of key over baseline_key's: ROUNDS rounds of one candidate and one baseline
     measurement (each the best of two frames) back to back, median of the per-round ratios,
     so that drift and other load on a shared machine cancel. Also the candidate's median ms."""
     ratios, ms = [], []
-    for _ in range(ROUNDS):
+    for _ in range(rounds):
         candidate = min(renderer.render(surface, camera, key, frames=2)[2])
         baseline = min(renderer.render(surface, camera, baseline_key, frames=2)[2])
         ratios.append(candidate / baseline)

@@ -30,10 +30,12 @@ def find_singular(mono, q, grad, clip, cell):
     least |grad f| in each box of side SEED_CELL (or two cells, if larger). A node is where
     |grad f| falls to 0, so its box's least is beside it; a global threshold would not do, as
     |grad f| spans orders of magnitude across the volume at high degree."""
-    keys = _box_keys(q, max(2 * cell, SEED_CELL))
+    side = max(2 * cell, SEED_CELL)
+    keys = _box_keys(q, side)
     order = np.lexsort((np.linalg.norm(grad, axis=1), keys))
     first = order[np.concatenate([[True], keys[order][1:] != keys[order][:-1]])]
-    return refine(mono, 1.0, clip, q[first], iterations=30, tolerance=NEAR_SINGULAR)
+    # A node's seeds lie in its box or the next: one that leaves for farther is given up.
+    return refine(mono, 1.0, clip, q[first], iterations=30, tolerance=NEAR_SINGULAR, reach=3 * side)
 
 
 def _cell_keys(cells):

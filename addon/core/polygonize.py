@@ -137,17 +137,36 @@ def leaf_groups(blocks):
 def block_values(mono, lattice, size, lower, parallel=True):
     """f at each block's own lattice points: (K, sx+1, sy+1, sz+1). A point shared by two blocks
     is evaluated twice, which costs less than finding it again."""
-    local = np.stack(np.meshgrid(*(np.arange(s + 1) for s in size), indexing="ij"), -1).reshape(-1, 3)
-    out = np.empty((len(lower), len(local)))
-    step = max(1, 400_000 // len(local))
+    shape = tuple(int(s) + 1 for s in size)
+    out = np.empty((len(lower),) + shape)
+    step = max(1, 400_000 // int(np.prod(shape)))
 
     def values(points):
         return value_and_gradient(mono, points, False)[0]
 
     for s in range(0, len(lower), step):
-        q = to_volume(lattice.u(lower[s : s + step, None, :] + local[None]), lattice.clip).reshape(-1, 3)
-        out[s : s + step] = (split_rows(values, q) if parallel else values(q)).reshape(-1, len(local))
-    return out.reshape((len(lower),) + tuple(int(s) + 1 for s in size))
+        q = block_points(lattice, shape, lower[s : s + step])
+        out[s : s + step] = (split_rows(values, q) if parallel else values(q)).reshape((-1,) + shape)
+    return out
+
+
+def block_points(lattice, shape, lower):
+    """q of each block's lattice points, (K * prod(shape), 3) in (block, i, j, k) order: the
+    cube's coordinates per axis, then phi (volume_map.to_volume) by broadcasting them, which
+    spares building every point's u first."""
+    axes = [lattice.u(lower[:, a, None] + np.arange(shape[a])) for a in range(3)]  # (K, n_a) each
+    x, y, z = axes[0][:, :, None, None], axes[1][:, None, :, None], axes[2][:, None, None, :]
+    full = (len(lower),) + tuple(shape)
+    if lattice.clip == "box":
+        scale = np.ones(full)
+    else:
+        norm = np.sqrt(x * x + y * y + z * z)
+        peak = np.maximum(np.maximum(np.abs(x), np.abs(y)), np.abs(z))
+        norm[norm == 0] = 1.0  # the centre maps to itself
+        scale = peak / norm
+    q = np.empty(full + (3,))
+    q[..., 0], q[..., 1], q[..., 2] = x * scale, y * scale, z * scale
+    return q.reshape(-1, 3)
 
 
 def boundary_squares(mono, lattice):
@@ -265,34 +284,81 @@ def _crossed_cells(values, size):
     return b, np.stack([i, j, k], axis=1), f
 
 
-def march_cells(builder, cells, f):
-    """Triangles of f = 0 in the cells (M, 3) (lower corners, every one crossed) with corner
-    values f (M, 8)."""
-    lat = builder.lattice
-    corner_ids = lat.ids(cells[:, None, :] + CORNERS[None])
-    ids = corner_ids[:, TETRAHEDRA].reshape(-1, 4)
-    fv = f[:, TETRAHEDRA].reshape(-1, 4)
-    uv = lat.u(cells[:, None, :] + CORNERS[TETRAHEDRA].reshape(1, 24, 3)).reshape(-1, 4, 3)
-    case = np.sum((fv < 0) << np.arange(4), axis=1)
-    for c in range(1, 15):
-        sel = np.nonzero(case == c)[0]
-        if not len(sel):
-            continue
-        inside = (fv[sel] < 0).astype(float)[..., None]
-        reference = (uv[sel] * (1 - inside)).sum(1) / (1 - inside).sum(1) - (uv[sel] * inside).sum(
-            1
-        ) / inside.sum(1)
-        for tri in TET_TABLE[c]:
-            e = TET_EDGES[tri]  # (3, 2) tet-local vertex pairs
-            slots = np.stack(
-                [builder.crossings(ids[sel, p], ids[sel, q], fv[sel, p], fv[sel, q]) for p, q in e], 1
-            )
-            # Orientation from the edges' midpoints: the same sign as the crossings' triangle
-            # wherever that has an area, and a consistent one where crossings coincide (f = 0
-            # exactly at a lattice point).
-            mid = np.stack([0.5 * (uv[sel, p] + uv[sel, q]) for p, q in e], axis=1)
-            builder.triangles(_orient_by_points(slots, mid, reference))
-    return len(cells)
+# The lattice edges of one cell that its tetrahedra use (12 cube edges, 6 face diagonals, the
+# body diagonal) as corner pairs a < b (so a's lattice id is below b's), and each tetrahedron's
+# six edges (TET_EDGES order) as indices into them.
+CELL_EDGES = np.array(sorted({tuple(sorted((t[p], t[q]))) for t in TETRAHEDRA for p, q in TET_EDGES}), int)
+TET_CELL_EDGES = np.array(
+    [[int(np.nonzero((CELL_EDGES == sorted((t[p], t[q]))).all(1))[0][0]) for p, q in TET_EDGES]
+     for t in TETRAHEDRA]
+)  # fmt: skip
+
+
+def _oriented_triangles():
+    """(6, 16, 2, 3): per tetrahedron and sign case, its triangles as tetrahedron edges, -1 where
+    there is none. Each is ordered so that the triangle of its edges' midpoints turns
+    counter-clockwise seen from the f > 0 side (its normal along the centroid of the positive
+    corners minus that of the negative ones): the lattice is uniform in u, so this depends on
+    the tetrahedron and the case only, and holds wherever the crossings' triangle has an area;
+    where crossings coincide (f = 0 exactly at a lattice point) it stays consistent."""
+    table = np.full((len(TETRAHEDRA), 16, 2, 3), -1)
+    for k, tet in enumerate(TETRAHEDRA):
+        corner = CORNERS[tet].astype(float)
+        for case in range(1, 15):
+            inside = np.array([case >> n & 1 for n in range(4)], bool)
+            reference = corner[~inside].mean(0) - corner[inside].mean(0)
+            for slot, tri in enumerate(TET_TABLE[case]):
+                mid = 0.5 * corner[TET_EDGES[tri]].sum(axis=1)
+                normal = np.cross(mid[1] - mid[0], mid[2] - mid[0])
+                table[k, case, slot] = tri if normal @ reference >= 0 else [tri[0], tri[2], tri[1]]
+    return table
+
+
+ORIENTED_TRIANGLES = _oriented_triangles()
+
+
+def _cell_table():
+    """(256, 12, 3): per sign case of a cell's 8 corners (bit c: corner c has f < 0), the
+    triangles of its six tetrahedra as cell edges (CELL_EDGES), oriented; -1 rows pad."""
+    table = np.full((256, 12, 3), -1)
+    for case in range(256):
+        rows = []
+        for k, tet in enumerate(TETRAHEDRA):
+            tet_case = sum(((case >> int(c)) & 1) << n for n, c in enumerate(tet))
+            rows += [TET_CELL_EDGES[k, tri] for tri in ORIENTED_TRIANGLES[k, tet_case] if tri[0] >= 0]
+        if rows:
+            table[case, : len(rows)] = rows
+    return table
+
+
+CELL_TABLE = _cell_table()
+
+
+def march_cells(lattice, cells, f):
+    """RawMesh of f = 0 in the cells (M, 3) (lower corners, every one crossed) with corner values
+    f (M, 8), each crossing once: a crossing is computed per lattice edge, not per tetrahedron,
+    and a cell's triangles come from its corners' signs at once (CELL_TABLE)."""
+    s = lattice.side
+    offsets = CORNERS @ np.array([1, s, s * s])  # lattice id of each corner past the cell's
+    base = lattice.ids(cells)
+    neg = f < 0
+    a, b = CELL_EDGES[:, 0], CELL_EDGES[:, 1]
+    crossed = neg[:, a] != neg[:, b]  # (M, 19)
+    cell, edge = np.nonzero(crossed)
+    ida, idb = base[cell] + offsets[a[edge]], base[cell] + offsets[b[edge]]
+    unique, first, inverse = np.unique(ida * lattice.points + idb, return_index=True, return_inverse=True)
+    cell, edge = cell[first], edge[first]
+    fa, fb = f[cell, a[edge]], f[cell, b[edge]]
+    ua = lattice.u(cells[cell] + CORNERS[a[edge]])
+    u = ua + (fa / (fa - fb))[:, None] * (2.0 / lattice.n) * (CORNERS[b[edge]] - CORNERS[a[edge]])
+    slot = np.full(crossed.shape, -1)
+    slot[crossed] = inverse
+    case = neg.astype(np.int64) @ (1 << np.arange(8))
+    rows = CELL_TABLE[case]  # (M, 12, 3)
+    present = rows[..., 0] >= 0
+    m = np.nonzero(present)[0]
+    triangles = np.take_along_axis(slot[m], rows[present], axis=1)
+    return RawMesh(u, np.zeros(len(u), bool), triangles, np.zeros(len(triangles), bool), unique)
 
 
 def _orient_by_points(slots, p, reference):
@@ -371,9 +437,8 @@ def _march_chunk(mono, lattice, size, lower):
     """Worker: f on the chunk's blocks, their crossed cells marched; (part, crossed, evaluated)."""
     values = block_values(mono, lattice, size, lower, parallel=False)
     b, cell, f = _crossed_cells(values, size)
-    builder = _Builder(lattice)
-    crossed = march_cells(builder, lower[b] + cell, f)
-    return builder.part(), crossed, values.size, len(lower) * int(np.prod(size))
+    part = march_cells(lattice, lower[b] + cell, f) if len(b) else None
+    return part, len(b), values.size, len(lower) * int(np.prod(size))
 
 
 def polygonize_steps(mono, n, clip, solid=False, hull=True):

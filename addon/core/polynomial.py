@@ -337,7 +337,27 @@ def evaluate(poly_array, points):
     return result
 
 
+VALUE_CHUNK = 32768  # points per pass: the pass's arrays stay in the CPU's cache
+
+
 def value_and_gradient(poly_array, points, gradient=True):
+    """f (N,) and grad f (N, 3) (None unless gradient) at points (N, 3), float64, taken
+    VALUE_CHUNK points at a time (about twice as fast as one pass over a million: measured)."""
+    points = np.asarray(points, dtype=float)
+    if len(points) <= VALUE_CHUNK:
+        return _value_and_gradient(poly_array, points, gradient)
+    f = np.empty(len(points))
+    grad = np.empty((len(points), 3)) if gradient else None
+    for s in range(0, len(points), VALUE_CHUNK):
+        part = slice(s, s + VALUE_CHUNK)
+        value, slope = _value_and_gradient(poly_array, points[part], gradient)
+        f[part] = value
+        if gradient:
+            grad[part] = slope
+    return f, grad
+
+
+def _value_and_gradient(poly_array, points, gradient=True):
     """f (N,) and grad f (N, 3) (None unless gradient) at points (N, 3), float64, visiting only
     the nonzero coefficients: f = sum_i x^i A_i(y, z), A_i = sum_j y^j B_ij(z),
     B_ij = sum_k c_ijk z^k, from tables of powers; the derivatives follow term by term

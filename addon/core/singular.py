@@ -67,16 +67,29 @@ def singular_points(c, radius, clip="sphere", starts=20000, iterations=60, seed=
     return refine(c, radius, clip, _random_points(starts, radius, clip, rng), iterations)
 
 
-def refine(c, radius, clip, starts, iterations=60, tolerance=1e-9):
+def refine(c, radius, clip, starts, iterations=60, tolerance=1e-9, reach=None):
     """Singular points (M, 3) that Newton on grad f = 0 reaches from the starts (N, 3), the
     starts shared among the CPU's cores; f and grad f must vanish to tolerance times the size
-    of their terms there."""
+    of their terms there. reach: a start that moves farther than this is given up (a caller
+    whose starts lie beside the points it wants)."""
     starts = np.asarray(starts, float).reshape(-1, 3)
-    reached = split_rows(lambda s: _newton(c, radius, clip, s, iterations, tolerance), starts, minimum=2000)
+    reached = split_rows(
+        lambda s: _newton(c, radius, clip, s, iterations, tolerance, reach), starts, minimum=2000
+    )
     return _dedupe(reached, 1e-6 * radius)
 
 
-def _newton(c, radius, clip, starts, iterations, tolerance):
+def _pseudo_solve(h, g, rcond=1e-12):
+    """pinv(h) g for symmetric h (n, 3, 3), by its eigen-decomposition (a rank-deficient h, along
+    a line of singular points, steps within its range)."""
+    w, v = np.linalg.eigh(h)
+    big = np.abs(w) > rcond * np.max(np.abs(w), axis=1, keepdims=True)
+    with np.errstate(all="ignore"):
+        inv = np.where(big, 1.0 / np.where(big, w, 1.0), 0.0)
+    return np.einsum("nij,nj->ni", v, inv * np.einsum("nkj,nk->nj", v, g))
+
+
+def _newton(c, radius, clip, starts, iterations, tolerance, reach=None):
     """The points Newton on grad f = 0 converges to where f vanishes too (with repeats); points
     stop moving once their step is below 1e-15 radius."""
     pts = starts.copy()
@@ -84,7 +97,7 @@ def _newton(c, radius, clip, starts, iterations, tolerance):
     for _ in range(iterations):
         _, g, h = value_gradient_hessian(c, pts[active])
         with np.errstate(all="ignore"):
-            step = (np.linalg.pinv(h, rcond=1e-12) @ g[..., None])[..., 0]  # rank-deficient: lines
+            step = _pseudo_solve(h, g)
         step = np.where(np.isfinite(step), step, 0.0)
         limit = 0.25 * radius
         size = np.linalg.norm(step, axis=1)
@@ -92,6 +105,8 @@ def _newton(c, radius, clip, starts, iterations, tolerance):
         pts[active] -= step * scale[:, None]
         moved = pts[active]
         lost = ~np.all(np.isfinite(moved), axis=1) | (np.linalg.norm(moved, axis=1) >= 4 * radius)
+        if reach is not None:
+            lost |= np.linalg.norm(moved - starts[active], axis=1) > reach
         pts[active[lost]] = np.nan
         active = active[~lost & (size > 1e-15 * radius)]
         if not len(active):
@@ -107,7 +122,13 @@ def _newton(c, radius, clip, starts, iterations, tolerance):
 
 
 def _dedupe(points, tol):
-    """Merge points closer than tol (grid cells of size tol, neighbours checked)."""
+    """Merge points closer than tol (grid cells of size tol, neighbours checked). Newton's many
+    arrivals at one point share a cell: one per cell is kept first (vectorized; points in one
+    cell are within sqrt(3) tol), then the greedy pass merges across neighbouring cells."""
+    points = np.asarray(points, float).reshape(-1, 3)
+    if len(points):
+        _, first = np.unique(np.floor(points / tol).astype(np.int64), axis=0, return_index=True)
+        points = points[np.sort(first)]
     cells = {}
     found = []
     offsets = [(a, b, c) for a in (-1, 0, 1) for b in (-1, 0, 1) for c in (-1, 0, 1)]

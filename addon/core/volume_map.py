@@ -18,10 +18,11 @@ def to_volume(u, clip):
     u = np.asarray(u, float)
     if clip == "box":
         return u.copy()
-    norm = np.sqrt(np.einsum("...i,...i->...", u, u))[..., None]
-    peak = np.abs(u).max(axis=-1, keepdims=True)
+    x, y, z = u[..., 0], u[..., 1], u[..., 2]  # per component: numpy's reductions over a last
+    norm = np.sqrt(x * x + y * y + z * z)  # axis of 3 are several times slower
+    peak = np.maximum(np.maximum(np.abs(x), np.abs(y)), np.abs(z))
     norm[norm == 0] = 1.0  # the centre maps to itself
-    return u * (peak / norm)
+    return u * (peak / norm)[..., None]
 
 
 def image_bounds(lo, hi, clip):

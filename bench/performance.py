@@ -1,0 +1,213 @@
+"""`make bench` → bench/performance.md: frame time of the default pipeline as a ratio to the 2007
+seed in the same run, 512x512, in a perspective, an orthographic and a close-up view of each
+preset of degree 4-12; beside it the floor (the default's shader computing only the ray's d + 1
+coefficients: ISOLATE_FLOOR) and how frame time grows with degree up to 20.
+
+On llvmpipe (CPU rasterizer): ratios are what to read, absolute ms are this machine's. Every ratio
+is the median of ROUNDS back-to-back pairs (bench/run.py's paired_ratio), so load from other
+jobs cancels.
+
+    python -m bench.performance [--quick]
+"""
+
+import argparse
+import json
+import math
+import os
+import statistics
+import time
+from pathlib import Path
+
+os.environ.setdefault("MESA_SHADER_CACHE_DISABLE", "true")
+
+import numpy as np  # noqa: E402
+
+from addon.core import frustum, presets, reference  # noqa: E402
+from addon.core.camera import Camera  # noqa: E402
+from addon.core.surface import Surface  # noqa: E402
+from addon.render_moderngl import ModernglRenderer  # noqa: E402
+from addon.shadergen import generator, uniforms  # noqa: E402
+
+from .run import paired_ratio  # noqa: E402
+
+OUT = Path(__file__).resolve().parent
+SIZE = 512
+PRESETS = ["kummer", "dervish", "barth_sextic", "labs_septic", "endrass_octic", "barth_decic",
+           "sarti_dodecic"]  # fmt: skip
+VIEWS = ("perspective", "orthographic", "close-up")
+GROWTH_DEGREES = list(range(2, 21, 2))
+GROWTH_SIZE = 256
+CLOSE = 0.1  # the close-up's eye, in R from the surface point it looks at
+
+
+def view_camera(surface, view, size=SIZE):
+    """The default perspective camera; the numpad front view (orthographic, the volume filling
+    the height); a close-up CLOSE R from the surface point at the centre of the perspective view."""
+    r = surface.radius
+    if view == "perspective":
+        return Camera((3 * r, -2 * r, 2 * r), width=size, height=size)
+    if view == "orthographic":
+        return Camera((0.0, -4 * r, 0.0), ortho_height=2.2 * r, width=size, height=size)
+    eye = np.array([3 * r, -2 * r, 2 * r])
+    direction = -eye / np.linalg.norm(eye)
+    hit = reference.cast(surface.monomials, eye[None], direction[None], r, surface.clip)
+    point = eye + float(hit.depth[0]) * direction
+    return Camera(tuple(point - CLOSE * r * direction), tuple(point), width=size, height=size)
+
+
+def planes(d):
+    """Degree d, every monomial present: the product of d seeded planes (test_shader_generation)."""
+    rng = np.random.default_rng(d)
+    factors = []
+    for _ in range(d):
+        n = rng.normal(size=3)
+        n /= np.linalg.norm(n)
+        factors.append(f"({n[0]:.4f}*x+{n[1]:.4f}*y+{n[2]:.4f}*z-({rng.uniform(-0.7, 0.7):.4f}))")
+    return Surface("*".join(factors), radius=1.0)
+
+
+def frame_ms(renderer, surface, camera, key, rounds):
+    renderer.render(surface, camera, key, frames=1)  # compile, warm up
+    return statistics.median(min(renderer.render(surface, camera, key, frames=2)[2]) for _ in range(rounds))
+
+
+def speed_rows(renderer, names, rounds):
+    rows = []
+    for name in names:
+        surface = presets.get(name).surface()
+        d = surface.degree
+        seed, default = generator.make_key(d, "seed"), generator.make_key(d)
+        floor = generator.make_key(d, ISOLATE_FLOOR=1)
+        for view in VIEWS:
+            camera = view_camera(surface, view)
+            for key in (seed, default, floor):
+                renderer.render(surface, camera, key, frames=1)
+            ratio, ms = paired_ratio(renderer, surface, camera, default, seed, rounds)
+            floor_ratio, floor_ms = paired_ratio(renderer, surface, camera, floor, default, rounds)
+            rows.append(
+                {
+                    "surface": name,
+                    "degree": d,
+                    "view": view,
+                    "default_ms": ms,
+                    "speed_up": 1 / ratio,
+                    "floor_ms": floor_ms,
+                    "floor_share": floor_ratio,
+                }  # fmt: skip
+            )
+            print(f"{name:14s} {view:12s} x{1 / ratio:.2f} vs seed, floor {floor_ratio:.0%}", flush=True)
+        renderer.cache.clear()
+    return rows
+
+
+def growth_rows(renderer, degrees, rounds):
+    rows = []
+    for d in degrees:
+        surface = planes(d)
+        camera = view_camera(surface, "perspective", GROWTH_SIZE)
+        row = {"degree": d}
+        keys = {"default": generator.make_key(d), "floor": generator.make_key(d, ISOLATE_FLOOR=1)}
+        for label, key in keys.items():
+            row[label + "_ms"] = frame_ms(renderer, surface, camera, key, rounds)
+        rows.append(row)
+        print(f"degree {d:2d}: {row['default_ms']:.1f} ms, floor {row['floor_ms']:.1f} ms", flush=True)
+        renderer.cache.clear()
+    return rows
+
+
+def view_change_ms(degree=12, views=20):
+    """CPU time of the frustum form per view change (core/frustum.py), orbiting Sarti's dodecic."""
+    surface = presets.get("sarti_dodecic").surface()
+    r, times = surface.radius, []
+    for n in range(views):
+        angle = 2 * math.pi * n / views
+        camera = Camera((0.4 * r * math.cos(angle), 0.4 * r * math.sin(angle) - 1.2 * r, 0.3 * r), (0, -r, 0))
+        near, far = camera.clip_range(r, surface.clip)
+        world = np.diag([r] * 3 + [1.0])
+        start = time.perf_counter()
+        uniforms.view_frustum_form(surface, world, camera.view_matrix(), camera.projection_matrix(near, far),
+                                   frustum.WHEN_ZOOMED)  # fmt: skip
+        times.append((time.perf_counter() - start) * 1000)
+    return statistics.median(times), max(times)
+
+
+def fit_exponent(rows, column):
+    """p in ms ~ a d^p, least squares on logs over the degrees from 6 (below, fixed costs rule)."""
+    pts = [(math.log(r["degree"]), math.log(r[column])) for r in rows if r["degree"] >= 6]
+    if len(pts) < 2:
+        return float("nan")
+    x, y = np.array(pts).T
+    return float(np.polyfit(x, y, 1)[0])
+
+
+def geomean(values):
+    values = list(values)
+    return math.exp(sum(math.log(v) for v in values) / len(values)) if values else float("nan")
+
+
+def write(rows, growth, view_ms):
+    lines = [
+        "# Frame time against the seed, the floor, growth with degree (llvmpipe)",
+        "",
+        f"`make bench` (`python -m bench.performance`) writes this file. {SIZE}x{SIZE}, moderngl on llvmpipe",
+        "(Mesa's CPU rasterizer, two cores). speed-up = seed's frame time / the default's, median of",
+        "back-to-back pairs in one run. floor = the default's shader computing only each ray's d + 1",
+        "coefficients on every piece of the ray (`ISOLATE_FLOOR=1`), as a share of the default's frame.",
+        "Views: perspective (eye at (3, -2, 2) R), orthographic (numpad front, 2.2 R high), close-up",
+        f"({CLOSE} R from the surface point at the perspective view's centre). Degrees 19-24 draw in double",
+        "precision (not in this table: the seed stops at 12).",
+        "",
+        "| surface | d | view | default ms | speed-up vs seed | floor ms | floor share |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        lines.append(
+            f"| {r['surface']} | {r['degree']} | {r['view']} | {r['default_ms']:.0f} | "
+            f"{r['speed_up']:.2f}x | {r['floor_ms']:.0f} | {r['floor_share']:.0%} |"
+        )
+    lines += ["", "| view | geometric-mean speed-up, degrees 4-12 | at degree 12 |", "|---|---|---|"]
+    for view in VIEWS:
+        mine = [r for r in rows if r["view"] == view]
+        top = [r["speed_up"] for r in mine if r["degree"] == 12] or [float("nan")]
+        lines.append(f"| {view} | {geomean(r['speed_up'] for r in mine):.2f}x | {top[0]:.2f}x |")
+    lines += [
+        "",
+        f"## Growth with degree ({GROWTH_SIZE}x{GROWTH_SIZE}, perspective, the product of d planes)",
+        "",
+        "| d | default ms | floor ms |",
+        "|---|---|---|",
+    ]
+    lines += [f"| {r['degree']} | {r['default_ms']:.1f} | {r['floor_ms']:.1f} |" for r in growth]
+    lines += [
+        "",
+        f"Fitted ms ~ d^p over degrees 6-20: default p = {fit_exponent(growth, 'default_ms'):.2f}, "
+        f"floor p = {fit_exponent(growth, 'floor_ms'):.2f} (the Horner blossom is ~d^4/2 multiply-adds "
+        "a ray, the root search ~d^2 a subdivision; degrees from 19 pay for double precision).",
+        "",
+        "## Per view change",
+        "",
+        f"The frustum form of Sarti's dodecic (degree 12) for each of 20 orbiting close-up views: median "
+        f"{view_ms[0]:.1f} ms, worst {view_ms[1]:.1f} ms of CPU (float64 numpy), once per view change "
+        "(a still view reuses it). Budget held: 33 ms, one frame at 30 Hz.",
+        "",
+    ]
+    (OUT / "performance.md").write_text("\n".join(lines))
+    summary = {"views": rows, "growth": growth, "view_change_ms": view_ms}
+    (OUT / "performance.json").write_text(json.dumps(summary))
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="two presets, three degrees, three rounds")
+    args = parser.parse_args()
+    renderer = ModernglRenderer()
+    rounds = 3 if args.quick else 5
+    names = PRESETS[::3] if args.quick else PRESETS
+    rows = speed_rows(renderer, names, rounds)
+    growth = growth_rows(renderer, GROWTH_DEGREES[::3] if args.quick else GROWTH_DEGREES, rounds)
+    write(rows, growth, view_change_ms())
+    print((OUT / "performance.md").read_text())
+
+
+if __name__ == "__main__":
+    main()

@@ -23,7 +23,7 @@ help:
 	@echo "make demo    render the Dervish through headless Blender into out/dervish.png"
 	@echo "make test    set up, lint and run the whole test suite (bpy 5.3 and bpy 4.2)"
 	@echo "make mutants break the renderer in scratch copies: the tests must catch every breakage"
-	@echo "make bench   accuracy/time, compile-time and mesh-bake benchmarks into bench/"
+	@echo "make bench   accuracy/time, speed vs seed, compile-time and mesh-bake benchmarks into bench/"
 	@echo "make zip     build dist/algebraic_surfaces-$(VERSION).zip"
 
 # $(call apt_install,PACKAGES,APT_OPTIONS): install the Debian packages missing (as root), else warn.
@@ -92,6 +92,7 @@ bench: setup
 	$(PY) -m bench.closeup
 	$(PY) -m bench.bake
 	$(PY) -m bench.redraw
+	$(PY) -m bench.performance
 
 gallery: setup
 	$(PY) -m bench.gallery docs/gallery.png

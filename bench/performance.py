@@ -28,8 +28,6 @@ from addon.core.surface import Surface  # noqa: E402
 from addon.render_moderngl import ModernglRenderer  # noqa: E402
 from addon.shadergen import generator, uniforms  # noqa: E402
 
-from .run import paired_ratio  # noqa: E402
-
 OUT = Path(__file__).resolve().parent
 SIZE = 512
 PRESETS = ["kummer", "dervish", "barth_sextic", "labs_septic", "endrass_octic", "barth_decic",
@@ -48,10 +46,13 @@ def view_camera(surface, view, size=SIZE):
         return Camera((3 * r, -2 * r, 2 * r), width=size, height=size)
     if view == "orthographic":
         return Camera((0.0, -4 * r, 0.0), ortho_height=2.2 * r, width=size, height=size)
-    eye = np.array([3 * r, -2 * r, 2 * r])
-    direction = -eye / np.linalg.norm(eye)
-    hit = reference.cast(surface.monomials, eye[None], direction[None], r, surface.clip)
-    point = eye + float(hit.depth[0]) * direction
+    overview = view_camera(surface, "perspective", 33)
+    starts, dirs = overview.rays()
+    ref = reference.cast(surface.monomials, starts, dirs, r, surface.clip)
+    hits = np.argwhere(ref.hit)  # the hit pixel nearest the centre (its ray may pass a hole)
+    i, j = hits[np.argmin(np.sum((hits - 16) ** 2, axis=1))]
+    direction = dirs[i, j]
+    point = starts[i, j] + ref.depth[i, j] * direction
     return Camera(tuple(point - CLOSE * r * direction), tuple(point), width=size, height=size)
 
 
@@ -71,31 +72,38 @@ def frame_ms(renderer, surface, camera, key, rounds):
     return statistics.median(min(renderer.render(surface, camera, key, frames=2)[2]) for _ in range(rounds))
 
 
+def best_frame(renderer, surface, camera, key):
+    return min(renderer.render(surface, camera, key, frames=1)[2])
+
+
 def speed_rows(renderer, names, rounds):
+    """Per preset and view: each round times the seed, the default and the floor back to back;
+    the medians of the per-round ratios."""
     rows = []
     for name in names:
         surface = presets.get(name).surface()
         d = surface.degree
-        seed, default = generator.make_key(d, "seed"), generator.make_key(d)
-        floor = generator.make_key(d, ISOLATE_FLOOR=1)
+        keys = [generator.make_key(d, "seed"), generator.make_key(d), generator.make_key(d, ISOLATE_FLOOR=1)]
         for view in VIEWS:
             camera = view_camera(surface, view)
-            for key in (seed, default, floor):
-                renderer.render(surface, camera, key, frames=1)
-            ratio, ms = paired_ratio(renderer, surface, camera, default, seed, rounds)
-            floor_ratio, floor_ms = paired_ratio(renderer, surface, camera, floor, default, rounds)
+            for key in keys:
+                renderer.render(surface, camera, key, frames=1)  # compile, warm up
+            timed = [[best_frame(renderer, surface, camera, key) for key in keys] for _ in range(rounds)]
+            seed_ms, default_ms, floor_ms = (statistics.median(t[i] for t in timed) for i in range(3))
             rows.append(
                 {
                     "surface": name,
                     "degree": d,
                     "view": view,
-                    "default_ms": ms,
-                    "speed_up": 1 / ratio,
+                    "default_ms": default_ms,
+                    "seed_ms": seed_ms,
+                    "speed_up": statistics.median(t[0] / t[1] for t in timed),
                     "floor_ms": floor_ms,
-                    "floor_share": floor_ratio,
+                    "floor_share": statistics.median(t[2] / t[1] for t in timed),
                 }  # fmt: skip
             )
-            print(f"{name:14s} {view:12s} x{1 / ratio:.2f} vs seed, floor {floor_ratio:.0%}", flush=True)
+            r = rows[-1]
+            print(f"{name:14s} {view:12s} x{r['speed_up']:.2f}, floor {r['floor_share']:.0%}", flush=True)
         renderer.cache.clear()
     return rows
 
@@ -151,18 +159,19 @@ def write(rows, growth, view_ms):
         "",
         f"`make bench` (`python -m bench.performance`) writes this file. {SIZE}x{SIZE}, moderngl on llvmpipe",
         "(Mesa's CPU rasterizer, two cores). speed-up = seed's frame time / the default's, median of",
-        "back-to-back pairs in one run. floor = the default's shader computing only each ray's d + 1",
-        "coefficients on every piece of the ray (`ISOLATE_FLOOR=1`), as a share of the default's frame.",
+        "rounds of the three back to back in one run. floor = the default's shader computing only each",
+        "ray's d + 1 coefficients on the first piece of the ray that can vanish (`ISOLATE_FLOOR=1`), as",
+        "a share of the default's frame.",
         "Views: perspective (eye at (3, -2, 2) R), orthographic (numpad front, 2.2 R high), close-up",
         f"({CLOSE} R from the surface point at the perspective view's centre). Degrees 19-24 draw in double",
         "precision (not in this table: the seed stops at 12).",
         "",
-        "| surface | d | view | default ms | speed-up vs seed | floor ms | floor share |",
-        "|---|---|---|---|---|---|---|",
+        "| surface | d | view | seed ms | default ms | speed-up vs seed | floor ms | floor share |",
+        "|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         lines.append(
-            f"| {r['surface']} | {r['degree']} | {r['view']} | {r['default_ms']:.0f} | "
+            f"| {r['surface']} | {r['degree']} | {r['view']} | {r['seed_ms']:.0f} | {r['default_ms']:.0f} | "
             f"{r['speed_up']:.2f}x | {r['floor_ms']:.0f} | {r['floor_share']:.0%} |"
         )
     lines += ["", "| view | geometric-mean speed-up, degrees 4-12 | at degree 12 |", "|---|---|---|"]
@@ -201,7 +210,7 @@ def main():
     parser.add_argument("--quick", action="store_true", help="two presets, three degrees, three rounds")
     args = parser.parse_args()
     renderer = ModernglRenderer()
-    rounds = 3 if args.quick else 5
+    rounds = 2 if args.quick else 3
     names = PRESETS[::3] if args.quick else PRESETS
     rows = speed_rows(renderer, names, rounds)
     growth = growth_rows(renderer, GROWTH_DEGREES[::3] if args.quick else GROWTH_DEGREES, rounds)

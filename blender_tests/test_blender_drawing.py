@@ -311,3 +311,32 @@ def test_close_sheets_at_degree_24_on_the_blender_engine(clean_scene, view):
     verdict = judged(depth, surface, cam)
     assert verdict.common > 64 * 64 / 8
     assert verdict.passes(tail=1e-3), str(verdict)
+
+
+def test_a_gpu_without_double_in_shaders_draws_degree_19_and_up_in_single_precision(clean_scene):
+    """Metal has no double: where the double path fails to compile, the session falls back to
+    single precision (the frustum form), says so once, and the surface is still drawn."""
+    from test_high_degree import camera, spheres
+
+    from addon.blender import drawing
+    from addon.shadergen import generator
+
+    obj = add_surface(clean_scene, equation=spheres(10).equation)
+    st = drawing.state()
+    real = st.cache._compile
+
+    def no_double(key):
+        if generator.double_precision(key):
+            raise RuntimeError("shader compile failed: double")
+        return real(key)
+
+    st.cache._compile = no_double
+    try:
+        _, depth, _ = render(camera("outside"), obj.algebraic_surface.radius)
+        single_only, errors = st.single_only, dict(st.errors)
+        programs = list(st.cache._programs)
+    finally:
+        st.cache._compile = real
+        st.single_only = False  # the rest of the session has double again
+    assert single_only and not errors and np.isfinite(depth).sum() > 64 * 64 / 8
+    assert programs and all(not generator.double_precision(k) for k in programs)

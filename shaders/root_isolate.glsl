@@ -54,7 +54,7 @@ REAL first_root(REAL c[DEGREE + 1])
 {
 #if ISOLATE_FLOOR
   /* The bench's floor (bench/performance.py): the coefficients' cost alone. Their sum is read so
-   * that the compiler keeps them; no ray meets a surface. */
+   * that the compiler keeps them; the ray then ends as a miss (trace.glsl). */
   REAL sum = c[0];
   for (int k = 1; k <= DEGREE; k++) {
     sum += c[k];

@@ -67,6 +67,9 @@ bool first_hit_entry(Ray ray, out float t_hit, out float f_entry, out float t_en
     }
     if (searched) {
       float s = float(first_root(c));
+#if ISOLATE_FLOOR
+      return false; /* the bench's floor: the first piece that can vanish, its coefficients only */
+#endif
       if (s >= 0.0) {
         t_hit = mix(a, b, s);
         return true;

@@ -29,6 +29,7 @@ class _State:
         self.matcaps = {}  # image path -> GPU texture
         self.frustum_textures = {}  # instance -> (its view's frustum form, GPU texture)
         self.low_textures = {}  # instance -> (the residuals' bytes, GPU texture): the double path
+        self.single_only = False  # the double path failed to compile here (drawing.SINGLE_ONLY)
         self.draws, self.seen = 0, {}  # draw calls so far; instance -> the last call that drew it
 
     def forget_unseen(self, calls=UNSEEN_CALLS):
@@ -87,10 +88,34 @@ def compile_shader(key):
     return shader, batch
 
 
+SINGLE_ONLY = (
+    "this GPU's shaders have no double precision (Metal has none): degree 19 and up are drawn in "
+    "single precision, where close sheets may show a farther root"
+)
+
+
 def shader_key(props, degree, effect_set):
     name, scale = generator.QUALITY_SETTING[props.root_finder]
     settings = {name: props.quality * scale}
+    if state().single_only and props.root_finder == "isolate":
+        settings["ISOLATE_DOUBLE"] = 0
     return generator.make_key(degree, props.root_finder, effect_set, "blender", **settings)
+
+
+def _program(key):
+    """The compiled program of a key. Where the double path does not compile (a GPU without
+    double in shaders) the session falls back to single precision once, and says so."""
+    st = state()
+    try:
+        return st.cache.get(key), key
+    except Exception:
+        if not generator.double_precision(key):
+            raise
+        st.single_only = True
+        single = generator.make_key(key.degree, key.root_finder, key.effects, key.target,
+                                    **{**dict(key.settings), "ISOLATE_DOUBLE": 0, "FRUSTUM": 1})  # fmt: skip
+        print(f"algebraic_surfaces: {SINGLE_ONLY}")
+        return st.cache.get(single), single
 
 
 def view_state(context):
@@ -309,8 +334,7 @@ def draw_surface(ident, surface, props, object_matrix, view, projection, effect_
     import gpu
 
     st = state()
-    key = shader_key(props, surface.degree, effect_set)
-    shader, batch = st.cache.get(key)
+    (shader, batch), key = _program(shader_key(props, surface.degree, effect_set))
     exact, form = block_data(
         surface, key, props, object_matrix, view, projection, output_distance, lighting, layer_alpha,
         selection,

@@ -135,6 +135,8 @@ class VIEW3D_PT_algebraic_surface(_Panel, bpy.types.Panel):
         failure = drawing.state().errors.get(object_key(obj)) if drawing._state else None
         if failure:
             wrapped_label(layout, f"Draw failed: {failure}", context, icon="ERROR")
+        if drawing._state and drawing._state.single_only and props.degree >= generator.DOUBLE_FROM_DEGREE:
+            wrapped_label(layout, drawing.SINGLE_ONLY.capitalize() + ".", context, icon="INFO")
         layout.menu(VIEW3D_MT_algebraic_surface_presets.bl_idname, icon="PRESET")
         if props.params:
             col = _split(layout.column(align=True))

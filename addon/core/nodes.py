@@ -49,14 +49,36 @@ def _box_keys(q, side):
     return _cell_keys(np.floor(q / side).astype(np.int64))
 
 
-class _VertexGrid:
-    """Vertices bucketed in cubes of side r, for the ones within r of a point."""
+def _near_any(q, points, r):
+    """(V,) bool: the vertices in the boxes of side r around the points' boxes (a superset of
+    those within r of a point), from a dense table of the boxes: no sort over the mesh."""
+    if not len(points):
+        return np.zeros(len(q), bool)
+    lo = np.floor(points.min(axis=0) / r).astype(np.int64) - 1
+    hi = np.floor(points.max(axis=0) / r).astype(np.int64) + 1
+    marked = np.zeros(tuple(hi - lo + 1), bool)
+    base = np.floor(points / r).astype(np.int64) - lo
+    for offset in np.stack(np.meshgrid([-1, 0, 1], [-1, 0, 1], [-1, 0, 1], indexing="ij"), -1).reshape(-1, 3):
+        i = base + offset
+        marked[i[:, 0], i[:, 1], i[:, 2]] = True
+    box = np.floor(q / r).astype(np.int64) - lo
+    inside = np.all((box >= 0) & (box <= hi - lo), axis=1)
+    out = np.zeros(len(q), bool)
+    b = box[inside]
+    out[inside] = marked[b[:, 0], b[:, 1], b[:, 2]]
+    return out
 
-    def __init__(self, q, r):
+
+class _VertexGrid:
+    """Vertices (of those listed, default all) bucketed in cubes of side r, for the ones within r
+    of a point."""
+
+    def __init__(self, q, r, listed=None):
         self.q, self.r = q, r
-        self.keys = _box_keys(q, r)
-        self.order = np.argsort(self.keys)
-        self.sorted = self.keys[self.order]
+        listed = np.arange(len(q)) if listed is None else listed
+        keys = _box_keys(q[listed], r)
+        order = np.argsort(keys)
+        self.order, self.sorted = listed[order], keys[order]
 
     def near(self, p, radius):
         """Indices of the vertices within radius (<= r) of p."""
@@ -110,8 +132,11 @@ def join(mono, q, triangles, cap, points, cell, clip):
     """Make each isolated singular point a vertex joined to its sheets. Returns the new vertices
     (q with the points appended), triangles, cap flags, the points' vertex indices, and a count of
     the points left alone (clustered, at the boundary, or rims that are not the node's cones)."""
-    grid = _VertexGrid(q, RIM_CELLS * cell)
-    tri_of, starts = _incidence(triangles, len(q))
+    reach = RIM_CELLS * cell
+    nearby = np.nonzero(_near_any(q, points, reach)[triangles].any(axis=1))[0]  # the cuts' candidates
+    grid = _VertexGrid(q, reach, np.unique(triangles[nearby]))
+    tri_of, starts = _incidence(triangles[nearby], len(q))
+    tri_of = nearby[tri_of]
     drop, added, node_ids, node_points, skipped = [], [], [], [], 0
     taken = np.zeros(len(triangles), bool)  # cut out for a node already: balls' triangles may touch
     solid = bool(cap.any())

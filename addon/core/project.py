@@ -24,8 +24,13 @@ def distance(mono, q):
         return np.abs(f) / np.linalg.norm(g, axis=1)
 
 
+def _row_norm(v):
+    """|v| per row of (n, 3): einsum, several times faster than a reduction over an axis of 3."""
+    return np.sqrt(np.einsum("ij,ij->i", v, v))
+
+
 def _limited(step, limit):
-    size = np.linalg.norm(step, axis=1, keepdims=True)
+    size = _row_norm(step)[:, None]
     with np.errstate(divide="ignore", invalid="ignore"):
         scale = np.where(size > limit, limit / size, 1.0)
     return np.where(np.isfinite(step), step * scale, 0.0)
@@ -33,25 +38,31 @@ def _limited(step, limit):
 
 def _newton_step(f, g):
     with np.errstate(divide="ignore", invalid="ignore"):
-        step = f[:, None] * g / np.sum(g * g, axis=1, keepdims=True)
+        step = (f / np.einsum("ij,ij->i", g, g))[:, None] * g
     return np.where(np.isfinite(step), step, 0.0)
 
 
 def project_free(mono, q, limit):
-    """Newton until the step is below CONVERGED; only the vertices still moving are evaluated.
-    Returns the points and grad f there (from the last evaluation: the step after it is
-    below CONVERGED)."""
+    """Newton until the step is below CONVERGED; only the vertices still moving are evaluated
+    (kept packed, written back as they stop). Returns the points and grad f there (from the
+    last evaluation: the step after it is below CONVERGED)."""
     q = q.copy()
     grad = np.zeros_like(q)
     active = np.arange(len(q))
+    pts = q.copy()
     for _ in range(ITERATIONS):
-        f, g = value_and_gradient(mono, q[active])
-        grad[active] = g
+        f, g = value_and_gradient(mono, pts)
         step = _limited(_newton_step(f, g), limit)
-        q[active] -= step
-        active = active[np.linalg.norm(step, axis=1) > CONVERGED]
+        pts -= step
+        moving = _row_norm(step) > CONVERGED
+        done = ~moving
+        q[active[done]], grad[active[done]] = pts[done], g[done]
+        active, pts = active[moving], pts[moving]
         if not len(active):
             break
+    else:
+        q[active] = pts
+        grad[active] = value_and_gradient(mono, pts)[1] if len(active) else grad[active]
     return q, grad
 
 

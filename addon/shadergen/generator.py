@@ -217,8 +217,9 @@ def fragment_source(key):
     defines += [_define(k, v) for k, v in key.settings]
     if "FRUSTUM" not in dict(key.settings):  # finders without the knob: trace.glsl tests it
         defines.append(_define("FRUSTUM", 0))
-    if "ISOLATE_DOUBLE" not in dict(key.settings):
-        defines.append(_define("ISOLATE_DOUBLE", 0))
+    for knob in ("ISOLATE_DOUBLE", "ISOLATE_FLOOR"):  # isolate's; tested in shared sources
+        if knob not in dict(key.settings):
+            defines.append(_define(knob, 0))
     if finder.source == "root_seed.glsl":
         defines.append(_define("SEED_STACK", d))
     header = [

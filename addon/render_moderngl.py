@@ -19,6 +19,7 @@ class ModernglRenderer:
         quad = np.array([-1, -1, 1, -1, -1, 1, 1, 1], dtype="f4")
         self.quad = self.ctx.buffer(quad.tobytes())
         self._ubo = None
+        self._textures = {}  # texture unit -> its texture (_bind_texels)
         self._targets = {}
 
     def _compile(self, key):
@@ -86,10 +87,10 @@ class ModernglRenderer:
         if "matcap" in key.effects:
             self._bind_matcap(program, default_matcap() if matcap is None else matcap)
         if generator.uses_frustum(key):
-            self._bind_frustum(program, uniforms.frustum_texels(form, key.degree))
+            self._bind_texels(program, "frustum_coef", 1, uniforms.frustum_texels(form, key.degree))
         if generator.double_precision(key):
             slots = generator.tetrahedron_count(generator.domain_of(key), key.degree)
-            self._bind_low(program, uniforms.low_texels(exact, key.degree, slots))
+            self._bind_texels(program, "coef_low", 2, uniforms.low_texels(exact, key.degree, slots))
         fb = self._framebuffer(camera.width, camera.height)
         times = []
         for frame in range(frames + 1):
@@ -120,33 +121,21 @@ class ModernglRenderer:
             self._matcap.release()
         self._matcap = texture
 
-    def _bind_frustum(self, program, texels):
-        """The frustum form's coefficients (uniforms.frustum_texels) on texture unit 1."""
+    def _bind_texels(self, program, name, unit, texels):
+        """Float RGBA texels (rows, columns, 4) as the sampler `name` on texture unit `unit`: the
+        frustum form (uniforms.frustum_texels, unit 1) or the double path's residuals
+        (uniforms.low_texels, unit 2). One texture per unit, rewritten each frame."""
         size = (texels.shape[1], texels.shape[0])
-        texture = getattr(self, "_frustum", None)
+        texture = self._textures.get(unit)
         if texture is None or texture.size != size:
             if texture is not None:
                 texture.release()
-            texture = self._frustum = self.ctx.texture(size, 4, dtype="f4")
+            texture = self._textures[unit] = self.ctx.texture(size, 4, dtype="f4")
             texture.filter = (self.moderngl.NEAREST, self.moderngl.NEAREST)
         texture.write(texels.tobytes())
-        texture.use(location=1)
-        if "frustum_coef" in program:  # a compiler may drop an unread sampler
-            program["frustum_coef"].value = 1
-
-    def _bind_low(self, program, texels):
-        """The double path's coefficient residuals (uniforms.low_texels) on texture unit 2."""
-        size = (texels.shape[1], texels.shape[0])
-        texture = getattr(self, "_low", None)
-        if texture is None or texture.size != size:
-            if texture is not None:
-                texture.release()
-            texture = self._low = self.ctx.texture(size, 4, dtype="f4")
-            texture.filter = (self.moderngl.NEAREST, self.moderngl.NEAREST)
-        texture.write(texels.tobytes())
-        texture.use(location=2)
-        if "coef_low" in program:
-            program["coef_low"].value = 2
+        texture.use(location=unit)
+        if name in program:  # a compiler may drop an unread sampler
+            program[name].value = unit
 
     def _draw(self, fb, vao):
         fb.use()

@@ -24,7 +24,6 @@ import numpy as np  # noqa: E402
 
 from addon.core import frustum, presets, reference  # noqa: E402
 from addon.core.camera import Camera  # noqa: E402
-from addon.core.surface import Surface  # noqa: E402
 from addon.render_moderngl import ModernglRenderer  # noqa: E402
 from addon.shadergen import generator, uniforms  # noqa: E402
 
@@ -54,17 +53,6 @@ def view_camera(surface, view, size=SIZE):
     direction = dirs[i, j]
     point = starts[i, j] + ref.depth[i, j] * direction
     return Camera(tuple(point - CLOSE * r * direction), tuple(point), width=size, height=size)
-
-
-def planes(d):
-    """Degree d, every monomial present: the product of d seeded planes (test_shader_generation)."""
-    rng = np.random.default_rng(d)
-    factors = []
-    for _ in range(d):
-        n = rng.normal(size=3)
-        n /= np.linalg.norm(n)
-        factors.append(f"({n[0]:.4f}*x+{n[1]:.4f}*y+{n[2]:.4f}*z-({rng.uniform(-0.7, 0.7):.4f}))")
-    return Surface("*".join(factors), radius=1.0)
 
 
 def frame_ms(renderer, surface, camera, key, rounds):
@@ -111,7 +99,7 @@ def speed_rows(renderer, names, rounds):
 def growth_rows(renderer, degrees, rounds):
     rows = []
     for d in degrees:
-        surface = planes(d)
+        surface = presets.product_of_planes(d)
         camera = view_camera(surface, "perspective", GROWTH_SIZE)
         row = {"degree": d}
         keys = {"default": generator.make_key(d), "floor": generator.make_key(d, ISOLATE_FLOOR=1)}
@@ -190,8 +178,9 @@ def write(rows, growth, view_ms):
     lines += [
         "",
         f"Fitted ms ~ d^p over degrees 6-20: default p = {fit_exponent(growth, 'default_ms'):.2f}, "
-        f"floor p = {fit_exponent(growth, 'floor_ms'):.2f} (the Horner blossom is ~d^4/2 multiply-adds "
-        "a ray, the root search ~d^2 a subdivision; degrees from 19 pay for double precision).",
+        f"floor p = {fit_exponent(growth, 'floor_ms'):.2f} (in operations the Horner blossom "
+        "grows like d^4/2 a ray and a subdivision like d^2; on llvmpipe per-pixel fixed costs flatten "
+        "the fit; degrees from 19 pay for double precision).",
         "",
         "## Per view change",
         "",

@@ -4,7 +4,7 @@ its coefficients, checked in depth; sources are what the key says."""
 import numpy as np
 import pytest
 
-from addon.core import compare, reference
+from addon.core import compare, presets, reference
 from addon.core.camera import Camera
 from addon.core.parser import MAX_DEGREE
 from addon.core.surface import Surface
@@ -14,16 +14,7 @@ SIZE = 24
 
 
 def surface_of_degree(d):
-    """The product of d planes with seeded random normals, 0.7 or less from the centre: every
-    monomial of every degree up to d is there (dropping any moves sheets), no factor repeats,
-    and each plane is a sheet a ray meets in order."""
-    rng = np.random.default_rng(d)
-    factors = []
-    for _ in range(d):
-        n = rng.normal(size=3)
-        n /= np.linalg.norm(n)
-        factors.append(f"({n[0]:.4f}*x+{n[1]:.4f}*y+{n[2]:.4f}*z-({rng.uniform(-0.7, 0.7):.4f}))")
-    return Surface("*".join(factors), radius=1.0)
+    return presets.product_of_planes(d)
 
 
 def judged(renderer, d, root_finder):

@@ -53,13 +53,14 @@ REAL solve_bracket(REAL c[DEGREE + 1], REAL tolerance)
 REAL first_root(REAL c[DEGREE + 1])
 {
 #if ISOLATE_FLOOR
-  /* The bench's floor (bench/performance.py): the coefficients' cost alone. Their sum is read so
-   * that the compiler keeps them; the ray then ends as a miss (trace.glsl). */
+  /* The bench's floor (bench/performance.py): the coefficients' cost alone. Their sum is what
+   * it returns, so that the compiler keeps them (a constant result would let it drop them); the
+   * ray then ends as a miss (trace.glsl). */
   REAL sum = c[0];
   for (int k = 1; k <= DEGREE; k++) {
     sum += c[k];
   }
-  return sum > 3.0e38 ? REAL(0.5) : REAL(-1.0);
+  return sum;
 #endif
   REAL stack_c[DEGREE * (DEGREE + 1)];
   REAL stack_lo[DEGREE];

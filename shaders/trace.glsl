@@ -68,7 +68,8 @@ bool first_hit_entry(Ray ray, out float t_hit, out float f_entry, out float t_en
     if (searched) {
       float s = float(first_root(c));
 #if ISOLATE_FLOOR
-      return false; /* the bench's floor: the first piece that can vanish, its coefficients only */
+      return s > 3.0e38; /* the bench's floor: the first piece that can vanish, its coefficients
+                          * only (s is their sum there: false, but the compiler keeps them) */
 #endif
       if (s >= 0.0) {
         t_hit = mix(a, b, s);

@@ -140,13 +140,17 @@ def join(mono, q, triangles, cap, points, cell, clip):
     drop, added, node_ids, node_points, skipped = [], [], [], [], 0
     taken = np.zeros(len(triangles), bool)  # cut out for a node already: balls' triangles may touch
     solid = bool(cap.any())
+    limits = [_rim_radius(s, np.delete(points, n, axis=0), clip, cell, solid) for n, s in enumerate(points)]
+    first = _first_cuts(mono, points, limits, q, triangles, cap, grid, tri_of, starts, cell)
     for n, s in enumerate(points):
-        limit = _rim_radius(s, np.delete(points, n, axis=0), clip, cell, solid)
-        cut = None
-        for r in (limit * f for f in RETRY_SHARES if limit * f >= MIN_RIM_CELLS * cell):
-            cut = _cut(mono, s, r, q, triangles, cap, taken, grid, tri_of, starts)
-            if cut is not None:
-                break
+        cut = first[n]
+        if cut is not None and taken[cut[0]].any():
+            cut = None
+        if cut is None:  # the smaller radii, one by one
+            for r in (limits[n] * f for f in RETRY_SHARES[1:] if limits[n] * f >= MIN_RIM_CELLS * cell):
+                cut = _cut(mono, s, r, q, triangles, cap, taken, grid, tri_of, starts)
+                if cut is not None:
+                    break
         if cut is None:
             skipped += 1
             continue
@@ -171,16 +175,56 @@ def _cut(mono, s, r, q, triangles, cap, taken, grid, tri_of, starts):
     """The triangles within r of s and the rim they leave (directed edges), or None where the
     rim is not made of closed loops swept by lines through s (or touches the cap or another
     point's cut)."""
+    found = _cut_geometry(s, r, q, triangles, cap, grid, tri_of, starts)
+    if found is None or taken[found[0]].any():
+        return None
+    tris, rim, loops = found
+    if not _cones(mono, s, q, loops, r):
+        return None
+    return tris, rim
+
+
+def _cut_geometry(s, r, q, triangles, cap, grid, tri_of, starts):
+    """_cut's part that needs no f: (triangles, rim, loops), or None (no vertex, the cap, or a rim
+    that is not closed loops of three or more)."""
     verts = grid.near(s, r)
     if not len(verts):
         return None
     tris = np.unique(np.concatenate([tri_of[starts[v] : starts[v + 1]] for v in verts]))
-    if cap[tris].any() or taken[tris].any():
+    if cap[tris].any():
         return None
     loops, rim = _rims(triangles[tris])
-    if not loops or not _cones(mono, s, q, loops, r):
+    if not loops or any(len(loop) < 3 for loop in loops):
         return None
-    return tris, rim
+    return tris, rim, loops
+
+
+def _first_cuts(mono, points, limits, q, triangles, cap, grid, tri_of, starts, cell):
+    """Every point's cut at its full radius (RETRY_SHARES[0]), the cone test of all of them in
+    one evaluation of f: per point (triangles, rim) or None (also where the radius is below
+    MIN_RIM_CELLS). Whether another point's cut took its triangles is the caller's to check."""
+    found = []
+    for s, limit in zip(points, limits, strict=True):
+        r = limit * RETRY_SHARES[0]
+        geometry = None
+        if r >= MIN_RIM_CELLS * cell:
+            geometry = _cut_geometry(s, r, q, triangles, cap, grid, tri_of, starts)
+        found.append((geometry, r))
+    mids = [0.5 * (q[loop] + s) for (g, _), s in zip(found, points, strict=True) if g for loop in g[2]]
+    if not mids:
+        return [None] * len(points)
+    far = distance(mono, np.concatenate(mids))
+    out, at = [], 0
+    for g, r in found:
+        if g is None:
+            out.append(None)
+            continue
+        ok = True
+        for loop in g[2]:
+            ok &= not np.max(far[at : at + len(loop)]) > MIDPOINT_SHARE * r  # as _cones reads it
+            at += len(loop)
+        out.append((g[0], g[1]) if ok else None)
+    return out
 
 
 def _rim_radius(s, others, clip, cell, solid):

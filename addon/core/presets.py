@@ -98,3 +98,19 @@ def get(name):
     if name not in presets:
         raise KeyError(f"unknown preset {name!r} (see `presets`)")
     return presets[name]
+
+
+def product_of_planes(d):
+    """A surface of degree d in which every monomial of every degree up to d is present: the
+    product of d planes with seeded random unit normals, 0.7 or less from the centre (radius 1).
+    No factor repeats, and each plane is a sheet a ray meets in order. The tests' and the
+    bench's surface of a given degree."""
+    import numpy as np
+
+    rng = np.random.default_rng(d)
+    factors = []
+    for _ in range(d):
+        n = rng.normal(size=3)
+        n /= np.linalg.norm(n)
+        factors.append(f"({n[0]:.4f}*x+{n[1]:.4f}*y+{n[2]:.4f}*z-({rng.uniform(-0.7, 0.7):.4f}))")
+    return Surface("*".join(factors), radius=1.0)

@@ -89,8 +89,7 @@ class ModernglRenderer:
         if generator.uses_frustum(key):
             self._bind_texels(program, "frustum_coef", 1, uniforms.frustum_texels(form, key.degree))
         if generator.double_precision(key):
-            slots = generator.tetrahedron_count(generator.domain_of(key), key.degree)
-            self._bind_texels(program, "coef_low", 2, uniforms.low_texels(exact, key.degree, slots))
+            self._bind_texels(program, "coef_low", 2, uniforms.low_texels(exact, key))
         fb = self._framebuffer(camera.width, camera.height)
         times = []
         for frame in range(frames + 1):

@@ -196,7 +196,7 @@ def write(rows, growth, view_ms):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--quick", action="store_true", help="two presets, three degrees, three rounds")
+    parser.add_argument("--quick", action="store_true", help="every third preset and degree, two rounds")
     args = parser.parse_args()
     renderer = ModernglRenderer()
     rounds = 2 if args.quick else 3

@@ -37,8 +37,8 @@ def scores(renderer, surface, view, **settings):
 
 
 @pytest.mark.parametrize("view", VIEWS)
-@pytest.mark.parametrize("sheets", [8, 9, 10, 11, 12])
-def test_close_sheets_at_degrees_16_to_24_give_the_first_root(gl_renderer, sheets, view):
+@pytest.mark.parametrize("sheets", [7, 8, 9, 10, 11, 12])
+def test_close_sheets_at_degrees_14_to_24_give_the_first_root(gl_renderer, sheets, view):
     verdict = scores(gl_renderer, spheres(sheets), view)
     assert verdict.common > SIZE * SIZE / 8
     assert verdict.passes(tail=1e-3), str(verdict)

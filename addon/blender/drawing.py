@@ -102,20 +102,21 @@ def shader_key(props, degree, effect_set):
     return generator.make_key(degree, props.root_finder, effect_set, "blender", **settings)
 
 
-def _program(key):
-    """The compiled program of a key. Where the double path does not compile (a GPU without
-    double in shaders) the session falls back to single precision once, and says so."""
+def _program(props, degree, effect_set):
+    """The compiled program and key for a surface. Where the double path does not compile (a
+    GPU without double in shaders) the session falls back to single precision once
+    (shader_key then asks for it), and says so."""
     st = state()
+    key = shader_key(props, degree, effect_set)
     try:
         return st.cache.get(key), key
     except Exception:
         if not generator.double_precision(key):
             raise
         st.single_only = True
-        single = generator.make_key(key.degree, key.root_finder, key.effects, key.target,
-                                    **{**dict(key.settings), "ISOLATE_DOUBLE": 0, "FRUSTUM": 1})  # fmt: skip
         print(f"algebraic_surfaces: {SINGLE_ONLY}")
-        return st.cache.get(single), single
+        key = shader_key(props, degree, effect_set)
+        return st.cache.get(key), key
 
 
 def view_state(context):
@@ -334,7 +335,7 @@ def draw_surface(ident, surface, props, object_matrix, view, projection, effect_
     import gpu
 
     st = state()
-    (shader, batch), key = _program(shader_key(props, surface.degree, effect_set))
+    (shader, batch), key = _program(props, surface.degree, effect_set)
     exact, form = block_data(
         surface, key, props, object_matrix, view, projection, output_distance, lighting, layer_alpha,
         selection,
@@ -354,9 +355,7 @@ def draw_surface(ident, surface, props, object_matrix, view, projection, effect_
     if generator.uses_frustum(key):
         shader.uniform_sampler("frustum_coef", frustum_texture(ident, form, surface.degree))
     if generator.double_precision(key):
-        slots = generator.tetrahedron_count(generator.domain_of(key), surface.degree)
-        low = uniforms.low_texels(exact, surface.degree, slots)
-        shader.uniform_sampler("coef_low", low_texture(ident, low))
+        shader.uniform_sampler("coef_low", low_texture(ident, uniforms.low_texels(exact, key)))
     previous = (gpu.state.depth_test_get(), gpu.state.depth_mask_get(), gpu.state.blend_get())
     gpu.state.depth_test_set("LESS_EQUAL")
     gpu.state.depth_mask_set(True)

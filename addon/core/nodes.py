@@ -179,9 +179,7 @@ def _cut(mono, s, r, q, triangles, cap, taken, grid, tri_of, starts):
     if found is None or taken[found[0]].any():
         return None
     tris, rim, loops = found
-    if not _cones(mono, s, q, loops, r):
-        return None
-    return tris, rim
+    return (tris, rim) if _cones_hold(mono, q, [(s, loops, r)])[0] else None
 
 
 def _cut_geometry(s, r, q, triangles, cap, grid, tri_of, starts):
@@ -209,22 +207,10 @@ def _first_cuts(mono, points, limits, q, triangles, cap, grid, tri_of, starts, c
         geometry = None
         if r >= MIN_RIM_CELLS * cell:
             geometry = _cut_geometry(s, r, q, triangles, cap, grid, tri_of, starts)
-        found.append((geometry, r))
-    mids = [0.5 * (q[loop] + s) for (g, _), s in zip(found, points, strict=True) if g for loop in g[2]]
-    if not mids:
-        return [None] * len(points)
-    far = distance(mono, np.concatenate(mids))
-    out, at = [], 0
-    for g, r in found:
-        if g is None:
-            out.append(None)
-            continue
-        ok = True
-        for loop in g[2]:
-            ok &= not np.max(far[at : at + len(loop)]) > MIDPOINT_SHARE * r  # as _cones reads it
-            at += len(loop)
-        out.append((g[0], g[1]) if ok else None)
-    return out
+        found.append((s, geometry, r))
+    tested = [(s, g[2], r) for s, g, r in found if g is not None]
+    held = iter(_cones_hold(mono, q, tested))
+    return [None if g is None or not next(held) else (g[0], g[1]) for _, g, _ in found]
 
 
 def _rim_radius(s, others, clip, cell, solid):
@@ -239,12 +225,17 @@ def _rim_radius(s, others, clip, cell, solid):
     return r
 
 
-def _cones(mono, s, q, loops, r):
-    """Every rim is swept by lines through s that lie on the surface (midpoint test)."""
-    for loop in loops:
-        if len(loop) < 3:
-            return False
-        mid = 0.5 * (q[loop] + s)
-        if np.max(distance(mono, mid)) > MIDPOINT_SHARE * r:
-            return False
-    return True
+def _cones_hold(mono, q, cuts):
+    """Per cut (s, loops, r): whether every rim is swept by lines through s that lie on the
+    surface (each rim vertex's midpoint with s within MIDPOINT_SHARE r of f = 0), the midpoints
+    of all the cuts in one evaluation of f."""
+    mids = [0.5 * (q[loop] + s) for s, loops, _ in cuts for loop in loops]
+    far = distance(mono, np.concatenate(mids)) if mids else np.zeros(0)
+    out, at = [], 0
+    for _, loops, r in cuts:
+        ok = True
+        for loop in loops:
+            ok &= not np.max(far[at : at + len(loop)]) > MIDPOINT_SHARE * r  # NaN (grad 0) passes
+            at += len(loop)
+        out.append(ok)
+    return out

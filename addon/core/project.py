@@ -54,15 +54,11 @@ def project_free(mono, q, limit):
         f, g = value_and_gradient(mono, pts)
         step = _limited(_newton_step(f, g), limit)
         pts -= step
+        q[active], grad[active] = pts, g
         moving = _row_norm(step) > CONVERGED
-        done = ~moving
-        q[active[done]], grad[active[done]] = pts[done], g[done]
         active, pts = active[moving], pts[moving]
         if not len(active):
             break
-    else:
-        q[active] = pts
-        grad[active] = value_and_gradient(mono, pts)[1] if len(active) else grad[active]
     return q, grad
 
 

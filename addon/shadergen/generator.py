@@ -172,11 +172,11 @@ def _resolve_precision(merged, degree, asked):
     enough there: a frustum form asked for beside double precision is an error."""
     if merged["ISOLATE_DOUBLE"] not in (-1, 0, 1):
         raise GenerationError(f"ISOLATE_DOUBLE is -1 (auto), 0 or 1, not {merged['ISOLATE_DOUBLE']!r}")
+    frustum_asked = int(asked.get("FRUSTUM", frustum.NEVER)) != frustum.NEVER
     if merged["ISOLATE_DOUBLE"] == -1:
-        frustum_asked = "FRUSTUM" in asked and int(asked["FRUSTUM"]) != frustum.NEVER
         merged["ISOLATE_DOUBLE"] = int(degree >= DOUBLE_FROM_DEGREE and not frustum_asked)
     if merged["ISOLATE_DOUBLE"]:
-        if "FRUSTUM" in asked and int(asked["FRUSTUM"]) != frustum.NEVER:
+        if frustum_asked:
             raise GenerationError("the frustum form is single precision: ISOLATE_DOUBLE=1 needs FRUSTUM=0")
         merged["FRUSTUM"] = frustum.NEVER
 

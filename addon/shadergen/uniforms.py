@@ -5,7 +5,7 @@ import numpy as np
 from ..core import fan, frustum, inner
 from ..core.bernstein import barycentric_matrix, multinomials
 from ..core.surface import packed_coefficients
-from .generator import has_inner_slot, tetrahedron_count
+from .generator import coefficient_count, domain_of, has_inner_slot, tetrahedron_count
 
 DEFAULT_FRONT = (0.95, 0.62, 0.18, 1.0)
 DEFAULT_BACK = (0.25, 0.45, 0.85, 1.0)
@@ -168,14 +168,14 @@ def pack(
     return block if exact else block.astype(np.float32)
 
 
-def low_texels(exact_block, degree, slots):
+def low_texels(exact_block, key):
     """The texture coef_low of the double path (shaders/horner_common.glsl), (slots, COEF_VEC4S,
     4) float32: each coefficient's rounding residual b - float32(b), from the float64 block (pack
-    with exact=True), whose last slots * COEF_VEC4S vec4 are the coefficients. float32(b) plus
-    the residual holds b to 48 bits (float32's exponent range is the limit, as for b)."""
-    from .generator import coefficient_count
-
-    vec4s = (coefficient_count(degree) + 3) // 4
+    with exact=True) of the key's domain, whose last slots * COEF_VEC4S vec4 are the
+    coefficients. float32(b) plus the residual holds b to 48 bits (float32's exponent range is
+    the limit, as for b)."""
+    slots = tetrahedron_count(domain_of(key), key.degree)
+    vec4s = (coefficient_count(key.degree) + 3) // 4
     tail = np.asarray(exact_block, float)[-slots * vec4s * 4 :]
     low = (tail - tail.astype(np.float32).astype(float)).astype(np.float32)
     return np.ascontiguousarray(low.reshape(slots, vec4s, 4))

@@ -298,7 +298,8 @@ def test_scene_lights_of_the_blend_file_light_the_surface(clean_scene):
 @pytest.mark.parametrize("view", ["outside", "inside"])
 def test_close_sheets_at_degree_24_on_the_blender_engine(clean_scene, view):
     """The add-on's own draw code: its uniform block and the residuals' texture coef_low in
-    Blender's GPU module (Vulkan on bpy 5.3, OpenGL on 4.2)."""
+    Blender's GPU module (Vulkan on bpy 5.3, OpenGL on 4.2); shaded from the side where f > 0
+    (the front colour, red above blue) as test_high_degree's moderngl test."""
     from test_high_degree import camera, judged, spheres
 
     from addon.blender.surface_cache import surface_for
@@ -307,10 +308,13 @@ def test_close_sheets_at_degree_24_on_the_blender_engine(clean_scene, view):
     surface = surface_for(obj.algebraic_surface)
     assert surface.degree == 24
     cam = camera(view)
-    _, depth, _ = render(cam, surface.radius, surface.clip)
+    color, depth, _ = render(cam, surface.radius, surface.clip)
     verdict = judged(depth, surface, cam)
     assert verdict.common > 64 * 64 / 8
     assert verdict.passes(tail=1e-3), str(verdict)
+    hits = np.isfinite(depth)
+    back = color[..., 2].astype(float) > color[..., 0].astype(float)
+    assert np.mean(back[hits]) < 0.01, np.mean(back[hits])
 
 
 def test_a_gpu_without_double_in_shaders_draws_degree_19_and_up_in_single_precision(clean_scene):

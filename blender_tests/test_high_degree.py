@@ -5,6 +5,7 @@ rays wrong. Measured (64x64, llvmpipe), entering rays wrong from outside: the fr
 default at degrees 10-18) 0 at degrees 14, 16 and 18, the volume's form 26%, 38% and 69%; at 20
 and 24 float32 6.5% and 46% whatever the form, the double path (the default from degree 19) 0."""
 
+import numpy as np
 import pytest
 
 from addon.core import compare, reference
@@ -61,3 +62,18 @@ def test_degree_19_and_above_draw_in_double_precision_by_default():
         key = generator.make_key(degree)
         assert generator.double_precision(key) is double
         assert "#define REAL double" in generator.fragment_source(key) or not double
+
+
+@pytest.mark.parametrize("view", VIEWS)
+def test_close_sheets_at_degree_24_are_shaded_from_the_side_where_f_is_positive(gl_renderer, view):
+    """Both views look at the first sheet from where f > 0 (outside the outermost sphere: all 12
+    factors positive; inside the innermost: all negative), SURFER's front side: every hit is
+    the front colour (orange: red above blue), not the back's. The gradient that picks the side
+    is in double precision with the search; in float32 its sign was noise (measured: the rim from
+    outside, the whole picture from inside)."""
+    surface = spheres(12)
+    color, depth, _ = gl_renderer.render(surface, camera(view), generator.make_key(24))
+    hits = np.isfinite(depth)
+    back = color[..., 2].astype(int) > color[..., 0].astype(int)
+    assert hits.sum() > SIZE * SIZE / 8
+    assert np.mean(back[hits]) < 0.01, np.mean(back[hits])

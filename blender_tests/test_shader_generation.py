@@ -105,7 +105,7 @@ def test_templates_are_instantiated_under_their_own_names():
     """horner_point.glsl serves the gradient (duals) and the curvature (jets): each copy is
     named and typed, and no template syntax reaches the compiler."""
     src = generator.fragment_source(generator.make_key(8, effect_set=("curvature",)))
-    assert "vec4 dual_at(vec3 q)" in src and "Jet hessian_jet(vec3 q)" in src
+    assert "DUAL dual_at(vec3 q)" in src and "Jet hessian_jet(vec3 q)" in src
     assert "power4 = jet_times(power4, beta.w, grad4);" in src
     assert "$" not in src and "@template" not in src
 

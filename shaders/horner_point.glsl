@@ -1,7 +1,8 @@
 /* A template, instantiated by the generator (read_shader) once per number type:
  * f at q with its derivatives in q, by the Horner scheme of blossom_horner.glsl at one point,
  * beta = M (q, 1), on numbers of type $NUM: $TIMES(u, value, grad) is u times a linear form of
- * that value and gradient, $ADD(a, b, w) is a + w b, $CONSTANT(v) a constant. */
+ * that value and gradient, $ADD(a, b, w) is a + w b, $CONSTANT(v) a constant, $COEF(block, index,
+ * multinomial) the coefficient (horner_common.glsl). */
 $NUM $NAME(vec3 q)
 {
   int d = surface_degree();
@@ -24,13 +25,13 @@ $NUM $NAME(vec3 q)
       int n2 = n1 - a2;
       int row = plane + (n1 + 1) * (n1 + 2) / 2 - (n2 + 1) * (n2 + 2) / 2;
       float choose3 = 1.0;
-      $NUM inner = $CONSTANT(weighted_coefficient(block, row + n2, choose1 * choose2));
+      $NUM inner = $CONSTANT($COEF(block, row + n2, choose1 * choose2));
       $NUM power4 = $CONSTANT(1.0);
       for (int a3 = n2 - 1; a3 >= 0; a3--) {
         inner = $TIMES(inner, beta.z, grad3);
         power4 = $TIMES(power4, beta.w, grad4);
         choose3 = choose3 * float(a3 + 1) / float(n2 - a3);
-        inner = $ADD(inner, power4, weighted_coefficient(block, row + a3, choose1 * choose2 * choose3));
+        inner = $ADD(inner, power4, $COEF(block, row + a3, choose1 * choose2 * choose3));
       }
       mid = $ADD($TIMES(mid, beta.y, grad2), inner, 1.0);
       choose2 = choose2 * float(a2) / float(n1 - a2 + 1);

@@ -40,7 +40,7 @@ Jet jet_constant(float value)
   return r;
 }
 
-/* @template horner_point.glsl NUM=Jet NAME=hessian_jet TIMES=jet_times ADD=jet_add CONSTANT=jet_constant */
+/* @template horner_point.glsl NUM=Jet NAME=hessian_jet TIMES=jet_times ADD=jet_add CONSTANT=jet_constant COEF=weighted_coefficient */
 
 float curvature(vec3 q)
 {

@@ -7,6 +7,7 @@
  * (uniforms.frustum_texels): texel (i (d + 1) + j, box row + m) holds b_kij, k = 4m .. 4m + 3. */
 
 #define FRUSTUM_K4 ((DEGREE + 4) / 4)
+#define EMPTY_NEGATIVE -2 /* a table entry: the box's coefficients are all negative (frustum.py) */
 
 /* B_i^d(s) = C(d, i) s^i (1 - s)^(d - i), i = 0 .. d: products of non-negative numbers. The
  * loops here run to the uniform block's degree, not the constant DEGREE, so that the compiler
@@ -104,33 +105,34 @@ int frustum_slabs()
   return min(int(surf.frustum_info.x + 0.5), FRUSTUM_SLABS);
 }
 
-/* Piece s of a view ray is its part [a, b] (ray units) in slab s, clipped to [t0, t1]: false
- * when it is empty or its box has one sign (f_sign is that sign), else its univariate
- * Bernstein coefficients c on [a, b]. */
-bool frustum_piece(Ray ray, FrustumPixel px, int s, float t0, float t1, out float a, out float b,
-                   out float c[DEGREE + 1], out float f_sign)
+/* Piece s of a view ray is its part [a, b] (ray units) in slab s, clipped to [t0, t1], and
+ * [lo, hi] that part in the slab's tau: false when it is empty. */
+bool frustum_span(Ray ray, int s, float t0, float t1, out float a, out float b, out float lo, out float hi)
 {
   float near = frustum_depth(s);
   float far = frustum_depth(s + 1);
   /* Clipped in depth units, so that a slab's own bounds give tau exactly 0 and 1: computed
    * from ray units, rounding cut slivers off both slabs at a boundary, and a root there was
    * missed by both (lines of wrong pixels where the surface crosses a slab's plane). */
-  float lo = max(near, t0 / ray.depth_scale);
-  float hi = min(far, t1 / ray.depth_scale);
-  a = lo == near ? near * ray.depth_scale : t0;
-  b = hi == far ? far * ray.depth_scale : t1;
-  f_sign = 1.0;
-  if (!(b > a)) {
-    return false;
-  }
-  int box = frustum_entry((s * px.tiles + px.tile.y) * px.tiles + px.tile.x);
-  if (box < 0) { /* one sign over the whole box: no root in it */
-    f_sign = box == -1 ? 1.0 : -1.0;
-    return false;
-  }
+  float lo_depth = max(near, t0 / ray.depth_scale);
+  float hi_depth = min(far, t1 / ray.depth_scale);
+  a = lo_depth == near ? near * ray.depth_scale : t0;
+  b = hi_depth == far ? far * ray.depth_scale : t1;
+  lo = (lo_depth - near) / (far - near);
+  hi = (hi_depth - near) / (far - near);
+  return b > a;
+}
+
+/* The box of slab s that the pixel's ray crosses: its index, or -1 / -2 (one sign: no root). */
+int frustum_box(FrustumPixel px, int s)
+{
+  return frustum_entry((s * px.tiles + px.tile.y) * px.tiles + px.tile.x);
+}
+
+/* The ray's univariate Bernstein coefficients c on [lo, hi] of a stored box's tau. */
+void frustum_box_coefficients(FrustumPixel px, int box, float lo, float hi, out float c[DEGREE + 1])
+{
   int first_box_row = int(surf.frustum_info.z + 0.5);
   frustum_coefficients(first_box_row + box * FRUSTUM_K4, px.bu, px.bv, c);
-  restrict_bernstein(c, (lo - near) / (far - near), (hi - near) / (far - near));
-  f_sign = c[0];
-  return true;
+  restrict_bernstein(c, lo, hi);
 }

@@ -1,25 +1,128 @@
 /* Tracing a ray through the volume: the domain's pieces in order, blossom, first root. */
 
-/* The piece [a, b] of the ray's segment (inside one tetrahedron): false when it is empty or
- * its tetrahedron's coefficients have one sign (f cannot vanish there: skipped, f_sign is that
- * sign); else its univariate Bernstein coefficients c. */
-bool piece_coefficients(Ray ray, int route, float a, float b, out REAL c[DEGREE + 1], out float f_sign)
+/* The block (tetrahedron or inner ball) holding the piece [a, b] of a ray's segment. */
+int piece_block(Ray ray, int route, float a, float b)
 {
-  int block = route_block(route, ray.start + (0.5 * (a + b)) * ray.dir);
-  f_sign = surf.block_info[block].y;
-  if (!(b > a) || surf.block_info[block].x < 0.5) {
-    return false;
-  }
-  ray_coefficients(block, barycentric(block, ray.start + a * ray.dir), barycentric(block, ray.start + b * ray.dir),
-                   c);
-  f_sign = float(c[0]);
-  return true;
+  return route_block(route, ray.start + (0.5 * (a + b)) * ray.dir);
 }
 
-/* First root along the ray inside the volume; also reports f's sign where the ray enters.
- * View rays read the frustum form where it is compiled in (FRUSTUM) and the view has one,
- * other rays the volume's; either way the pieces meet one first_root (the compiler inlines
- * every call: two would double the shader). */
+/* False when the piece is empty or its block's coefficients have one sign (f cannot vanish
+ * there: skipped unread). */
+bool piece_can_vanish(int block, float a, float b)
+{
+  return b > a && surf.block_info[block].x > 0.5;
+}
+
+/* Each loop below scans cheaply for the next piece that can vanish, then computes its
+ * coefficients and searches it. A CPU rasterizer (llvmpipe) runs both sides of every branch
+ * under a lane mask: with the scan inside the costly body, every piece — every empty slab of
+ * the frustum form, and the other domain's code with it — paid for a whole search
+ * (bench/performance.md). */
+
+/* The first root along a view ray from the frustum form's boxes, slab by slab; f_entry: f's
+ * sign where the ray enters. */
+#if FRUSTUM
+bool frustum_first_hit(Ray ray, float t0, float t1, out float t_hit, out float f_entry)
+{
+  FrustumPixel px = frustum_pixel(ray);
+  int slabs = frustum_slabs();
+  int entry_slab = -1;
+  f_entry = 1.0;
+  int s = 0;
+  for (int visit = 0; visit < FRUSTUM_SLABS && s < slabs; visit++) {
+    float a;
+    float b;
+    float lo;
+    float hi;
+    int box = -1;
+    for (; s < slabs; s++) {
+      if (frustum_depth(s) * ray.depth_scale >= t1) {
+        s = slabs; /* past the segment */
+        break;
+      }
+      if (frustum_span(ray, s, t0, t1, a, b, lo, hi)) {
+        box = frustum_box(px, s);
+        if (entry_slab < 0) {
+          entry_slab = s;
+          f_entry = box == EMPTY_NEGATIVE ? -1.0 : 1.0;
+        }
+        if (box >= 0) {
+          break;
+        }
+      }
+    }
+    if (box < 0) {
+      return false;
+    }
+    float c[DEGREE + 1];
+    frustum_box_coefficients(px, box, lo, hi, c);
+    if (s == entry_slab) {
+      f_entry = c[0];
+    }
+    float root = float(first_root(c));
+#if ISOLATE_FLOOR
+    return root > 3.0e38; /* the bench's floor: the first piece that can vanish, its coefficients
+                           * only (root is their sum there: false, but the compiler keeps them) */
+#endif
+    if (root >= 0.0) {
+      t_hit = mix(a, b, root);
+      return true;
+    }
+    s++;
+  }
+  return false;
+}
+#endif
+
+/* The first root along a ray from the volume's form, piece by piece (one per tetrahedron or
+ * the inner ball crossed). */
+bool volume_first_hit(Ray ray, float t0, float t1, out float t_hit, out float f_entry)
+{
+  int route = domain_route();
+  f_entry = 1.0;
+  bool entered = false;
+  float a = t0;
+  for (int visit = 0; visit < MAX_PIECES && a < t1; visit++) {
+    float b = t1;
+    int block = -1;
+    for (int i = 0; i < MAX_PIECES && a < t1; i++) {
+      b = next_cut(ray, route, a, t1);
+      block = piece_block(ray, route, a, b);
+      if (!entered) {
+        f_entry = surf.block_info[block].y;
+        entered = true;
+      }
+      if (piece_can_vanish(block, a, b)) {
+        break;
+      }
+      block = -1;
+      a = b;
+    }
+    if (block < 0) {
+      return false;
+    }
+    REAL c[DEGREE + 1];
+    ray_coefficients(block, barycentric(block, ray.start + a * ray.dir), barycentric(block, ray.start + b * ray.dir),
+                     c);
+    if (a == t0) {
+      f_entry = float(c[0]);
+    }
+    float root = float(first_root(c));
+#if ISOLATE_FLOOR
+    return root > 3.0e38;
+#endif
+    if (root >= 0.0) {
+      t_hit = mix(a, b, root);
+      return true;
+    }
+    a = b;
+  }
+  return false;
+}
+
+/* First root along the ray inside the volume; also reports f's sign where the ray enters and
+ * where it enters (t_entry). View rays read the frustum form where it is compiled in (FRUSTUM)
+ * and the view has one, other rays the volume's. */
 bool first_hit_entry(Ray ray, out float t_hit, out float f_entry, out float t_entry)
 {
   float t0;
@@ -30,55 +133,12 @@ bool first_hit_entry(Ray ray, out float t_hit, out float f_entry, out float t_en
     return false;
   }
   t_entry = t0;
-  int route = domain_route();
-  int pieces = MAX_PIECES;
 #if FRUSTUM
-  bool view_ray = ray.depth_scale > 0.0 && surf.frustum_info.x > 0.5;
-  FrustumPixel px;
-  if (view_ray) {
-    px = frustum_pixel(ray);
-    pieces = frustum_slabs();
+  if (ray.depth_scale > 0.0 && surf.frustum_info.x > 0.5) {
+    return frustum_first_hit(ray, t0, t1, t_hit, f_entry);
   }
 #endif
-  bool entered = false;
-  float a = t0;
-  for (int i = 0; i < pieces && a < t1; i++) {
-    float b;
-    REAL c[DEGREE + 1];
-    float f_sign;
-    bool searched;
-#if FRUSTUM
-    if (view_ray) {
-      searched = frustum_piece(ray, px, i, t0, t1, a, b, c, f_sign);
-      if (!(b > a)) {
-        a = t0; /* a slab before the volume: the next starts at the entry again */
-        continue;
-      }
-    }
-    else
-#endif
-    {
-      b = next_cut(ray, route, a, t1);
-      searched = piece_coefficients(ray, route, a, b, c, f_sign);
-    }
-    if (!entered) {
-      f_entry = f_sign;
-      entered = true;
-    }
-    if (searched) {
-      float s = float(first_root(c));
-#if ISOLATE_FLOOR
-      return s > 3.0e38; /* the bench's floor: the first piece that can vanish, its coefficients
-                          * only (s is their sum there: false, but the compiler keeps them) */
-#endif
-      if (s >= 0.0) {
-        t_hit = mix(a, b, s);
-        return true;
-      }
-    }
-    a = b;
-  }
-  return false;
+  return volume_first_hit(ray, t0, t1, t_hit, f_entry);
 }
 
 bool first_hit(Ray ray, out float t_hit)

@@ -18,9 +18,11 @@ bool effect_transparency(Ray ray, out vec4 color, out float t_front)
   float a = t0;
   for (int i = 0; i < MAX_PIECES && a < t1 && n < TRANSPARENCY_LAYERS; i++) {
     float b = next_cut(ray, route, a, t1);
-    REAL c[DEGREE + 1];
-    float f_sign;
-    if (piece_coefficients(ray, route, a, b, c, f_sign)) {
+    int block = piece_block(ray, route, a, b);
+    if (piece_can_vanish(block, a, b)) {
+      REAL c[DEGREE + 1];
+      ray_coefficients(block, barycentric(block, ray.start + a * ray.dir),
+                       barycentric(block, ray.start + b * ray.dir), c);
       float lo = 0.0; /* c covers [lo, 1] of this segment */
       for (int k = 0; k < TRANSPARENCY_LAYERS && n < TRANSPARENCY_LAYERS; k++) {
         float s = float(first_root(c));

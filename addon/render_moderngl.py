@@ -63,7 +63,7 @@ class ModernglRenderer:
         world_from_q = np.diag([surface.radius] * 3 + [1.0])
         view, projection = camera.view_matrix(), camera.projection_matrix(near, far)
         form = uniforms.view_frustum_form(
-            surface, world_from_q, view, projection, generator.frustum_mode(key)
+            surface, world_from_q, view, projection, generator.frustum_mode(key), camera.width
         )
         data = uniforms.pack(
             surface,

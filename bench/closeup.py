@@ -95,10 +95,10 @@ def view_change_ms(surface, cam, repeats=3):
     times = []
     for _ in range(repeats):
         start = time.perf_counter()
-        form = frustum.frustum_form(mono, q_from_view, projection, surface.clip)
+        form = frustum.frustum_form(mono, q_from_view, projection, surface.clip, cam.width)
         uniforms.frustum_texels(form, surface.degree)
         times.append((time.perf_counter() - start) * 1000)
-    return statistics.median(times), len(form.blocks), form.table.size
+    return statistics.median(times), len(form.strips), form.table.size
 
 
 def costs(renderer):
@@ -110,7 +110,7 @@ def costs(renderer):
         never = generator.make_key(surface.degree, FRUSTUM=frustum.NEVER)
         for label, cam in views(surface).items():
             row[label] = paired_ratio(renderer, surface, cam, always, never)[0]
-        row["view_change_ms"], row["boxes"], row["of"] = view_change_ms(
+        row["view_change_ms"], row["strips"], row["of"] = view_change_ms(
             surface, views(surface)["perspective"]
         )
         rows.append(row)
@@ -144,16 +144,16 @@ def write(close, cost):
         "What the form costs: frame time with the form in every view (`FRUSTUM=2`) over the "
         "volume's form (`FRUSTUM=0`), median of paired rounds in one run; *zoomed*: a camera 2.2 R "
         "from the centre, the volume filling the screen (where the default uses the form). CPU: "
-        "one view change (the form in float64 and its texture), ms; boxes stored of all "
-        "(slabs x tiles x tiles: the others have one sign and are skipped unread).",
+        "one view change (the form in float64 and its texture), ms; strips stored of all "
+        "(slabs x pixel columns x rows: the others have one sign and are skipped unread).",
         "",
-        "| surface | d | perspective | orthographic | zoomed | view change (ms) | boxes |",
+        "| surface | d | perspective | orthographic | zoomed | view change (ms) | strips |",
         "|---|---|---|---|---|---|---|",
     ]
     for r in cost:
         lines.append(
             f"| {r['surface']} | {r['degree']} | {r['perspective']:.2f} | {r['orthographic']:.2f} | "
-            f"{r['zoomed']:.2f} | {r['view_change_ms']:.0f} | {r['boxes']} of {r['of']} |"
+            f"{r['zoomed']:.2f} | {r['view_change_ms']:.0f} | {r['strips']} of {r['of']} |"
         )
     (OUT / "closeup.md").write_text("\n".join(lines) + "\n")
     (OUT / "closeup.json").write_text(json.dumps({"closeups": close, "costs": cost}, indent=1) + "\n")

@@ -35,6 +35,7 @@ VIEWS = ("perspective", "orthographic", "close-up")
 GROWTH_DEGREES = list(range(2, 21, 2))
 GROWTH_SIZE = 256
 CLOSE = 0.1  # the close-up's eye, in R from the surface point it looks at
+VIEW_WIDTH = 1920  # pixel columns of the per-view-change timing (the form has one strip a column)
 
 
 def view_camera(surface, view, size=SIZE):
@@ -117,12 +118,15 @@ def view_change_ms(degree=12, views=20):
     r, times = surface.radius, []
     for n in range(views):
         angle = 2 * math.pi * n / views
-        camera = Camera((0.4 * r * math.cos(angle), 0.4 * r * math.sin(angle) - 1.2 * r, 0.3 * r), (0, -r, 0))
+        camera = Camera((0.4 * r * math.cos(angle), 0.4 * r * math.sin(angle) - 1.2 * r, 0.3 * r), (0, -r, 0),
+                        width=VIEW_WIDTH, height=VIEW_WIDTH)  # fmt: skip
         near, far = camera.clip_range(r, surface.clip)
         world = np.diag([r] * 3 + [1.0])
         start = time.perf_counter()
-        uniforms.view_frustum_form(surface, world, camera.view_matrix(), camera.projection_matrix(near, far),
-                                   frustum.WHEN_ZOOMED)  # fmt: skip
+        form = uniforms.view_frustum_form(surface, world, camera.view_matrix(),
+                                          camera.projection_matrix(near, far), frustum.WHEN_ZOOMED,
+                                          camera.width)  # fmt: skip
+        uniforms.frustum_texels(form, surface.degree)
         times.append((time.perf_counter() - start) * 1000)
     return statistics.median(times), max(times)
 
@@ -184,9 +188,10 @@ def write(rows, growth, view_ms):
         "",
         "## Per view change",
         "",
-        f"The frustum form of Sarti's dodecic (degree 12) for each of 20 orbiting close-up views: median "
-        f"{view_ms[0]:.1f} ms, worst {view_ms[1]:.1f} ms of CPU (float64 numpy), once per view change "
-        "(a still view reuses it). Budget held: 33 ms, one frame at 30 Hz.",
+        f"The frustum form of Sarti's dodecic (degree 12) and its texture for each of 20 orbiting close-up "
+        f"views, {VIEW_WIDTH} pixel columns: median {view_ms[0]:.1f} ms, worst {view_ms[1]:.1f} ms of CPU "
+        "(float64 numpy), once per view change (a still view reuses it). Budget held: 33 ms, one frame at "
+        "30 Hz.",
         "",
     ]
     (OUT / "performance.md").write_text("\n".join(lines))

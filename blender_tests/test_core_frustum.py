@@ -8,9 +8,11 @@ from addon.core.bernstein import bernstein_eval
 from addon.core.camera import Camera
 from addon.core.polynomial import evaluate
 
+WIDTH = 64  # the viewport's pixel columns
+
 
 def view_of(surface, eye, target=(0.0, 0.0, 0.0), ortho=None, fov=40.0):
-    cam = Camera(tuple(eye), tuple(target), fov=fov, ortho_height=ortho, width=64, height=64)
+    cam = Camera(tuple(eye), tuple(target), fov=fov, ortho_height=ortho, width=WIDTH, height=WIDTH)
     near, far = cam.clip_range(surface.radius, surface.clip)
     projection = cam.projection_matrix(near, far)
     world_from_q = np.diag([surface.radius] * 3 + [1.0])
@@ -32,10 +34,11 @@ VIEWS = {
 
 @pytest.mark.parametrize("name", ["cayley_cubic", "barth_sextic", "sarti_dodecic"])
 @pytest.mark.parametrize("view", VIEWS)
-def test_every_box_is_f_along_the_rays_through_it(name, view):
-    """At random pixels of the volume's rectangle and every slab: a stored box's univariate
-    polynomial is f along the ray (up to the box's scale, to 1e-6 of its peak), and f has one
-    sign along rays through boxes that are not stored (the hull property)."""
+def test_every_strip_is_f_along_the_rays_through_it(name, view):
+    """At random pixels of the volume's rectangle and every slab: a stored strip's univariate
+    polynomial is f along the ray through the pixel column's centre (up to the strip's scale,
+    to 1e-6 of its peak), and f has one sign along rays through strips that are not stored (the
+    hull property)."""
     surface = presets.get(name).surface()
     spec = dict(VIEWS[view])
     spec["eye"] = np.multiply(spec["eye"], surface.radius)
@@ -44,24 +47,35 @@ def test_every_box_is_f_along_the_rays_through_it(name, view):
     if "ortho" in spec:
         spec["ortho"] *= surface.radius
     q_from_view, projection = view_of(surface, **spec)
-    form = frustum.frustum_form(surface.normalized_monomials(), q_from_view, projection, surface.clip)
+    form = frustum.frustum_form(surface.normalized_monomials(), q_from_view, projection, surface.clip, WIDTH)
     rng = np.random.default_rng(3)
     taus = np.linspace(0, 1, 9)
     stored = 0
     x0, y0, x1, y1 = form.rect
-    for x, y in rng.uniform((x0, y0), (x1, y1), (12, 2)):
+    columns = rng.integers(form.first, form.first + form.columns, 12)
+    for column, y in zip(columns, rng.uniform(y0, y1, 12), strict=True):
+        x = (2 * column + 1) / WIDTH - 1  # the column's centre
         for slab in range(len(form.depths) - 1):
             depths = form.depths[slab] + (form.depths[slab + 1] - form.depths[slab]) * taus
             f = f_along(surface, q_from_view, projection, x, y, depths)
-            c = frustum.ray_coefficients(form, slab, x, y)
+            c = frustum.ray_coefficients(form, slab, column, y)
             if c is None:
                 assert np.all(f >= 0) or np.all(f <= 0)
                 continue
             stored += 1
             got = np.array([bernstein_eval(c, tau) for tau in taus])
-            scale = np.dot(got, f) / np.dot(got, got)  # the box's scale factor, least squares
+            scale = np.dot(got, f) / np.dot(got, got)  # the strip's scale factor, least squares
             assert np.max(np.abs(scale * got - f)) <= 1e-6 * np.max(np.abs(f))
     assert stored > 0
+
+
+def test_the_columns_are_the_pixel_centres_inside_the_rectangle():
+    """Pixel c of a viewport w wide has its centre at NDC (2c + 1) / w - 1."""
+    first, count = frustum.pixel_columns((-0.5, -1.0, 0.25, 1.0), 8)  # centres -7/8, -5/8, ... 7/8
+    centres = (2 * np.arange(8) + 1) / 8 - 1
+    assert list(range(first, first + count)) == [c for c in range(8) if -0.5 <= centres[c] <= 0.25]
+    assert frustum.pixel_columns((-1.0, -1.0, 1.0, 1.0), 8) == (0, 8)
+    assert frustum.pixel_columns((0.3, -1.0, 0.31, 1.0), 8)[1] == 0  # between two centres
 
 
 def test_subdivision_matrix_gives_the_coefficients_on_the_subinterval():
@@ -72,20 +86,20 @@ def test_subdivision_matrix_gives_the_coefficients_on_the_subinterval():
     assert np.allclose([bernstein_eval(sub, t) for t in s], [bernstein_eval(c, a + (b - a) * t) for t in s])
 
 
-def test_close_up_boxes_are_scaled_to_what_is_in_view():
-    """A camera 1e-4 R from Cayley's node (1, 1, -1): the box holding the node has
+def test_close_up_strips_are_scaled_to_what_is_in_view():
+    """A camera 1e-4 R from Cayley's node (1, 1, -1): the strip holding the node has
     coefficients of the size of f there (~(1e-4)^2), not of f over the volume (~1)."""
     surface = presets.get("cayley_cubic").surface()
     node = np.array([1.0, 1.0, -1.0])
     eye = node + 1e-4 * surface.radius * np.array([0.3, -0.5, 0.8]) / np.linalg.norm([0.3, -0.5, 0.8])
     q_from_view, projection = view_of(surface, eye, node)
     assert frustum.wanted(frustum.WHEN_ZOOMED, q_from_view, projection, surface.degree)
-    form = frustum.frustum_form(surface.normalized_monomials(), q_from_view, projection, surface.clip)
+    form = frustum.frustum_form(surface.normalized_monomials(), q_from_view, projection, surface.clip, WIDTH)
     nearest = form.depths[1] - form.depths[0]
     assert nearest < 1e-3 * surface.radius  # geometric slabs: the first is a close-up deep
     depths = np.linspace(form.depths[0], form.depths[1], 5)
     f = f_along(surface, q_from_view, projection, 0.0, 0.0, depths)
-    assert np.max(np.abs(f)) < 1e-6  # what the first box must resolve
+    assert np.max(np.abs(f)) < 1e-6  # what the first strip must resolve
 
 
 def test_an_overview_does_without_the_form_a_close_up_or_a_high_degree_uses_it():

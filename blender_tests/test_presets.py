@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from addon.core import compare, presets, reference
+from addon.core import compare, frustum, presets, reference
 from addon.core.camera import Camera
 from addon.core.singular import points_at_infinity, singular_points
 from addon.shadergen import generator
@@ -83,3 +83,18 @@ def test_every_preset_draws_like_the_reference_from_three_directions(gl_renderer
         _, depth, _ = gl_renderer.render(s, cam, generator.make_key(s.degree))
         verdict, ok = judged(name, depth, cam)
         assert ok, (cam.eye, str(verdict))
+
+
+HIGH = [name for name in ALL if presets.get(name).degree >= frustum.HIGH_DEGREE]
+
+
+@pytest.mark.parametrize("name", HIGH)
+def test_the_volumes_form_draws_presets_of_high_degree_like_the_reference(gl_renderer, name):
+    """From frustum.HIGH_DEGREE view rays read the frustum form, but shadow rays, transparency
+    layers and the `aa` effect's samples still read the volume's form (its blossom, the fan, the
+    inner ball): drawn with it alone (FRUSTUM=0) from the preset's own camera, the same verdict."""
+    s = presets.get(name).surface()
+    cam = next(iter(preset_views(presets.get(name))))
+    _, depth, _ = gl_renderer.render(s, cam, generator.make_key(s.degree, FRUSTUM=frustum.NEVER))
+    verdict, ok = judged(name, depth, cam)
+    assert ok, str(verdict)

@@ -28,8 +28,8 @@ def judged(renderer, d, root_finder):
 @pytest.mark.parametrize("degree", range(1, MAX_DEGREE + 1))
 def test_default_finder_draws_a_product_of_d_planes_in_depth(gl_renderer, degree):
     """compare.judge: <= 0.5% of the entering rays wrong (hit/miss or 1e-3 R off), p99 within
-    1e-3 R. From degree 10 this needs the frustum form (frustum.HIGH_DEGREE): the volume's own
-    form put 1-4% of these rays off at degrees 10-12; from degree 19 double precision
+    1e-3 R. From degree 10 this needs the frustum form (the default from frustum.HIGH_DEGREE):
+    the volume's own form put 1-4% of these rays off at degrees 10-12; from degree 19 double precision
     (generator.DOUBLE_FROM_DEGREE, the test below)."""
     verdict = judged(gl_renderer, degree, None)
     assert verdict.common > 10 and verdict.passes(), str(verdict)

@@ -1,13 +1,16 @@
-/* The frustum form (addon/core/frustum.py): the surface in tensor Bernstein form over boxes of
- * the view frustum — a screen tile times a depth slab — computed in float64 once per view and
- * each scaled to its own coefficients. A view ray's univariate coefficients in a box are
- *   c_k = sum_ij b_kij B_i(u) B_j(v)                           (frustum.py, eq. 1)
- * with (u, v) the pixel's place in its tile: (d + 1)^3 multiply-adds, no blossom. Boxes of one
- * sign are skipped unread. The texture frustum_coef holds the table of boxes, then the boxes
- * (uniforms.frustum_texels): texel (i (d + 1) + j, box row + m) holds b_kij, k = 4m .. 4m + 3. */
+/* The frustum form (addon/core/frustum.py): the surface in Bernstein form over strips of the
+ * view frustum — one pixel column, a row of the screen rectangle, a depth slab — computed in
+ * float64 once per view and each scaled to its own coefficients. A view ray's univariate
+ * coefficients in its strip are
+ *   c_k = sum_j a_kj B_j(v)                                    (frustum.py, eq. 2)
+ * with v the pixel's place in its row: (d + 1)^2 multiply-adds (the sum over the column's u
+ * was done on the CPU), no blossom. Strips of one sign are skipped unread. The texture
+ * frustum_coef is read as one line of texels, FRUSTUM_TEXTURE_WIDTH a row
+ * (uniforms.frustum_texels): the strips' table, then the strips, texel
+ * base + (strip (d + 1) + j) K4 + m holding a_kj, k = 4m .. 4m + 3. */
 
 #define FRUSTUM_K4 ((DEGREE + 4) / 4)
-#define EMPTY_NEGATIVE -2 /* a table entry: the box's coefficients are all negative (frustum.py) */
+#define EMPTY_NEGATIVE -2 /* a table entry: the strip's coefficients are all negative (frustum.py) */
 
 /* B_i^d(s) = C(d, i) s^i (1 - s)^(d - i), i = 0 .. d: products of non-negative numbers. The
  * loops here run to the uniform block's degree, not the constant DEGREE, so that the compiler
@@ -29,26 +32,9 @@ void bernstein_basis(float s, out float b[DEGREE + 1])
   }
 }
 
-void frustum_coefficients(int row, float bu[DEGREE + 1], float bv[DEGREE + 1], out float c[DEGREE + 1])
+vec4 frustum_texel(int n)
 {
-  vec4 acc[FRUSTUM_K4];
-  for (int m = 0; m < FRUSTUM_K4; m++) {
-    acc[m] = vec4(0.0);
-  }
-  /* One flat loop over (i, j) with a uniform bound: nested loops bounded by the arrays' size
-   * are unrolled by the compiler (14 s to compile at degree 12 on llvmpipe, against 2 s). */
-  int width = surface_degree() + 1;
-  for (int n = 0; n < width * width; n++) {
-    int i = n / width;
-    float w = bu[i] * bv[n - i * width];
-    ivec2 texel = ivec2(i * (DEGREE + 1) + n - i * width, row);
-    for (int m = 0; m < FRUSTUM_K4; m++) {
-      acc[m] += w * texelFetch(frustum_coef, texel + ivec2(0, m), 0);
-    }
-  }
-  for (int k = 0; k <= DEGREE; k++) {
-    c[k] = acc[k / 4][k % 4];
-  }
+  return texelFetch(frustum_coef, ivec2(n % FRUSTUM_TEXTURE_WIDTH, n / FRUSTUM_TEXTURE_WIDTH), 0);
 }
 
 /* c (on [0, 1]) restricted to [lo, hi] by two de Casteljau splits. */
@@ -71,19 +57,19 @@ float frustum_depth(int s)
   return surf.frustum_depth[s / 4][s % 4];
 }
 
-/* Table entry n: the box's index, or -1 / -2 where its coefficients are all positive / negative. */
+/* Table entry n: the strip's index, or -1 / -2 where its coefficients are all positive / negative. */
 int frustum_entry(int n)
 {
-  int texel = n / 4;
-  int width = (DEGREE + 1) * (DEGREE + 1);
-  return int(texelFetch(frustum_coef, ivec2(texel % width, texel / width), 0)[n % 4]);
+  return int(frustum_texel(n / 4)[n % 4]);
 }
 
-/* What a view ray needs of the form: its tile, and the Bernstein bases at its place in it. */
+/* What a view ray needs of the form: its column and row, and the Bernstein basis at its
+ * place v in the row; centred: the ray passes through its pixel column's centre, whose u the
+ * strips hold (rays off the centres, and columns outside the rectangle, read the volume's form). */
 struct FrustumPixel {
-  ivec2 tile;
-  int tiles;
-  float bu[DEGREE + 1];
+  bool centred;
+  int column;
+  int row;
   float bv[DEGREE + 1];
 };
 
@@ -91,12 +77,14 @@ FrustumPixel frustum_pixel(Ray ray)
 {
   FrustumPixel px;
   vec4 rect = surf.frustum_rect;
-  px.tiles = int(surf.frustum_info.y + 0.5);
-  vec2 uv = clamp((ray.ndc - rect.xy) / (rect.zw - rect.xy), 0.0, 1.0) * float(px.tiles);
-  px.tile = min(ivec2(uv), ivec2(px.tiles - 1));
-  uv -= vec2(px.tile);
-  bernstein_basis(uv.x, px.bu);
-  bernstein_basis(uv.y, px.bv);
+  float x = ((ray.ndc.x + 1.0) * surf.frustum_grid.x - 1.0) * 0.5; /* the pixel column, from 0 */
+  float column = floor(x + 0.5);
+  px.column = int(column) - int(surf.frustum_info.w + 0.5);
+  px.centred = abs(x - column) < 0.01 && px.column >= 0 && px.column < int(surf.frustum_info.z + 0.5);
+  int rows = int(surf.frustum_info.y + 0.5);
+  float v = clamp((ray.ndc.y - rect.y) / (rect.w - rect.y), 0.0, 1.0) * float(rows);
+  px.row = min(int(v), rows - 1);
+  bernstein_basis(v - float(px.row), px.bv);
   return px;
 }
 
@@ -123,16 +111,33 @@ bool frustum_span(Ray ray, int s, float t0, float t1, out float a, out float b, 
   return b > a;
 }
 
-/* The box of slab s that the pixel's ray crosses: its index, or -1 / -2 (one sign: no root). */
-int frustum_box(FrustumPixel px, int s)
+/* The strip of slab s that the pixel's ray crosses: its index, or -1 / -2 (one sign: no root). */
+int frustum_strip(FrustumPixel px, int s)
 {
-  return frustum_entry((s * px.tiles + px.tile.y) * px.tiles + px.tile.x);
+  int rows = int(surf.frustum_info.y + 0.5);
+  int columns = int(surf.frustum_info.z + 0.5);
+  return frustum_entry((s * columns + px.column) * rows + px.row);
 }
 
-/* The ray's univariate Bernstein coefficients c on [lo, hi] of a stored box's tau. */
-void frustum_box_coefficients(FrustumPixel px, int box, float lo, float hi, out float c[DEGREE + 1])
+/* The ray's univariate Bernstein coefficients c on [lo, hi] of a stored strip's tau (eq. 2).
+ * One flat loop with a uniform bound (nested loops bounded by the arrays' size are unrolled by
+ * the compiler: slow to compile at high degree on llvmpipe). */
+void frustum_strip_coefficients(FrustumPixel px, int strip, float lo, float hi, out float c[DEGREE + 1])
 {
-  int first_box_row = int(surf.frustum_info.z + 0.5);
-  frustum_coefficients(first_box_row + box * FRUSTUM_K4, px.bu, px.bv, c);
+  vec4 acc[FRUSTUM_K4];
+  for (int m = 0; m < FRUSTUM_K4; m++) {
+    acc[m] = vec4(0.0);
+  }
+  int first = int(surf.frustum_grid.y + 0.5) + strip * (DEGREE + 1) * FRUSTUM_K4;
+  int width = surface_degree() + 1;
+  for (int j = 0; j < width; j++) {
+    float w = px.bv[j];
+    for (int m = 0; m < FRUSTUM_K4; m++) {
+      acc[m] += w * frustum_texel(first + j * FRUSTUM_K4 + m);
+    }
+  }
+  for (int k = 0; k <= DEGREE; k++) {
+    c[k] = acc[k / 4][k % 4];
+  }
   restrict_bernstein(c, lo, hi);
 }

@@ -33,7 +33,9 @@ struct SurfaceData {
   vec4 light_color[MAX_SCENE_LIGHTS];     /* rgb: colour times energy (W, or W/m^2 for a sun), w: spot cos(half angle) */
   vec4 light_direction[MAX_SCENE_LIGHTS]; /* spot direction (world) */
   vec4 frustum_rect;  /* the frustum form's screen rectangle in NDC: x0, y0, x1, y1 (frustum.glsl) */
-  vec4 frustum_info;  /* x: depth slabs in use, y: tiles across, z: rows of the box table */
+  vec4 frustum_info;  /* x: depth slabs in use, y: rows of the rectangle, z: its pixel columns,
+                       * w: the first of them (frustum.glsl) */
+  vec4 frustum_grid;  /* x: the viewport's width in pixels, y: the first strip's texel */
   vec4 frustum_depth[(FRUSTUM_SLABS + 4) / 4]; /* the slabs' bounds in view depth */
   mat4 bary_from_q[TETRAHEDRA]; /* barycentric coordinates on each domain tetrahedron */
   vec4 block_info[TETRAHEDRA];  /* x: 1 if the block's coefficients change sign, y: their sign */

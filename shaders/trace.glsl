@@ -19,12 +19,11 @@ bool piece_can_vanish(int block, float a, float b)
  * the frustum form, and the other domain's code with it — paid for a whole search
  * (bench/performance.md). */
 
-/* The first root along a view ray from the frustum form's boxes, slab by slab; f_entry: f's
+/* The first root along a view ray from the frustum form's strips, slab by slab; f_entry: f's
  * sign where the ray enters. */
 #if FRUSTUM
-bool frustum_first_hit(Ray ray, float t0, float t1, out float t_hit, out float f_entry)
+bool frustum_first_hit(Ray ray, FrustumPixel px, float t0, float t1, out float t_hit, out float f_entry)
 {
-  FrustumPixel px = frustum_pixel(ray);
   int slabs = frustum_slabs();
   int entry_slab = -1;
   f_entry = 1.0;
@@ -34,28 +33,28 @@ bool frustum_first_hit(Ray ray, float t0, float t1, out float t_hit, out float f
     float b;
     float lo;
     float hi;
-    int box = -1;
+    int strip = -1;
     for (; s < slabs; s++) {
       if (frustum_depth(s) * ray.depth_scale >= t1) {
         s = slabs; /* past the segment */
         break;
       }
       if (frustum_span(ray, s, t0, t1, a, b, lo, hi)) {
-        box = frustum_box(px, s);
+        strip = frustum_strip(px, s);
         if (entry_slab < 0) {
           entry_slab = s;
-          f_entry = box == EMPTY_NEGATIVE ? -1.0 : 1.0;
+          f_entry = strip == EMPTY_NEGATIVE ? -1.0 : 1.0;
         }
-        if (box >= 0) {
+        if (strip >= 0) {
           break;
         }
       }
     }
-    if (box < 0) {
+    if (strip < 0) {
       return false;
     }
     float c[DEGREE + 1];
-    frustum_box_coefficients(px, box, lo, hi, c);
+    frustum_strip_coefficients(px, strip, lo, hi, c);
     if (s == entry_slab) {
       f_entry = c[0];
     }
@@ -135,7 +134,10 @@ bool first_hit_entry(Ray ray, out float t_hit, out float f_entry, out float t_en
   t_entry = t0;
 #if FRUSTUM
   if (ray.depth_scale > 0.0 && surf.frustum_info.x > 0.5) {
-    return frustum_first_hit(ray, t0, t1, t_hit, f_entry);
+    FrustumPixel px = frustum_pixel(ray);
+    if (px.centred) {
+      return frustum_first_hit(ray, px, t0, t1, t_hit, f_entry);
+    }
   }
 #endif
   return volume_first_hit(ray, t0, t1, t_hit, f_entry);

@@ -294,13 +294,14 @@ def low_texture(ident, texels):
     return held[1]
 
 
-def block_data(surface, key, props, object_matrix, view, projection, output_distance=False, lighting=None,
-               layer_alpha=None, selection=None):  # fmt: skip
+def block_data(surface, key, props, object_matrix, view, projection, width, output_distance=False,
+               lighting=None, layer_alpha=None, selection=None):  # fmt: skip
     """The uniform block (float64: the double path's residuals come from it) and this view's
-    frustum form (None where the shader reads none)."""
+    frustum form (None where the shader reads none), for a viewport width pixels wide."""
     world_from_q = _matrix(object_matrix) @ np.diag([surface.radius] * 3 + [1.0])
     view, projection = _matrix(view), _matrix(projection)
-    form = uniforms.view_frustum_form(surface, world_from_q, view, projection, generator.frustum_mode(key))
+    mode = generator.frustum_mode(key)
+    form = uniforms.view_frustum_form(surface, world_from_q, view, projection, mode, width)
     data = uniforms.pack(
         surface,
         generator.domain_of(key),
@@ -336,9 +337,10 @@ def draw_surface(ident, surface, props, object_matrix, view, projection, effect_
 
     st = state()
     (shader, batch), key = _program(props, surface.degree, effect_set)
+    width = gpu.state.viewport_get()[2]  # the frustum form's pixel columns
     exact, form = block_data(
-        surface, key, props, object_matrix, view, projection, output_distance, lighting, layer_alpha,
-        selection,
+        surface, key, props, object_matrix, view, projection, width, output_distance, lighting,
+        layer_alpha, selection,
     )  # fmt: skip
     data = exact.astype(np.float32)
     st.seen[ident] = st.draws

@@ -12,18 +12,24 @@ times a slab of depths — it is a tensor Bernstein polynomial of degree (d, d, 
 
     g = sum_{k,i,j} b_kij B_k(tau) B_i(u) B_j(v),   u, v, tau in [0, 1] across the box   (1)
 
-and a pixel's univariate Bernstein coefficients along its ray are c_k = sum_ij b_kij B_i(u) B_j(v):
-(d + 1)^3 multiply-adds, with no blossom. The boxes are computed here in float64 once per view,
-each scaled to its own largest coefficient, so float32 keeps the digits of the part of the
-surface in that box: a close-up of a node is a box a close-up wide.
+Every pixel column of the viewport has one u, so the sum over i is done here, once per view,
+for each column (the paper's precomputed matrix products):
+
+    a_kj(column) = sum_i b_kij B_i(u_column),   c_k = sum_j a_kj B_j(v)                   (2)
+
+and a pixel's univariate Bernstein coefficients along its ray cost (d + 1)^2 multiply-adds,
+not (d + 1)^3. The slab's rectangle is cut into rows, and a strip — one column, one row, one
+slab — keeps its (d + 1)^2 coefficients a_kj in Bernstein form over the row's v, computed in
+float64 and scaled to its own largest coefficient, so float32 keeps the digits of the part of
+the surface in that strip: a close-up of a node is a strip a close-up wide.
 
 The depth range is cut into slabs — geometric in perspective (even where far / near is below
 EVEN_RATIO), even in orthographic views — as many as make a slab about as deep as the view is
-wide there (slab_count): a box's coefficients are then of the size of f across what the box
+wide there (slab_count): a strip's coefficients are then of the size of f across what it
 shows, whether the view is a close-up inside the volume or a narrow field of view from outside.
-The screen rectangle is cut into tiles; a box is a tile times a slab, its coefficients found
-from the slab's by subdivision (exact in float64). A box whose coefficients have one sign holds
-no zero of f (the hull property): it is not stored, and the shader skips it without reading any.
+A strip whose coefficients have one sign holds no zero of f (the hull property): it is not
+stored, and the shader skips it without reading any. Rays off the pixel centres (the `aa`
+effect's) read the volume's form instead.
 """
 
 import math
@@ -34,30 +40,37 @@ import numpy as np
 from .polynomial import evaluate
 
 NEVER, WHEN_ZOOMED, ALWAYS = 0, 1, 2  # when a view uses the frustum form (the FRUSTUM setting)
-HIGH_DEGREE = 10  # from here on WHEN_ZOOMED uses the form in every view (wanted)
+HIGH_DEGREE = 7  # from here on WHEN_ZOOMED uses the form in every view (wanted)
 MIN_SLABS, MAX_SLABS = 6, 64  # depth slabs per view (slab_count)
-MAX_TILES = 16  # the screen rectangle is cut into at most MAX_TILES x MAX_TILES
-BOX_BUDGET = 200_000  # float64 box coefficients computed per view (1.6 MB): sets the tiles
+MAX_ROWS = 16  # the screen rectangle is cut into at most MAX_ROWS rows
+STRIP_BUDGET = 1_000_000  # float64 strip coefficients computed per view (8 MB): sets the rows
 EVEN_RATIO = 1.5  # far / near below which perspective slabs are cut evenly, not geometrically
 
 
 @dataclass(frozen=True)
 class FrustumForm:
-    """rect: (x0, y0, x1, y1) in NDC; depths: the S + 1 slab bounds in view depth; table:
-    (S, T, T) int, box (slab, tile row y, tile column x) -> its index in blocks, or -1 / -2
-    where its coefficients are all positive / all negative (no root: not stored); blocks:
-    (N, d + 1, d + 1, d + 1) float64 b[n, k, i, j] of (1) over the box, each scaled to
-    max |b| = 1."""
+    """rect: (x0, y0, x1, y1) in NDC; depths: the S + 1 slab bounds in view depth; width: the
+    viewport's pixel columns, of which columns first .. first + C - 1 have their centres in the
+    rectangle; table: (S, C, R) int, strip (slab, column, row) -> its index in strips, or -1 /
+    -2 where its coefficients are all positive / all negative (no root: not stored); strips:
+    (N, d + 1, d + 1) float64 a[n, j, k] of (2) over the strip (j: v's index, k: tau's), each
+    scaled to max |a| = 1."""
 
     perspective: bool
     rect: tuple
     depths: np.ndarray
+    width: int
+    first: int
     table: np.ndarray
-    blocks: np.ndarray
+    strips: np.ndarray
 
     @property
-    def tiles(self):
+    def columns(self):
         return self.table.shape[1]
+
+    @property
+    def rows(self):
+        return self.table.shape[2]
 
 
 EMPTY_POSITIVE, EMPTY_NEGATIVE = -1, -2
@@ -136,7 +149,7 @@ def depth_range(view_from_q, projection, clip):
     return (lo, hi) if hi > lo else None
 
 
-def slab_count(span, rect, projection, degree):
+def slab_count(span, rect, projection, degree, columns):
     """Slabs about as deep as the view is wide across the rectangle, MIN_SLABS to MAX_SLABS:
     geometric slabs of ratio 1 + w (w: the rectangle's width per unit depth) in perspective,
     even slabs of the rectangle's width in orthographic views."""
@@ -147,7 +160,7 @@ def slab_count(span, rect, projection, degree):
         wanted = math.log(hi / lo) / math.log1p(width) if lo > 0 else MAX_SLABS
     else:
         wanted = (hi - lo) / width
-    most = max(MIN_SLABS, min(MAX_SLABS, BOX_BUDGET // (4 * (degree + 1) ** 3)))  # >= 2 x 2 tiles
+    most = max(MIN_SLABS, min(MAX_SLABS, STRIP_BUDGET // (columns * (degree + 1) ** 2)))  # >= 1 row
     return int(np.clip(math.ceil(wanted), MIN_SLABS, most))
 
 
@@ -209,8 +222,9 @@ def wanted(mode, q_from_view, projection, degree):
     runs out of float32's digits — from degree 10 it picks wrong roots among close sheets
     (products of 10-12 random planes: up to 1%, 3% and 4% of the rays 1e-3 R or more off, none
     with this form; concentric spheres, degree 14: 26% of the hits) and a close-up spends them on
-    parts out of view — while an overview of a lower degree is drawn faster from the volume's
-    form on a CPU rasterizer (bench/closeup.md)."""
+    parts out of view — and from degree 7 the form's (d + 1)^2 a pixel draws faster than the
+    volume's blossom (Labs' septic, Endrass' octic: 0.65-0.8 of its frame time, llvmpipe); an
+    overview of a lower degree is drawn as fast from the volume's form."""
     if mode == ALWAYS:
         return True
     if mode != WHEN_ZOOMED:
@@ -222,26 +236,41 @@ def wanted(mode, q_from_view, projection, degree):
     return rect == (-1.0, -1.0, 1.0, 1.0)
 
 
-def tile_count(degree, slabs):
-    """Tiles across the rectangle: as many as the budget allows, 2 to MAX_TILES."""
-    return int(np.clip(math.isqrt(BOX_BUDGET // (slabs * (degree + 1) ** 3)), 2, MAX_TILES))
+def pixel_columns(rect, width):
+    """(first, count): the viewport's pixel columns whose centres, x = (2 c + 1) / width - 1 in
+    NDC, lie in the rectangle."""
+    first = math.ceil(((rect[0] + 1) * width - 1) / 2)
+    last = math.floor(((rect[2] + 1) * width - 1) / 2)
+    first, last = max(first, 0), min(last, width - 1)
+    return first, max(last - first + 1, 0)
 
 
-def _subdivide(per_slab, tiles):
-    """Every box, (S, T, T, k, a, b) contiguous: tile column x subdivides u (index i), row y
-    subdivides v (index j); two matrix products (one copy into box order: faster to reduce)."""
+def column_u(rect, width, first, count):
+    """u of (1) at the centres of the columns first .. first + count - 1."""
+    x = (2 * (first + np.arange(count)) + 1) / width - 1
+    return np.clip((x - rect[0]) / (rect[2] - rect[0]), 0.0, 1.0)
+
+
+def row_count(degree, slabs, columns):
+    """Rows across the rectangle: as many as the budget allows, 1 to MAX_ROWS."""
+    return int(np.clip(STRIP_BUDGET // (slabs * columns * (degree + 1) ** 2), 1, MAX_ROWS))
+
+
+def _strips(per_slab, u, rows):
+    """Every strip, (S, C, R, b, k) contiguous: each row's part of v by subdivision, then (2)
+    at the columns' u, one matrix product per slab whose result is in the order stored (tiny
+    batched products and copies into another order took most of the time)."""
     slabs, n = per_slab.shape[0], per_slab.shape[1]
-    cuts = np.arange(tiles + 1) / tiles
+    cuts = np.arange(rows + 1) / rows
     sub = np.concatenate([subdivision_matrix(n - 1, a, b) for a, b in zip(cuts[:-1], cuts[1:], strict=True)])
-    in_u = sub @ per_slab.transpose(0, 2, 1, 3).reshape(slabs, n, n * n)  # s, (x a), (k j)
-    in_uv = in_u.reshape(slabs, tiles * n * n, n) @ sub.T  # s, (x a k), (y b)
-    boxes = in_uv.reshape(slabs, tiles, n, n, tiles, n).transpose(0, 4, 1, 3, 2, 5)
-    return np.ascontiguousarray(boxes)
+    by_row = per_slab @ sub.T  # s, k, i, (r b)
+    by_i = by_row.reshape(slabs, n, n, rows * n).transpose(0, 2, 3, 1).reshape(slabs, n, -1)  # s, i, (r b k)
+    return (_bernstein_matrix(n - 1, u) @ by_i).reshape(slabs, len(u), rows, n, n)
 
 
-def frustum_form(monomials, q_from_view, projection, clip, slabs=None, tiles=None):
-    """The frustum form of f (monomials in q) for one view, or None when the volume is out of
-    view. q_from_view: 4x4 from view space to q."""
+def frustum_form(monomials, q_from_view, projection, clip, width, slabs=None, rows=None):
+    """The frustum form of f (monomials in q) for one view drawn width pixel columns wide, or
+    None when the volume is out of view. q_from_view: 4x4 from view space to q."""
     q_from_view = np.asarray(q_from_view, float)
     view_from_q = np.linalg.inv(q_from_view)
     span = depth_range(view_from_q, projection, clip)
@@ -250,41 +279,49 @@ def frustum_form(monomials, q_from_view, projection, clip, slabs=None, tiles=Non
     rect = screen_rect(view_from_q, projection, clip_depths(projection)[0])
     if not (rect[2] > rect[0] and rect[3] > rect[1]):
         return None
+    first, columns = pixel_columns(rect, int(width))
+    if columns == 0:
+        return None
     perspective = is_perspective(projection)
     d = monomials.shape[0] - 1
-    slabs = slabs or slab_count(span, rect, projection, d)
+    slabs = slabs or slab_count(span, rect, projection, d, columns)
     depths = slab_depths(*span, perspective, slabs)
     per_slab = _slab_blocks(monomials, q_from_view, projection, rect, depths)
-    tiles = tiles or tile_count(d, slabs)
-    flat = _subdivide(per_slab, tiles).reshape(slabs * tiles * tiles, -1)
+    rows = rows or row_count(d, slabs, columns)
+    flat = _strips(per_slab, column_u(rect, width, first, columns), rows).reshape(slabs * columns * rows, -1)
     lo, hi = flat.min(axis=1), flat.max(axis=1)
     stored = (lo <= 0) & (hi >= 0)
     table = np.where(hi < 0, EMPTY_NEGATIVE, EMPTY_POSITIVE)
     table[stored] = np.arange(np.count_nonzero(stored))
     peak = np.maximum(hi[stored], -lo[stored])
-    blocks = flat[stored] / np.where(peak > 0, peak, 1.0)[:, None]
-    table = table.reshape(slabs, tiles, tiles)
-    return FrustumForm(perspective, rect, depths, table, blocks.reshape(-1, d + 1, d + 1, d + 1))
+    strips = flat[stored] / np.where(peak > 0, peak, 1.0)[:, None]
+    table = table.reshape(slabs, columns, rows)
+    return FrustumForm(perspective, rect, depths, int(width), first, table, strips.reshape(-1, d + 1, d + 1))
 
 
-def box_of(form, slab, x, y):
-    """(block index or EMPTY_*, local u, local v) of NDC (x, y) in a slab, as frustum.glsl finds it."""
+def strip_of(form, slab, column, y):
+    """(strip index or EMPTY_*, local v) of pixel column `column` at NDC y in a slab, as
+    frustum.glsl finds it; None for a column outside the rectangle."""
     x0, y0, x1, y1 = form.rect
-    n = form.tiles
-    u = np.clip((x - x0) / (x1 - x0), 0, 1) * n
-    v = np.clip((y - y0) / (y1 - y0), 0, 1) * n
-    tx, ty = min(int(u), n - 1), min(int(v), n - 1)
-    return int(form.table[slab, ty, tx]), u - tx, v - ty
+    local = column - form.first
+    if not 0 <= local < form.columns:
+        return None
+    v = np.clip((y - y0) / (y1 - y0), 0, 1) * form.rows
+    row = min(int(v), form.rows - 1)
+    return int(form.table[slab, local, row]), v - row
 
 
-def ray_coefficients(form, slab, x, y):
-    """The univariate Bernstein coefficients (in the slab's tau) of the ray through NDC (x, y),
-    scaled as its box is; None where the box holds no root. What the shader computes, in
-    float64 (tests)."""
-    index, u, v = box_of(form, slab, x, y)
+def column_ndc(form, column):
+    """NDC x of a pixel column's centre."""
+    return (2 * column + 1) / form.width - 1
+
+
+def ray_coefficients(form, slab, column, y):
+    """The univariate Bernstein coefficients (in the slab's tau) of the ray through pixel
+    column `column` at NDC y, scaled as its strip is; None where the strip holds no root. What
+    the shader computes, in float64 (tests)."""
+    index, v = strip_of(form, slab, column, y)
     if index < 0:
         return None
-    d = form.blocks.shape[1] - 1
-    bu = _bernstein_matrix(d, [u])[0]
-    bv = _bernstein_matrix(d, [v])[0]
-    return np.einsum("kij,i,j->k", form.blocks[index], bu, bv)
+    d = form.strips.shape[1] - 1
+    return _bernstein_matrix(d, [v])[0] @ form.strips[index]

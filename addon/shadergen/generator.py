@@ -28,6 +28,8 @@ UNROLL_MAX_DEGREE = 6
 # concentric spheres, float32 puts 2-44% of the rays on a wrong sheet from degree 19 whatever the
 # domain, double none (blender_tests/test_high_degree.py; cost in bench/performance.md).
 DOUBLE_FROM_DEGREE = 19
+# Texels a row of the frustum form's texture (uniforms.frustum_texels), read as one line.
+FRUSTUM_TEXTURE_WIDTH = 1024
 
 
 class GenerationError(ValueError):
@@ -265,7 +267,7 @@ def fragment_source(key):
 
 UNIFORM_BLOCK_LIMIT = 65536  # bytes: what OpenGL drivers, Vulkan and Metal GPUs commonly allow
 # SurfaceData before its per-tetrahedron arrays (surface_data.glsl): 47 vec4 and the frustum's
-BLOCK_FIXED_BYTES = 16 * (47 + 2 + (frustum.MAX_SLABS + 4) // 4)
+BLOCK_FIXED_BYTES = 16 * (47 + 3 + (frustum.MAX_SLABS + 4) // 4)
 
 
 def block_bytes(degree, slots):
@@ -301,6 +303,7 @@ def surface_data_typedef(degree, domain):
             _define("TETRAHEDRA", tetrahedron_count(domain, degree)),
             _define("MAX_SCENE_LIGHTS", MAX_SCENE_LIGHTS),
             _define("FRUSTUM_SLABS", frustum.MAX_SLABS),
+            _define("FRUSTUM_TEXTURE_WIDTH", FRUSTUM_TEXTURE_WIDTH),
             read_shader("surface_data.glsl"),
         ]
     )

@@ -5,7 +5,7 @@ import numpy as np
 from ..core import fan, frustum, inner
 from ..core.bernstein import barycentric_matrix, multinomials
 from ..core.surface import packed_coefficients
-from .generator import coefficient_count, domain_of, has_inner_slot, tetrahedron_count
+from .generator import FRUSTUM_TEXTURE_WIDTH, coefficient_count, domain_of, has_inner_slot, tetrahedron_count
 
 DEFAULT_FRONT = (0.95, 0.62, 0.18, 1.0)
 DEFAULT_BACK = (0.25, 0.45, 0.85, 1.0)
@@ -184,59 +184,58 @@ def low_texels(exact_block, key):
 FRUSTUM_CACHE = 4  # views whose frustum forms a surface keeps
 
 
-def view_frustum_form(surface, world_from_q, view_matrix, projection_matrix, mode):
-    """The frustum form (core/frustum.py) of the surface for this view, or None where the view
-    does without it (frustum.wanted: mode NEVER, or an overview) or the volume is out of view;
-    the last FRUSTUM_CACHE views' are kept (a still view redraws without work)."""
+def view_frustum_form(surface, world_from_q, view_matrix, projection_matrix, mode, width):
+    """The frustum form (core/frustum.py) of the surface for this view, drawn width pixels wide,
+    or None where the view does without it (frustum.wanted: mode NEVER, or an overview) or the
+    volume is out of view; the last FRUSTUM_CACHE views' are kept (a still view redraws without
+    work)."""
     q_from_view = np.linalg.inv(np.asarray(view_matrix, float) @ np.asarray(world_from_q, float))
     projection = np.asarray(projection_matrix, float)
     if not frustum.wanted(mode, q_from_view, projection, surface.degree):
         return None
-    key = (q_from_view.tobytes(), projection.tobytes())
+    key = (q_from_view.tobytes(), projection.tobytes(), int(width))
     cache = surface.memo("frustum forms", dict)
     if key not in cache:
         if len(cache) >= FRUSTUM_CACHE:
             cache.pop(next(iter(cache)))
         cache[key] = frustum.frustum_form(
-            surface.normalized_monomials(), q_from_view, projection, surface.clip
+            surface.normalized_monomials(), q_from_view, projection, surface.clip, int(width)
         )
     return cache[key]
 
 
 def _frustum_part(form):
-    """frustum_rect, frustum_info, frustum_depth[] (surface_data.glsl); zeros without a form."""
+    """frustum_rect, frustum_info, frustum_grid, frustum_depth[] (surface_data.glsl); zeros
+    without a form."""
     depths = np.zeros(4 * ((frustum.MAX_SLABS + 4) // 4))
     if form is None:
-        return np.zeros(8 + len(depths))
+        return np.zeros(12 + len(depths))
     slabs = len(form.depths) - 1
     depths[: slabs + 1] = form.depths
-    info = [slabs, form.tiles, _table_rows(form), 0.0]
-    return np.concatenate([np.array(form.rect), info, depths])
+    info = [slabs, form.rows, form.columns, form.first]
+    grid = [form.width, _table_texels(form), 0.0, 0.0]
+    return np.concatenate([np.array(form.rect), info, grid, depths])
 
 
-def _table_rows(form):
-    width = (form.blocks.shape[1]) ** 2
-    return -(-form.table.size // (4 * width))
+def _table_texels(form):
+    return -(-form.table.size // 4)
 
 
 def frustum_texels(form, degree):
-    """The texture frustum.glsl reads, (rows, (d + 1)^2, 4) float32. First the table: entry n =
-    (slab T + tile row) T + tile column at texel n / 4 (row-major), channel n % 4: a box's index,
-    or -1 / -2 for a box of one sign. Then the boxes: texel (i (d + 1) + j, table rows + box K4
-    + m) holds b[box, 4m .. 4m + 3, i, j]. One texel of zeros without a form."""
+    """The texture frustum.glsl reads, (rows, FRUSTUM_TEXTURE_WIDTH, 4) float32, as one line of
+    texels. First the table: entry n = (slab C + column) R + row at texel n / 4, channel n % 4:
+    a strip's index, or -1 / -2 for a strip of one sign. Then the strips: texel table texels +
+    (strip (d + 1) + j) K4 + m holds a[strip, j, 4m .. 4m + 3]. One row of zeros without a form."""
     if form is None:
-        return np.zeros((1, 1, 4), np.float32)
-    d1 = degree + 1
-    width, k4 = d1 * d1, (degree + 4) // 4
-    table = np.zeros(_table_rows(form) * width * 4)
-    table[: form.table.size] = form.table.reshape(-1)
-    count = form.blocks.shape[0]
-    padded = np.zeros((count, 4 * k4, d1, d1))
-    padded[:, :d1] = form.blocks
-    # (N, m, c, (i, j)) -> rows (N, m), columns (i, j), channel c
-    boxes = padded.reshape(count, k4, 4, width).transpose(0, 1, 3, 2).reshape(count * k4, width, 4)
-    texels = np.concatenate([table.reshape(-1, width, 4), boxes])
-    return np.ascontiguousarray(texels, dtype=np.float32)
+        return np.zeros((1, FRUSTUM_TEXTURE_WIDTH, 4), np.float32)
+    d1, k4 = degree + 1, (degree + 4) // 4
+    start = _table_texels(form) * 4
+    count = form.strips.shape[0]
+    end = start + count * d1 * k4 * 4
+    line = np.zeros(-(-end // (4 * FRUSTUM_TEXTURE_WIDTH)) * 4 * FRUSTUM_TEXTURE_WIDTH, np.float32)
+    line[: form.table.size] = form.table.reshape(-1)
+    line[start:end].reshape(count, d1, 4 * k4)[..., :d1] = form.strips  # k padded to 4 K4
+    return line.reshape(-1, FRUSTUM_TEXTURE_WIDTH, 4)
 
 
 def _domain_part(surface, active, slots, weighted):

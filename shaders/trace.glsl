@@ -6,6 +6,13 @@ int piece_block(Ray ray, int route, float a, float b)
   return route_block(route, ray.start + (0.5 * (a + b)) * ray.dir);
 }
 
+/* The univariate Bernstein coefficients c of f along the piece [a, b] in its block. */
+void piece_coefficients(Ray ray, int block, float a, float b, out REAL c[DEGREE + 1])
+{
+  ray_coefficients(block, barycentric(block, ray.start + a * ray.dir), barycentric(block, ray.start + b * ray.dir),
+                   c);
+}
+
 /* False when the piece is empty or its block's coefficients have one sign (f cannot vanish
  * there: skipped unread). */
 bool piece_can_vanish(int block, float a, float b)
@@ -101,8 +108,7 @@ bool volume_first_hit(Ray ray, float t0, float t1, out float t_hit, out float f_
       return false;
     }
     REAL c[DEGREE + 1];
-    ray_coefficients(block, barycentric(block, ray.start + a * ray.dir), barycentric(block, ray.start + b * ray.dir),
-                     c);
+    piece_coefficients(ray, block, a, b, c);
     if (a == t0) {
       f_entry = float(c[0]);
     }

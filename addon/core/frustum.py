@@ -311,17 +311,13 @@ def strip_of(form, slab, column, y):
     return int(form.table[slab, local, row]), v - row
 
 
-def column_ndc(form, column):
-    """NDC x of a pixel column's centre."""
-    return (2 * column + 1) / form.width - 1
-
-
 def ray_coefficients(form, slab, column, y):
     """The univariate Bernstein coefficients (in the slab's tau) of the ray through pixel
     column `column` at NDC y, scaled as its strip is; None where the strip holds no root. What
-    the shader computes, in float64 (tests)."""
-    index, v = strip_of(form, slab, column, y)
-    if index < 0:
+    the shader computes, in float64 (tests). None too for a column outside the rectangle."""
+    found = strip_of(form, slab, column, y)
+    if found is None or found[0] < 0:
         return None
+    index, v = found
     d = form.strips.shape[1] - 1
     return _bernstein_matrix(d, [v])[0] @ form.strips[index]

@@ -21,8 +21,7 @@ bool effect_transparency(Ray ray, out vec4 color, out float t_front)
     int block = piece_block(ray, route, a, b);
     if (piece_can_vanish(block, a, b)) {
       REAL c[DEGREE + 1];
-      ray_coefficients(block, barycentric(block, ray.start + a * ray.dir),
-                       barycentric(block, ray.start + b * ray.dir), c);
+      piece_coefficients(ray, block, a, b, c);
       float lo = 0.0; /* c covers [lo, 1] of this segment */
       for (int k = 0; k < TRANSPARENCY_LAYERS && n < TRANSPARENCY_LAYERS; k++) {
         float s = float(first_root(c));

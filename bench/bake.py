@@ -196,6 +196,8 @@ def _fmt(x):
 
 
 def write(rows, hull_rows):
+    from addon.core.polygonize import LEAF
+
     lines = [
         "# Exact mesh vs Geometry Nodes (Volume Cube → Volume to Mesh)",
         "",
@@ -229,7 +231,7 @@ def write(rows, hull_rows):
         "## The hull test",
         "",
         "Blocks of the lattice whose Bernstein coefficients (tensor form over the block's box) have one",
-        "sign hold no surface and are skipped whole; the rest are split down to 8-cell blocks.",
+        f"sign hold no surface and are skipped whole; the rest are split down to {LEAF}-cell blocks.",
         "",
         "| surface | N | cells visited with / without | seconds with / without |",
         "|---|---|---|---|",

@@ -249,3 +249,72 @@ def test_a_node_closer_to_the_boundary_than_its_cut_is_still_joined_in_the_open_
     rim = keys[counts == 1]
     assert set(np.unique(counts)) == {1, 2}
     assert np.all(on_boundary(surface, mesh.vertices[np.concatenate([rim >> 32, rim & 0xFFFFFFFF])]))
+
+
+def _hand_written(q):
+    """f = x^3 - 2 y^2 z + 0.5 x y - z + 0.25, written out (not from monomials)."""
+    x, y, z = q[..., 0], q[..., 1], q[..., 2]
+    return x**3 - 2 * y**2 * z + 0.5 * x * y - z + 0.25
+
+
+@pytest.mark.parametrize("clip", ["sphere", "box"])
+@pytest.mark.parametrize("tables", [True, False])
+def test_lattice_values_are_f_at_the_lattice_points_mapped_into_the_volume(clip, tables):
+    from addon.core import lattice_values
+    from addon.core.polygonize import Lattice
+    from addon.core.volume_map import to_volume
+
+    mono = np.zeros((4, 4, 4))
+    mono[3, 0, 0], mono[0, 2, 1], mono[1, 1, 0], mono[0, 0, 1], mono[0, 0, 0] = 1, -2, 0.5, -1, 0.25
+    lattice = Lattice(20, clip)
+    values = lattice_values.LatticeValues(mono, lattice)
+    if not tables:
+        values.tables = None  # as past TABLE_BUDGET: f at the points themselves
+    lower = np.array([[0, 0, 0], [12, 4, 8], [16, 16, 16]])
+    got = values.blocks(lower, (5, 4, 5))
+    i, j, k = np.meshgrid(np.arange(5), np.arange(4), np.arange(5), indexing="ij")
+    ijk = lower[:, None, None, None, :] + np.stack([i, j, k], -1)[None]
+    truth = _hand_written(to_volume(lattice.u(ijk), clip))
+    assert np.allclose(got, truth, rtol=0, atol=1e-14)
+    assert np.allclose(values.points(ijk.reshape(-1, 3)), truth.ravel(), rtol=0, atol=1e-14)
+
+
+def test_a_lattice_point_gets_the_same_bits_from_every_block_and_from_the_cap():
+    """Blocks meet on shared lattice planes and the solid's cap reads the boundary's points: a
+    sign read twice must agree, or the surface opens (a dense random octic: rounding everywhere)."""
+    from addon.core.lattice_values import LatticeValues
+    from addon.core.polygonize import Lattice
+
+    rng = np.random.default_rng(5)
+    mono = rng.normal(size=(9, 9, 9)) * (np.add.outer(np.add.outer(*[np.arange(9)] * 2), np.arange(9)) <= 8)
+    values = LatticeValues(mono, Lattice(32, "sphere"))
+    a = values.blocks(np.array([[0, 8, 24], [8, 8, 24]]), (9, 9, 9))
+    b = values.blocks(np.array([[8, 8, 24]]), (9, 9, 9))
+    assert np.array_equal(a[0, -1], a[1, 0])  # the plane the two blocks share
+    assert np.array_equal(a[1], b[0])  # a block alone or in a batch
+    face = np.stack(np.meshgrid(np.arange(8, 17), np.arange(8, 17), indexing="ij"), -1).reshape(-1, 2)
+    on_cap = np.column_stack([face, np.full(len(face), 32)])  # the boundary plane z = +1
+    block = values.blocks(np.array([[8, 8, 24]]), (9, 9, 9))[0, :, :, -1]
+    assert np.array_equal(values.points(on_cap), block.ravel())
+
+
+@pytest.mark.parametrize("name", ["cayley_cubic", "sarti_dodecic"])
+def test_the_singular_point_search_uses_the_derivatives_of_horner_s_f(name):
+    """singular.value_gradient_hessian against central differences of Horner's f (evaluate)."""
+    from addon.core.singular import value_gradient_hessian
+
+    c = presets.get(name).surface().normalized_monomials()
+    p = np.random.default_rng(2).uniform(-0.8, 0.8, (50, 3))
+    f, g, h = value_gradient_hessian(c, p)
+    step, eye = 1e-4, np.eye(3)
+    scale = np.sum(np.abs(c))
+    assert np.allclose(f, evaluate(c, p), rtol=0, atol=1e-14 * scale)
+    for a in range(3):
+        fd = (evaluate(c, p + step * eye[a]) - evaluate(c, p - step * eye[a])) / (2 * step)
+        assert np.allclose(g[:, a], fd, rtol=0, atol=1e-6 * scale)
+        for b in range(3):
+            fd2 = (
+                evaluate(c, p + step * (eye[a] + eye[b])) - evaluate(c, p + step * (eye[a] - eye[b]))
+                - evaluate(c, p - step * (eye[a] - eye[b])) + evaluate(c, p - step * (eye[a] + eye[b]))
+            ) / (4 * step * step)  # fmt: skip
+            assert np.allclose(h[:, a, b], fd2, rtol=0, atol=1e-5 * scale)

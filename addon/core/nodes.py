@@ -31,9 +31,9 @@ def find_singular(mono, q, grad, clip, cell):
     |grad f| falls to 0, so its box's least is beside it; a global threshold would not do, as
     |grad f| spans orders of magnitude across the volume at high degree."""
     side = max(2 * cell, SEED_CELL)
-    keys = _box_keys(q, side)
-    order = np.lexsort((np.linalg.norm(grad, axis=1), keys))
-    first = order[np.concatenate([[True], keys[order][1:] != keys[order][:-1]])]
+    order = np.argsort(np.einsum("ij,ij->i", grad, grad))  # least |grad f| first
+    _, first = np.unique(_box_keys(q[order], side), return_index=True)  # each box's first
+    first = order[first]
     # A node's seeds lie in its box or the next: one that leaves for farther is given up.
     return refine(mono, 1.0, clip, q[first], iterations=30, tolerance=NEAR_SINGULAR, reach=3 * side)
 

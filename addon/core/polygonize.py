@@ -9,7 +9,9 @@ surface's own and the solid {f <= 0} is closed (watertight).
 
 Cells are visited only where the Bernstein form over their block can vanish (``hull``): the
 cube is split into blocks, blocks whose coefficients have one sign are dropped whole, the rest
-are split again down to LEAF cells, so the work follows the surface, not the volume.
+are split again down to LEAF cells, so the work follows the surface, not the volume. f at the
+blocks' lattice points comes from lattice_values (tables over the lattice's planes, the same
+bits for a point whichever block or cap reads it).
 """
 
 from dataclasses import dataclass
@@ -17,9 +19,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from .hull import may_vanish
-from .polynomial import value_and_gradient
+from .lattice_values import LatticeValues
 from .threads import pool, split_rows
-from .volume_map import image_bounds, to_volume
+from .volume_map import image_bounds
 
 LEAF = 8  # cells a side of the smallest block the hull test sees
 FIRST_BLOCKS = 4  # blocks a side at the first level
@@ -101,7 +103,7 @@ def candidate_blocks(mono, lattice, hull=True):
     while len(blocks):
         if hull:
             lo, hi = image_bounds(lattice.u(blocks[:, 0]), lattice.u(blocks[:, 1]), lattice.clip)
-            keep = may_vanish(mono, lo, hi)
+            keep = split_rows(lambda a, b: may_vanish(mono, a, b), lo, hi, minimum=2048)
             tested += len(blocks)
             blocks = blocks[keep]
         size = blocks[:, 1] - blocks[:, 0]
@@ -134,44 +136,11 @@ def leaf_groups(blocks):
         yield size, blocks[np.all(sizes == size, axis=1), 0]
 
 
-def block_values(mono, lattice, size, lower, parallel=True):
-    """f at each block's own lattice points: (K, sx+1, sy+1, sz+1). A point shared by two blocks
-    is evaluated twice, which costs less than finding it again."""
-    shape = tuple(int(s) + 1 for s in size)
-    out = np.empty((len(lower),) + shape)
-    step = max(1, 400_000 // int(np.prod(shape)))
-
-    def values(points):
-        return value_and_gradient(mono, points, False)[0]
-
-    for s in range(0, len(lower), step):
-        q = block_points(lattice, shape, lower[s : s + step])
-        out[s : s + step] = (split_rows(values, q) if parallel else values(q)).reshape((-1,) + shape)
-    return out
-
-
-def block_points(lattice, shape, lower):
-    """q of each block's lattice points, (K * prod(shape), 3) in (block, i, j, k) order: the
-    cube's coordinates per axis, then phi (volume_map.to_volume) by broadcasting them, which
-    spares building every point's u first."""
-    axes = [lattice.u(lower[:, a, None] + np.arange(shape[a])) for a in range(3)]  # (K, n_a) each
-    x, y, z = axes[0][:, :, None, None], axes[1][:, None, :, None], axes[2][:, None, None, :]
-    full = (len(lower),) + tuple(shape)
-    if lattice.clip == "box":
-        scale = np.ones(full)
-    else:
-        norm = np.sqrt(x * x + y * y + z * z)
-        peak = np.maximum(np.maximum(np.abs(x), np.abs(y)), np.abs(z))
-        norm[norm == 0] = 1.0  # the centre maps to itself
-        scale = peak / norm
-    q = np.empty(full + (3,))
-    q[..., 0], q[..., 1], q[..., 2] = x * scale, y * scale, z * scale
-    return q.reshape(-1, 3)
-
-
-def boundary_squares(mono, lattice):
+def boundary_squares(lattice_values):
     """The cube's boundary squares: corner ids (S, 4) in the order A, B, C, D (the diagonal A-C
-    is the Freudenthal one), f at the corners (S, 4), each square's outward axis and side (+-1)."""
+    is the Freudenthal one), f at the corners (S, 4), each square's outward axis and side (+-1).
+    f comes from the blocks' own evaluator, so the cap and the surface agree on every sign."""
+    lattice = lattice_values.lattice
     n = lattice.n
     j, k = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
     j, k = j.ravel(), k.ravel()
@@ -182,9 +151,7 @@ def boundary_squares(mono, lattice):
             face = np.zeros((n + 1, n + 1, 3), int)
             face[..., a] = plane
             face[..., b], face[..., c] = np.meshgrid(np.arange(n + 1), np.arange(n + 1), indexing="ij")
-            f = value_and_gradient(mono, to_volume(lattice.u(face), lattice.clip).reshape(-1, 3), False)[
-                0
-            ].reshape(n + 1, n + 1)
+            f = lattice_values.points(face.reshape(-1, 3)).reshape(n + 1, n + 1)
             corners = [(j + dj, k + dk) for dj, dk in ((0, 0), (1, 0), (1, 1), (0, 1))]
             squares.append(np.stack([lattice.ids(face[cj, ck]) for cj, ck in corners], axis=1))
             values.append(np.stack([f[cj, ck] for cj, ck in corners], axis=1))
@@ -433,9 +400,10 @@ def _chunks(blocks):
             yield size, lower[s : s + step]
 
 
-def _march_chunk(mono, lattice, size, lower):
+def _march_chunk(lattice_values, size, lower):
     """Worker: f on the chunk's blocks, their crossed cells marched; (part, crossed, evaluated)."""
-    values = block_values(mono, lattice, size, lower, parallel=False)
+    lattice = lattice_values.lattice
+    values = lattice_values.blocks(lower, tuple(int(s) + 1 for s in size))
     b, cell, f = _crossed_cells(values, size)
     part = march_cells(lattice, lower[b] + cell, f) if len(b) else None
     return part, len(b), values.size, len(lower) * int(np.prod(size))
@@ -448,7 +416,8 @@ def polygonize_steps(mono, n, clip, solid=False, hull=True):
     blocks, tested = candidate_blocks(mono, lattice, hull)
     total = max(1, int(np.prod(blocks[:, 1] - blocks[:, 0], axis=1).sum()))
     parts, done, crossed, evaluated = [], 0, 0, 0
-    jobs = [pool().submit(_march_chunk, mono, lattice, size, lower) for size, lower in _chunks(blocks)]
+    lattice_values = LatticeValues(mono, lattice)
+    jobs = [pool().submit(_march_chunk, lattice_values, size, lower) for size, lower in _chunks(blocks)]
     try:
         for job in jobs:
             part, c, e, cells = job.result()
@@ -459,7 +428,7 @@ def polygonize_steps(mono, n, clip, solid=False, hull=True):
         for job in jobs:
             job.cancel()  # a host that stops the generator (Esc) stops the queued chunks
     if solid:
-        squares, f, axes, sides = boundary_squares(mono, lattice)
+        squares, f, axes, sides = boundary_squares(lattice_values)
         evaluated += 6 * (lattice.n + 1) ** 2
         builder = _Builder(lattice)
         march_cap(builder, squares, f, axes, sides)

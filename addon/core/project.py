@@ -43,20 +43,29 @@ def _newton_step(f, g):
 
 
 def project_free(mono, q, limit):
-    """Newton until the step is below CONVERGED; only the vertices still moving are evaluated
-    (kept packed, written back as they stop). Returns the points and grad f there (from the
-    last evaluation: the step after it is below CONVERGED)."""
+    """Newton until the step is below CONVERGED, or until the next one is sure to be: while
+    Newton converges quadratically, e_(k+1) ~ K e_k^2 with K ~ s_k / s_(k-1)^2 from the last two
+    steps, so the step after s_k would be about s_k^3 / s_(k-1)^2 (Sarti's dodecic at N = 128:
+    median steps 3e-4, 1e-6, 3e-11, then float64's noise; the rule spares that fourth pass, which
+    only confirmed, on three vertices in four). Where it converges linearly (near a node,
+    s_k / s_(k-1) ~ 1/2) the rule waits for s_k below 4 CONVERGED. Only the vertices still moving
+    are evaluated (kept packed, written back as they stop). Returns the points and grad f from
+    the last evaluation, at most one step away."""
     q = q.copy()
     grad = np.zeros_like(q)
     active = np.arange(len(q))
     pts = q.copy()
+    previous = np.full(len(q), np.inf)
     for _ in range(ITERATIONS):
         f, g = value_and_gradient(mono, pts)
         step = _limited(_newton_step(f, g), limit)
         pts -= step
         q[active], grad[active] = pts, g
-        moving = _row_norm(step) > CONVERGED
-        active, pts = active[moving], pts[moving]
+        size = _row_norm(step)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            predicted = np.where(np.isfinite(previous), size * (size / previous) ** 2, np.inf)
+        moving = (size > CONVERGED) & ~(predicted < CONVERGED)
+        active, pts, previous = active[moving], pts[moving], size[moving]
         if not len(active):
             break
     return q, grad

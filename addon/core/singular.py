@@ -24,32 +24,55 @@ def _power_tables(points, d):
 
 
 def value_gradient_hessian(c, points):
-    """f, grad f (N, 3) and Hessian (N, 3, 3) from dense monomials c[i, j, k]."""
+    """f, grad f (N, 3) and Hessian (N, 3, 3) from dense monomials c[i, j, k], nested as
+    f = sum_i x^i A_i(y, z), A_i = sum_j y^j B_ij(z), B_ij = sum_k c_ijk z^k: each level carries
+    its derivatives in the variables still free (B, B_z, B_zz; A and its five), so each nonzero
+    coefficient costs three products, not ten (polynomial._value_and_gradient, one order up)."""
     d = c.shape[0] - 1
     X, Y, Z = _power_tables(points, d)
     n = len(points)
-    f = np.zeros(n)
-    g = np.zeros((n, 3))
-    h = np.zeros((n, 3, 3))
-    zero = np.zeros(n)
 
-    def p(table, e):
-        return table[e] if e >= 0 else zero
+    def zeros(count):
+        return [np.zeros(n) for _ in range(count)]
 
-    for i, j, k in zip(*np.nonzero(c), strict=True):
-        a = c[i, j, k]
-        xi, yj, zk = X[i], Y[j], Z[k]
-        f += a * xi * yj * zk
-        g[:, 0] += a * i * p(X, i - 1) * yj * zk
-        g[:, 1] += a * j * xi * p(Y, j - 1) * zk
-        g[:, 2] += a * k * xi * yj * p(Z, k - 1)
-        h[:, 0, 0] += a * i * (i - 1) * p(X, i - 2) * yj * zk
-        h[:, 1, 1] += a * j * (j - 1) * xi * p(Y, j - 2) * zk
-        h[:, 2, 2] += a * k * (k - 1) * xi * yj * p(Z, k - 2)
-        h[:, 0, 1] += a * i * j * p(X, i - 1) * p(Y, j - 1) * zk
-        h[:, 0, 2] += a * i * k * p(X, i - 1) * yj * p(Z, k - 1)
-        h[:, 1, 2] += a * j * k * xi * p(Y, j - 1) * p(Z, k - 1)
-    h[:, 1, 0], h[:, 2, 0], h[:, 2, 1] = h[:, 0, 1], h[:, 0, 2], h[:, 1, 2]
+    f, fx, fy, fz, fxx, fxy, fxz, fyy, fyz, fzz = zeros(10)
+    for i in np.unique(np.nonzero(c)[0]):
+        a, ay, az, ayy, ayz, azz = zeros(6)
+        for j in np.unique(np.nonzero(c[i])[0]):
+            b, bz, bzz = zeros(3)
+            for k in np.nonzero(c[i, j])[0]:
+                coef = c[i, j, k]
+                b += coef * Z[k]
+                if k:
+                    bz += (k * coef) * Z[k - 1]
+                if k > 1:
+                    bzz += (k * (k - 1) * coef) * Z[k - 2]
+            yj = Y[j]
+            a += yj * b
+            az += yj * bz
+            azz += yj * bzz
+            if j:
+                dy = j * Y[j - 1]
+                ay += dy * b
+                ayz += dy * bz
+            if j > 1:
+                ayy += (j * (j - 1)) * Y[j - 2] * b
+        xi = X[i]
+        f += xi * a
+        fy += xi * ay
+        fz += xi * az
+        fyy += xi * ayy
+        fyz += xi * ayz
+        fzz += xi * azz
+        if i:
+            dx = i * X[i - 1]
+            fx += dx * a
+            fxy += dx * ay
+            fxz += dx * az
+        if i > 1:
+            fxx += (i * (i - 1)) * X[i - 2] * a
+    g = np.stack([fx, fy, fz], axis=-1)
+    h = np.stack([fxx, fxy, fxz, fxy, fyy, fyz, fxz, fyz, fzz], axis=-1).reshape(n, 3, 3)
     return f, g, h
 
 

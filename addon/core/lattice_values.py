@@ -1,0 +1,140 @@
+"""f at the mesher's lattice points, by contracting the tensor grid (float64).
+
+A lattice point is u = (x_a, y_b, z_c) in the cube and q = kappa(u) u (volume_map.to_volume;
+kappa = max_i|u_i| / |u| for the ball, 1 for the box). Split f into its homogeneous parts f_e
+(f_e(kappa u) = kappa^e f_e(u)):
+
+    f(q) = sum_e kappa^e sum_i x_a^i G_ei(b, c),    G_ei(b, c) = sum_j y_b^j sum_k c_ijk z_c^k
+                                                     (the sums over i + j + k = e)
+
+G is tabulated once per bake over the lattice's (b, c) plane by matrix products; per point only
+the sum over (e, i) is left (Horner in x inside Horner in kappa: two operations per table), about
+a fifth of the work of evaluating the monomials point by point. That sum is the same sequence of
+elementwise operations for a block of points and for scattered points, so a point shared by two
+blocks, or by a block and the solid's cap, gets the same bits, hence the same sign, from each.
+"""
+
+import numpy as np
+
+from .polynomial import value_and_gradient
+from .volume_map import to_volume
+
+TABLE_BUDGET = 40_000_000  # doubles in the G tables (320 MB) before points are evaluated one by one
+
+
+class LatticeValues:
+    """f(phi(u)) on a Lattice's points; ``tables`` is None where they would pass TABLE_BUDGET
+    (then f is evaluated at the points themselves)."""
+
+    def __init__(self, mono, lattice):
+        self.mono, self.lattice = np.asarray(mono, float), lattice
+        d = self.mono.shape[0] - 1
+        coords = lattice.u(np.arange(lattice.side))
+        columns = [np.ones_like(coords)] + [coords] * d
+        self.powers = np.cumprod(np.column_stack(columns), axis=1)  # (side, d + 1): x^e
+        self.tables = None
+        if _slots(self.mono, lattice.clip) * lattice.side**2 <= TABLE_BUDGET:
+            self.tables = _tables(self.mono, lattice.clip, self.powers)
+
+    def blocks(self, lower, shape):
+        """f at each block's own lattice points: (K, nx, ny, nz) for lower corners (K, 3)."""
+        index = [lower[:, a, None] + np.arange(shape[a]) for a in range(3)]  # (K, n_a) each
+        if self.tables is None:
+            ia, ib, ic = index[0][:, :, None, None], index[1][:, None, :, None], index[2][:, None, None, :]
+            ijk = np.stack(np.broadcast_arrays(ia, ib, ic), axis=-1)
+            return self._pointwise(ijk.reshape(-1, 3)).reshape(ijk.shape[:-1])
+        # Laid out (nx, K, ny * nz): a table's values (K, ny * nz) then broadcast over the first
+        # axis, the one numpy's loops handle at full speed (over a short last axis, or with a
+        # stride-0 operand inside, they are several times slower: measured).
+        k, nx = len(lower), shape[0]
+        bc = (index[1][:, :, None] * self.lattice.side + index[2][:, None, :]).reshape(k, -1)
+        full = (nx, k, bc.shape[1])
+        ia = np.broadcast_to(index[0].T[:, :, None], full)
+        values = self._sum(ia, bc, full)
+        return values.reshape(nx, k, shape[1], shape[2]).transpose(1, 0, 2, 3).copy()
+
+    def points(self, ijk):
+        """f at lattice points given by their indices (M, 3)."""
+        ijk = np.asarray(ijk)
+        if self.tables is None:
+            return self._pointwise(ijk)
+        return self._sum(ijk[:, 0], ijk[:, 1] * self.lattice.side + ijk[:, 2], (len(ijk),))
+
+    def _sum(self, ia, bc, shape):
+        """sum_e kappa^e sum_i x^i G_ei(b, c) by Horner in x (inner) and kappa (outer): ia (shape)
+        indexes x, bc the flattened (b, c) plane (broadcast to shape from the left). Powers of x
+        come from one table, x^gap and kappa^gap skipping the missing powers; the operations are
+        in place, in the same order for every layout."""
+        p, side = self.powers, self.lattice.side
+        x_power = {}
+
+        def xp(n):
+            if n not in x_power:
+                x_power[n] = np.ascontiguousarray(p[ia, n])
+            return x_power[n]
+
+        kappa_power = {}
+
+        def kp(n):
+            if n not in kappa_power:
+                kappa_power[n] = kappa_power[1] if n == 1 else kp(n - 1) * kappa_power[1]
+            return kappa_power[n]
+
+        if self.lattice.clip != "box":
+            y, z = (np.broadcast_to(p[axis, 1], shape) for axis in (bc // side, bc % side))
+            kappa_power[1] = _kappa(xp(1), y, z)
+        total, last_e = None, 0
+        for e, rows in self.tables:
+            inner, last_i = None, 0
+            for i, table in rows:
+                if inner is None:
+                    inner = np.empty(shape)
+                    inner[...] = table[bc]
+                else:
+                    inner *= xp(last_i - i)
+                    inner += table[bc]
+                last_i = i
+            if last_i:
+                inner *= xp(last_i)
+            if total is None:
+                total = inner
+            else:
+                total *= kp(last_e - e)
+                total += inner
+            last_e = e
+        if last_e:
+            total *= kp(last_e)
+        return total
+
+    def _pointwise(self, ijk):
+        q = to_volume(self.lattice.u(ijk), self.lattice.clip)
+        return value_and_gradient(self.mono, q, False)[0]
+
+
+def _kappa(x, y, z):
+    norm = np.sqrt(x * x + y * y + z * z)
+    peak = np.maximum(np.maximum(np.abs(x), np.abs(y)), np.abs(z))
+    return peak / np.where(norm == 0, 1.0, norm)  # the centre maps to itself
+
+
+def _parts(mono, clip):
+    """Per homogeneous degree e (descending; one part for the box, where kappa = 1), the
+    coefficient arrays c_ijk of that part."""
+    d = mono.shape[0] - 1
+    if clip == "box":
+        return [(0, mono)]
+    degree = np.add.outer(np.add.outer(np.arange(d + 1), np.arange(d + 1)), np.arange(d + 1))
+    return [(e, np.where(degree == e, mono, 0.0)) for e in range(d, -1, -1) if np.any(mono[degree == e])]
+
+
+def _slots(mono, clip):
+    return sum(len(np.unique(np.nonzero(c)[0])) for _, c in _parts(mono, clip))
+
+
+def _tables(mono, clip, powers):
+    """[(e, [(i, G_ei (side * side,) over (b, c)), ...] with i descending), ...] with e descending."""
+    out = []
+    for e, c in _parts(mono, clip):
+        rows = [(int(i), (powers @ c[i] @ powers.T).ravel()) for i in np.unique(np.nonzero(c)[0])[::-1]]
+        out.append((e, rows))
+    return out

@@ -19,7 +19,8 @@ class ModernglRenderer:
         quad = np.array([-1, -1, 1, -1, -1, 1, 1, 1], dtype="f4")
         self.quad = self.ctx.buffer(quad.tobytes())
         self._ubo = None
-        self._textures = {}  # texture unit -> its texture (_bind_texels)
+        self._textures = {}  # texture unit -> (its texture, the texels last written) (_bind_texels)
+        self._frustum = None  # (form, degree, texels): a form the view cache returns again is not repacked
         self._targets = {}
 
     def _compile(self, key):
@@ -87,7 +88,7 @@ class ModernglRenderer:
         if "matcap" in key.effects:
             self._bind_matcap(program, default_matcap() if matcap is None else matcap)
         if generator.uses_frustum(key):
-            self._bind_texels(program, "frustum_coef", 1, uniforms.frustum_texels(form, key.degree))
+            self._bind_texels(program, "frustum_coef", 1, self._frustum_texels(form, key.degree))
         if generator.double_precision(key):
             self._bind_texels(program, "coef_low", 2, uniforms.low_texels(exact, key))
         fb = self._framebuffer(camera.width, camera.height)
@@ -120,18 +121,27 @@ class ModernglRenderer:
             self._matcap.release()
         self._matcap = texture
 
+    def _frustum_texels(self, form, degree):
+        held = self._frustum
+        if held is None or held[0] is not form or held[1] != degree:
+            held = self._frustum = (form, degree, uniforms.frustum_texels(form, degree))
+        return held[2]
+
     def _bind_texels(self, program, name, unit, texels):
         """Float RGBA texels (rows, columns, 4) as the sampler `name` on texture unit `unit`: the
         frustum form (uniforms.frustum_texels, unit 1) or the double path's residuals
-        (uniforms.low_texels, unit 2). One texture per unit, rewritten each frame."""
+        (uniforms.low_texels, unit 2). One texture per unit, written again when the texels are
+        another array."""
         size = (texels.shape[1], texels.shape[0])
-        texture = self._textures.get(unit)
+        texture, written = self._textures.get(unit, (None, None))
         if texture is None or texture.size != size:
             if texture is not None:
                 texture.release()
-            texture = self._textures[unit] = self.ctx.texture(size, 4, dtype="f4")
+            texture, written = self.ctx.texture(size, 4, dtype="f4"), None
             texture.filter = (self.moderngl.NEAREST, self.moderngl.NEAREST)
-        texture.write(texels.tobytes())
+        if written is not texels:
+            texture.write(texels.tobytes())
+        self._textures[unit] = (texture, texels)
         texture.use(location=unit)
         if name in program:  # a compiler may drop an unread sampler
             program[name].value = unit

@@ -37,13 +37,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .polynomial import evaluate
+from .polynomial import value_and_gradient
 
 NEVER, WHEN_ZOOMED, ALWAYS = 0, 1, 2  # when a view uses the frustum form (the FRUSTUM setting)
 HIGH_DEGREE = 7  # from here on WHEN_ZOOMED uses the form in every view (wanted)
 MIN_SLABS, MAX_SLABS = 6, 64  # depth slabs per view (slab_count)
 MAX_ROWS = 16  # the screen rectangle is cut into at most MAX_ROWS rows
 STRIP_BUDGET = 1_000_000  # float64 strip coefficients computed per view (8 MB): sets the rows
+CHUNK_VALUES = 65536  # float64 strip coefficients made, culled and scaled at a time (512 kB)
 EVEN_RATIO = 1.5  # far / near below which perspective slabs are cut evenly, not geometrically
 
 
@@ -53,8 +54,8 @@ class FrustumForm:
     viewport's pixel columns, of which columns first .. first + C - 1 have their centres in the
     rectangle; table: (S, C, R) int, strip (slab, column, row) -> its index in strips, or -1 /
     -2 where its coefficients are all positive / all negative (no root: not stored); strips:
-    (N, d + 1, d + 1) float64 a[n, j, k] of (2) over the strip (j: v's index, k: tau's), each
-    scaled to max |a| = 1."""
+    (N, d + 1, d + 1) a[n, j, k] of (2) over the strip (j: v's index, k: tau's), computed in
+    float64, each scaled to max |a| = 1 and kept in float32 as the shader reads them."""
 
     perspective: bool
     rect: tuple
@@ -174,24 +175,29 @@ def subdivision_matrix(d, a, b):
     """S with S @ c = the Bernstein coefficients on [a, b] of the polynomial with coefficients c
     on [0, 1]: de Casteljau at b (left part), then at a / b (right part); convex combinations
     only."""
-    c = np.eye(d + 1)
-    if b < 1:
-        c = _split(c, b)[0]
-    if a > 0:
-        c = _split(c, a / b)[1]
-    return c
+    return subdivision_matrices(d, [a], [b])[0]
+
+
+def subdivision_matrices(d, a, b):
+    """subdivision_matrix for each interval [a_n, b_n] at once, (n, d + 1, d + 1). de Casteljau
+    at s = 1 (or 0) returns its rows unchanged, so no interval needs a branch."""
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    c = np.broadcast_to(np.eye(d + 1), (len(a), d + 1, d + 1))
+    left = _split(c, b)[0]
+    return _split(left, a / b)[1]
 
 
 def _split(c, s):
-    """de Casteljau on the rows of c at s: (left, right) coefficient rows."""
-    d = c.shape[0] - 1
-    w = c.copy()
-    left, right = [w[0].copy()], [w[d].copy()]
+    """de Casteljau on the rows of each c[n] (n, d + 1, m) at s[n]: (left, right) coefficient rows."""
+    d = c.shape[1] - 1
+    s = s[:, None, None]
+    w = c
+    left, right = [w[:, 0]], [w[:, d]]
     for _ in range(d):
-        w = (1 - s) * w[:-1] + s * w[1:]
-        left.append(w[0].copy())
-        right.append(w[-1].copy())
-    return np.array(left), np.array(right[::-1])
+        w = (1 - s) * w[:, :-1] + s * w[:, 1:]
+        left.append(w[:, 0])
+        right.append(w[:, -1])
+    return np.stack(left, axis=1), np.stack(right[::-1], axis=1)
 
 
 def _slab_blocks(monomials, q_from_view, projection, rect, depths):
@@ -206,13 +212,13 @@ def _slab_blocks(monomials, q_from_view, projection, rect, depths):
     t = depths[0] + (depths[-1] - depths[0]) * s
     points = view_points(projection, x[None, :, None], y[None, None, :], t[:, None, None])
     q = points @ q_from_view[:3, :3].T + q_from_view[:3, 3]
-    values = evaluate(monomials, q.reshape(-1, 3)).reshape(q.shape[:-1])  # (k, i, j)
+    values = value_and_gradient(monomials, q.reshape(-1, 3), False)[0].reshape(q.shape[:-1])  # (k, i, j)
     inv = _values_to_bernstein(d)
     whole = np.einsum("ak,bi,cj,kij->abc", inv, inv, inv, values, optimize=True)
     span = depths[-1] - depths[0]
     cuts = (depths - depths[0]) / span
     cuts[-1] = 1.0
-    sub = np.array([subdivision_matrix(d, a, b) for a, b in zip(cuts[:-1], cuts[1:], strict=True)])
+    sub = subdivision_matrices(d, cuts[:-1], cuts[1:])
     return np.einsum("sak,kij->saij", sub, whole, optimize=True)
 
 
@@ -256,16 +262,41 @@ def row_count(degree, slabs, columns):
     return int(np.clip(STRIP_BUDGET // (slabs * columns * (degree + 1) ** 2), 1, MAX_ROWS))
 
 
-def _strips(per_slab, u, rows):
-    """Every strip, (S, C, R, b, k) contiguous: each row's part of v by subdivision, then (2)
-    at the columns' u, one matrix product per slab whose result is in the order stored (tiny
-    batched products and copies into another order took most of the time)."""
+def _by_row(per_slab, rows):
+    """(S, i, (r b k)): each row's part of v by subdivision, in the order a column's strips are
+    stored (tiny batched products and copies into another order took most of the time)."""
     slabs, n = per_slab.shape[0], per_slab.shape[1]
     cuts = np.arange(rows + 1) / rows
-    sub = np.concatenate([subdivision_matrix(n - 1, a, b) for a, b in zip(cuts[:-1], cuts[1:], strict=True)])
+    sub = subdivision_matrices(n - 1, cuts[:-1], cuts[1:]).reshape(rows * n, n)
     by_row = per_slab @ sub.T  # s, k, i, (r b)
-    by_i = by_row.reshape(slabs, n, n, rows * n).transpose(0, 2, 3, 1).reshape(slabs, n, -1)  # s, i, (r b k)
-    return (_bernstein_matrix(n - 1, u) @ by_i).reshape(slabs, len(u), rows, n, n)
+    return by_row.reshape(slabs, n, n, rows * n).transpose(0, 2, 3, 1).reshape(slabs, n, -1)
+
+
+def _stored_strips(per_slab, u, rows):
+    """(table (S, C, R), strips (N, (d + 1)^2) float32): (2) at the columns' u for every strip,
+    those of one sign left out, the rest scaled to max |a| = 1 and rounded to float32, as the
+    shader reads them. Taken CHUNK_VALUES float64 values at a time, so a chunk's products stay
+    in the core's cache while they are culled and scaled (one pass over memory, not four)."""
+    slabs, n = per_slab.shape[0], per_slab.shape[1]
+    by_i, basis = _by_row(per_slab, rows), _bernstein_matrix(n - 1, u)
+    per_column = rows * n * n
+    step = max(1, CHUNK_VALUES // per_column)
+    table = np.empty((slabs, len(u), rows), np.int64)
+    strips = np.empty((slabs * len(u) * rows, n * n), np.float32)  # pages past the count stay untouched
+    count = 0
+    for s in range(slabs):
+        for c in range(0, len(u), step):
+            a = (basis[c : c + step] @ by_i[s]).reshape(-1, n * n)  # (columns rows, b k)
+            lo, hi = a.min(axis=1), a.max(axis=1)
+            stored = (lo <= 0) & (hi >= 0)
+            index = np.where(hi < 0, EMPTY_NEGATIVE, EMPTY_POSITIVE)
+            kept = np.count_nonzero(stored)
+            index[stored] = np.arange(count, count + kept)
+            table[s, c : c + step] = index.reshape(-1, rows)
+            peak = np.maximum(hi[stored], -lo[stored])
+            strips[count : count + kept] = a[stored] / np.where(peak > 0, peak, 1.0)[:, None]
+            count += kept
+    return table, strips[:count]
 
 
 def frustum_form(monomials, q_from_view, projection, clip, width, slabs=None, rows=None):
@@ -288,14 +319,7 @@ def frustum_form(monomials, q_from_view, projection, clip, width, slabs=None, ro
     depths = slab_depths(*span, perspective, slabs)
     per_slab = _slab_blocks(monomials, q_from_view, projection, rect, depths)
     rows = rows or row_count(d, slabs, columns)
-    flat = _strips(per_slab, column_u(rect, width, first, columns), rows).reshape(slabs * columns * rows, -1)
-    lo, hi = flat.min(axis=1), flat.max(axis=1)
-    stored = (lo <= 0) & (hi >= 0)
-    table = np.where(hi < 0, EMPTY_NEGATIVE, EMPTY_POSITIVE)
-    table[stored] = np.arange(np.count_nonzero(stored))
-    peak = np.maximum(hi[stored], -lo[stored])
-    strips = flat[stored] / np.where(peak > 0, peak, 1.0)[:, None]
-    table = table.reshape(slabs, columns, rows)
+    table, strips = _stored_strips(per_slab, column_u(rect, width, first, columns), rows)
     return FrustumForm(perspective, rect, depths, int(width), first, table, strips.reshape(-1, d + 1, d + 1))
 
 

@@ -23,57 +23,53 @@ def _power_tables(points, d):
     return tables
 
 
+ORDER_2 = [(a, b, c) for a in range(3) for b in range(3) for c in range(3) if a + b + c <= 2]
+
+
 def value_gradient_hessian(c, points):
     """f, grad f (N, 3) and Hessian (N, 3, 3) from dense monomials c[i, j, k], nested as
     f = sum_i x^i A_i(y, z), A_i = sum_j y^j B_ij(z), B_ij = sum_k c_ijk z^k: each level carries
-    its derivatives in the variables still free (B, B_z, B_zz; A and its five), so each nonzero
+    its derivatives up to order 2 in the variables met so far (_raise), so each nonzero
     coefficient costs three products, not ten (polynomial._value_and_gradient, one order up)."""
     d = c.shape[0] - 1
     X, Y, Z = _power_tables(points, d)
     n = len(points)
 
-    def zeros(count):
-        return [np.zeros(n) for _ in range(count)]
+    def zeros(free):  # the derivatives in the variables met so far (axes >= free)
+        return {key: np.zeros(n) for key in ORDER_2 if not any(key[:free])}
 
-    f, fx, fy, fz, fxx, fxy, fxz, fyy, fyz, fzz = zeros(10)
+    f = zeros(0)
     for i in np.unique(np.nonzero(c)[0]):
-        a, ay, az, ayy, ayz, azz = zeros(6)
+        a = zeros(1)
         for j in np.unique(np.nonzero(c[i])[0]):
-            b, bz, bzz = zeros(3)
+            b = zeros(2)
             for k in np.nonzero(c[i, j])[0]:
-                coef = c[i, j, k]
-                b += coef * Z[k]
-                if k:
-                    bz += (k * coef) * Z[k - 1]
-                if k > 1:
-                    bzz += (k * (k - 1) * coef) * Z[k - 2]
-            yj = Y[j]
-            a += yj * b
-            az += yj * bz
-            azz += yj * bzz
-            if j:
-                dy = j * Y[j - 1]
-                ay += dy * b
-                ayz += dy * bz
-            if j > 1:
-                ayy += (j * (j - 1)) * Y[j - 2] * b
-        xi = X[i]
-        f += xi * a
-        fy += xi * ay
-        fz += xi * az
-        fyy += xi * ayy
-        fyz += xi * ayz
-        fzz += xi * azz
-        if i:
-            dx = i * X[i - 1]
-            fx += dx * a
-            fxy += dx * ay
-            fxz += dx * az
-        if i > 1:
-            fxx += (i * (i - 1)) * X[i - 2] * a
-    g = np.stack([fx, fy, fz], axis=-1)
-    h = np.stack([fxx, fxy, fxz, fxy, fyy, fyz, fxz, fyz, fzz], axis=-1).reshape(n, 3, 3)
-    return f, g, h
+                _raise(b, {(0, 0, 0): c[i, j, k]}, Z, k, 2)
+            _raise(a, b, Y, j, 1)
+        _raise(f, a, X, i, 0)
+    g = np.stack([f[1, 0, 0], f[0, 1, 0], f[0, 0, 1]], axis=-1)
+    h = np.empty((n, 3, 3))
+    for p in range(3):
+        for q in range(3):
+            h[:, p, q] = f[tuple(np.bincount([p, q], minlength=3))]
+    return f[0, 0, 0], g, h
+
+
+def _raise(out, inner, power, e, axis):
+    """out += t^e inner with t the coordinate `axis`, derivatives in t included up to order 2:
+    d/dt (t^e v) = e t^(e-1) v, d2/dt2 = e (e-1) t^(e-2) v (inner: derivatives in the other
+    variables, keyed by their orders (dx, dy, dz), arrays or scalars)."""
+    for key, v in inner.items():
+        out[key] += power[e] * v
+        order = sum(key)
+        if e and order < 2:
+            out[_plus(key, axis)] += (e * power[e - 1]) * v
+        if e > 1 and order == 0:
+            out[_plus(_plus(key, axis), axis)] += (e * (e - 1) * power[e - 2]) * v
+
+
+def _plus(key, axis):
+    return key[:axis] + (key[axis] + 1,) + key[axis + 1 :]
 
 
 def _random_points(count, radius, clip, rng):

@@ -17,7 +17,7 @@ blocks, or by a block and the solid's cap, gets the same bits, hence the same si
 import numpy as np
 
 from .polynomial import value_and_gradient
-from .volume_map import to_volume
+from .volume_map import kappa, to_volume
 
 TABLE_BUDGET = 40_000_000  # doubles in the G tables (320 MB) before points are evaluated one by one
 
@@ -82,7 +82,7 @@ class LatticeValues:
 
         if self.lattice.clip != "box":
             y, z = (np.broadcast_to(p[axis, 1], shape) for axis in (bc // side, bc % side))
-            kappa_power[1] = _kappa(xp(1), y, z)
+            kappa_power[1] = kappa(xp(1), y, z)
         total, last_e = None, 0
         for e, rows in self.tables:
             inner, last_i = None, 0
@@ -109,12 +109,6 @@ class LatticeValues:
     def _pointwise(self, ijk):
         q = to_volume(self.lattice.u(ijk), self.lattice.clip)
         return value_and_gradient(self.mono, q, False)[0]
-
-
-def _kappa(x, y, z):
-    norm = np.sqrt(x * x + y * y + z * z)
-    peak = np.maximum(np.maximum(np.abs(x), np.abs(y)), np.abs(z))
-    return peak / np.where(norm == 0, 1.0, norm)  # the centre maps to itself
 
 
 def _parts(mono, clip):

@@ -18,11 +18,16 @@ def to_volume(u, clip):
     u = np.asarray(u, float)
     if clip == "box":
         return u.copy()
-    x, y, z = u[..., 0], u[..., 1], u[..., 2]  # per component: numpy's reductions over a last
-    norm = np.sqrt(x * x + y * y + z * z)  # axis of 3 are several times slower
+    return u * kappa(u[..., 0], u[..., 1], u[..., 2])[..., None]
+
+
+def kappa(x, y, z):
+    """kappa(u) = max_i|u_i| / |u| from the components (arrays broadcast; per component because
+    numpy's reductions over a last axis of 3 are several times slower); 0 at the centre, which
+    phi maps to itself."""
+    norm = np.sqrt(x * x + y * y + z * z)
     peak = np.maximum(np.maximum(np.abs(x), np.abs(y)), np.abs(z))
-    norm[norm == 0] = 1.0  # the centre maps to itself
-    return u * (peak / norm)[..., None]
+    return peak / np.where(norm == 0, 1.0, norm)
 
 
 def image_bounds(lo, hi, clip):

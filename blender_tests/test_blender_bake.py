@@ -224,3 +224,19 @@ def test_a_live_render_reads_a_parameter_s_keys_after_an_equation_edit_moved_it(
     surface = mesh_bake.surface_at_frame(props.id_data, 24)
     assert surface.params == pytest.approx({"a": 1.0, "r": 2.0})
     assert mesh_bake.surface_at_frame(props.id_data, 1).params == pytest.approx({"a": 1.0, "r": 0.5})
+
+
+@pytest.mark.parametrize("resolution", [32, 48])
+def test_every_corner_of_a_baked_mesh_shades_with_the_gradient_in_blender(clean_scene, resolution):
+    """Endraß's octic has sheets close together: moved along the gradient, crossings folded
+    triangles over, and where a vertex's triangles cancelled Blender gave its corners a zero
+    normal (28 and 56 corners at N = 32 and 48) — dark specks in every render."""
+    bpy = clean_scene
+    surface_obj = add_surface(bpy, preset="endrass_octic")
+    me = _bake(bpy, resolution=resolution).data
+    if not hasattr(me, "corner_normals"):
+        pytest.skip("corner_normals is Blender 4.1's")
+    core = core_mesh.bake(surface_obj.algebraic_surface.surface(), resolution)
+    normals = np.array([n.vector for n in me.corner_normals])
+    assert np.all(np.linalg.norm(normals, axis=1) > 0.99)
+    assert np.einsum("ij,ij->i", normals, core.normals.reshape(-1, 3)).min() > 0.999

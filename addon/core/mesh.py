@@ -5,7 +5,8 @@ Steps (``bake_steps`` yields its progress, so a host can show it and cancel betw
    hull test skipping blocks where f has one sign (polygonize.py); with ``solid`` the cap on the
    volume's boundary where f < 0, sharing the surface's crossings (watertight);
 2. every crossing moved onto f = 0 by Newton along the gradient, those on the boundary held on
-   it (project.py), so every vertex is on f = 0 or on the boundary;
+   it (project.py), so every vertex is on f = 0 or on the boundary; where that folded triangles
+   over (close sheets), their crossings put at f's root on their own lattice edge instead;
 3. each isolated singular point made a vertex where its sheets meet (nodes.py);
 4. normals from the exact gradient (surface) and the boundary's normal (cap), per corner.
 """
@@ -17,9 +18,9 @@ import numpy as np
 
 from .nodes import find_singular, join
 from .parser import EquationError
-from .polygonize import polygonize_steps, run
+from .polygonize import Lattice, polygonize_steps, run
 from .polynomial import value_and_gradient
-from .project import project
+from .project import UNFOLD_ROUNDS, folded, onto_edges, project
 from .threads import split_rows
 from .volume_map import to_volume
 
@@ -68,6 +69,7 @@ def bake_steps(surface, resolution, solid=False, hull=True):
     if not len(raw.triangles):
         raise EquationError("the surface does not meet the view volume: there is nothing to mesh")
     q, grad, moving = yield from _scaled(_project_crossings(mono, raw, clip, cell), 0.6, 0.85)
+    _unfold(mono, raw, n, clip, q, grad)
     clock("project")
     points = find_singular(mono, q[moving], grad[moving], clip, cell)
     clock("singular points")
@@ -103,6 +105,36 @@ def _project_crossings(mono, raw, clip, cell):
         q[part], grad[part] = split_rows(lambda p, b: project(mono, p, b, clip, cell), q[part], held)
         yield min(1.0, (s + PROJECT_CHUNK) / len(moving))
     return q, grad, moving
+
+
+def _unfold(mono, raw, n, clip, q, grad):
+    """Where moving crossings along the gradient folded triangles over (face against grad f:
+    between close sheets, or where a crossing crossed its neighbour), their crossings are put
+    instead at f's root on their own lattice edge, where the marching put them (its triangles
+    are oriented by the lattice's signs); repeated while a fold with a crossing not yet so
+    placed is left, UNFOLD_ROUNDS times at most. Folds the lattice itself makes (sheets closer
+    than a cell) stay. In place on q and grad."""
+    lattice = Lattice(n, clip)
+    placed = raw.lattice_point.copy()  # lattice points stay where they are
+    surface = raw.triangles[~raw.cap] if raw.cap.any() else raw.triangles
+    q_rows, grad_rows = q.T.copy(), grad.T.copy()  # folded's layout, kept up to date below
+    check = surface
+    for _ in range(UNFOLD_ROUNDS):
+        corners = np.unique(check[split_rows(lambda t: folded(q_rows, grad_rows, t), check)])
+        corners = corners[~placed[corners]]
+        if not len(corners):
+            return
+        a, b = np.divmod(raw.keys[corners], lattice.points)
+        ua, ub = lattice.u(lattice.ijk(a)), lattice.u(lattice.ijk(b))
+        q[corners], grad[corners] = split_rows(
+            lambda a, b: onto_edges(mono, a, b, clip), ua, ub, minimum=2000
+        )
+        q_rows[:, corners], grad_rows[:, corners] = q[corners].T, grad[corners].T
+        placed[corners] = True
+        moved = np.zeros(len(q), bool)
+        moved[corners] = True
+        touched = moved[surface[:, 0]] | moved[surface[:, 1]] | moved[surface[:, 2]]
+        check = surface[touched]  # only these can have folded or unfolded
 
 
 def _farthest(mono, q, grad, surface_triangles, nodes):

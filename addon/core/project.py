@@ -11,7 +11,7 @@ Steps are limited to ``limit`` (a lattice cell), so a vertex cannot jump to anot
 import numpy as np
 
 from .polynomial import value_and_gradient
-from .volume_map import inside
+from .volume_map import inside, to_volume
 
 ITERATIONS = 12
 CONVERGED = 1e-15  # a step this small (in units of R) leaves float64's last digits alone
@@ -109,3 +109,69 @@ def project(mono, q, on_boundary, clip, limit):
     out[held] = project_held(mono, start[held], clip, limit)
     grad[held] = value_and_gradient(mono, out[held])[1]
     return out, grad
+
+
+UNFOLD_ROUNDS = 3
+ILLINOIS_STEPS = 40  # false-position steps on a lattice edge at most: most converge in ~9 (order ~1.44), some
+# beside a node take 20-30 (16 left Kummer N = 64 vertices 4e-10 R off f = 0, 30 gave 6e-14)
+
+
+def folded(q_rows, grad_rows, triangles):
+    """(T,) bool: triangles whose face normal is against grad f summed over their corners (the
+    mesh's triangles turn counter-clockwise seen from f > 0). q_rows, grad_rows: (3, V), the
+    points' and gradients' components as rows (q.T copied), so that every gather is of one
+    component (1-D takes: several times faster than gathering rows of 3); the triple product by
+    components, in place."""
+    i, j, k = (np.ascontiguousarray(triangles[:, c]) for c in range(3))
+    corner = [np.take(row, i) for row in q_rows]
+    e1 = [np.take(row, j) - c for row, c in zip(q_rows, corner, strict=True)]
+    e2 = [np.take(row, k) - c for row, c in zip(q_rows, corner, strict=True)]
+    product = np.zeros(len(i))
+    for c in range(3):
+        a, b = (c + 1) % 3, (c + 2) % 3
+        g = np.take(grad_rows[c], i)
+        g += np.take(grad_rows[c], j)
+        g += np.take(grad_rows[c], k)
+        cross = e1[a] * e2[b]
+        cross -= e1[b] * e2[a]
+        cross *= g
+        product += cross
+    return product < 0
+
+
+def onto_edges(mono, ua, ub, clip):
+    """The root of f on each lattice edge [ua, ub] (cube coordinates, f of opposite signs at the
+    ends) in the edge's parameter t, q = phi(ua + t (ub - ua)): false position with the Illinois
+    rule (the end kept twice has its value halved), superlinear and bracketed; an edge whose
+    iterate moved by less than CONVERGED is left (ILLINOIS_STEPS at most). Returns q and grad f."""
+
+    def f_at(t, rows):
+        u = ua[rows] + t[:, None] * (ub[rows] - ua[rows])
+        return value_and_gradient(mono, to_volume(u, clip), False)[0]
+
+    every = np.arange(len(ua))
+    lo, hi = np.zeros(len(ua)), np.ones(len(ua))
+    f_lo, f_hi = f_at(lo, every), f_at(hi, every)
+    kept = np.zeros(len(ua))  # +1: lo was kept by the last step, -1: hi
+    t, active = np.full(len(ua), -1.0), every
+    for _ in range(ILLINOIS_STEPS):
+        a, b, fa, fb = lo[active], hi[active], f_lo[active], f_hi[active]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            s = (a * fb - b * fa) / (fb - fa)
+        s = np.where(np.isfinite(s) & (s >= a) & (s <= b), s, 0.5 * (a + b))
+        moving = np.abs(s - t[active]) >= CONVERGED
+        active, s, a, b, fa, fb = active[moving], s[moving], a[moving], b[moving], fa[moving], fb[moving]
+        if not len(active):
+            break
+        t[active] = s
+        fs = f_at(s, active)
+        low_side = np.sign(fs) == np.sign(fa)  # s replaces lo, hi is kept
+        k = kept[active]
+        fb = np.where(low_side & (k == -1), 0.5 * fb, fb)  # hi kept twice running
+        fa = np.where(~low_side & (k == 1), 0.5 * fa, fa)  # lo kept twice running
+        lo[active], f_lo[active] = np.where(low_side, s, a), np.where(low_side, fs, fa)
+        hi[active], f_hi[active] = np.where(low_side, b, s), np.where(low_side, fb, fs)
+        kept[active] = np.where(low_side, -1.0, 1.0)
+    t = np.where(np.abs(f_lo) < np.abs(f_hi), lo, hi)
+    q = to_volume(ua + t[:, None] * (ub - ua), clip)
+    return q, value_and_gradient(mono, q)[1]

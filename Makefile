@@ -93,6 +93,7 @@ bench: setup
 	$(PY) -m bench.bake
 	$(PY) -m bench.redraw
 	$(PY) -m bench.performance
+	$(PY) -m bench.branches
 
 gallery: setup
 	$(PY) -m bench.gallery docs/gallery.png

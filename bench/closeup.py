@@ -5,11 +5,10 @@ On llvmpipe through the moderngl renderer, one process. Writes bench/closeup.{md
 - close-ups: a camera 1e-1 .. 1e-4 R from a node (Cayley's (1, 1, -1), Barth's (1, 1, 1),
   one of Kummer's), fov 40, judged by the float64 reference: hit/miss agreement over all
   pixels, share of common hits within 1e-4 of the reference distance (relative), median;
-  the default (FRUSTUM = 1: the form where the volume fills the screen, and from frustum.HIGH_DEGREE on)
-  against FRUSTUM = 0;
-- cost: frame time of the form (FRUSTUM = 2, every view) over the volume's form (FRUSTUM = 0)
-  in one run, in an overview (perspective, orthographic) and a zoomed view (the volume fills
-  the screen), and the CPU time of one view change (core/frustum.py).
+  the default (FRUSTUM = 1: view rays read the frustum form) against FRUSTUM = 0;
+- cost: frame time of the default over the volume's form (FRUSTUM = 0) in one run, in an
+  overview (perspective, orthographic) and a zoomed view (the volume fills the screen), and the
+  CPU time of one view change (core/frustum.py).
 
     python -m bench.closeup                     (the tables)
     python -m bench.closeup --picture FILE.png  (docs/closeup.png: Cayley's node from 1e-1,
@@ -69,7 +68,7 @@ def closeups(renderer):
             )
             ref = reference.render(surface.monomials, cam, surface.radius, surface.clip)
             row = {"surface": name, "distance": distance}
-            for label, mode in (("volume", frustum.NEVER), ("default", frustum.WHEN_ZOOMED)):
+            for label, mode in (("volume", frustum.NEVER), ("default", frustum.ALWAYS)):
                 key = generator.make_key(surface.degree, FRUSTUM=mode)
                 row[label] = measure(renderer.render(surface, cam, key)[1], ref)
             rows.append(row)
@@ -126,8 +125,7 @@ def write(close, cost):
         f"distance (in R) from a node, fov 40, {SIZE}x{SIZE}, against the float64 reference; hit/miss "
         "agreement over all pixels, the share of common hits within 1e-4 of the reference distance "
         "(relative) and their median relative error. *volume*: `FRUSTUM=0`, the volume's Bernstein "
-        "form; *default*: `FRUSTUM=1`, the frustum form wherever the volume fills the screen "
-        f"(and in every view from degree {frustum.HIGH_DEGREE} on).",
+        "form; *default*: `FRUSTUM=1`, view rays read the frustum form.",
         "",
         "| surface | distance | volume: agree | within 1e-4 | median "
         "| default: agree | within 1e-4 | median |",
@@ -141,9 +139,9 @@ def write(close, cost):
         )
     lines += [
         "",
-        "What the form costs: frame time with the form in every view (`FRUSTUM=2`) over the "
-        "volume's form (`FRUSTUM=0`), median of paired rounds in one run; *zoomed*: a camera 2.2 R "
-        "from the centre, the volume filling the screen (where the default uses the form). CPU: "
+        "What the form costs: frame time of the default (`FRUSTUM=1`: the form, and no volume's "
+        "path in the program) over the volume's form (`FRUSTUM=0`), median of paired rounds in one "
+        "run; *zoomed*: a camera 2.2 R from the centre, the volume filling the screen. CPU: "
         "one view change (the form in float64 and its texture), ms; strips stored of all "
         "(slabs x pixel columns x rows: the others have one sign and are skipped unread).",
         "",
@@ -166,7 +164,7 @@ def picture(path, size=192):
     surface = presets.get("cayley_cubic").surface()
     node = node_of("cayley_cubic", surface)
     rows = []
-    for mode in (frustum.NEVER, frustum.WHEN_ZOOMED):
+    for mode in (frustum.NEVER, frustum.ALWAYS):
         key = generator.make_key(surface.degree, FRUSTUM=mode)
         tiles = []
         for distance in (1e-1, 1e-3, 1e-4):

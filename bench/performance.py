@@ -124,7 +124,7 @@ def view_change_ms(degree=12, views=20):
         world = np.diag([r] * 3 + [1.0])
         start = time.perf_counter()
         form = uniforms.view_frustum_form(surface, world, camera.view_matrix(),
-                                          camera.projection_matrix(near, far), frustum.WHEN_ZOOMED,
+                                          camera.projection_matrix(near, far), frustum.ALWAYS,
                                           camera.width)  # fmt: skip
         uniforms.frustum_texels(form, surface.degree)
         times.append((time.perf_counter() - start) * 1000)

@@ -93,24 +93,9 @@ def test_close_up_strips_are_scaled_to_what_is_in_view():
     node = np.array([1.0, 1.0, -1.0])
     eye = node + 1e-4 * surface.radius * np.array([0.3, -0.5, 0.8]) / np.linalg.norm([0.3, -0.5, 0.8])
     q_from_view, projection = view_of(surface, eye, node)
-    assert frustum.wanted(frustum.WHEN_ZOOMED, q_from_view, projection, surface.degree)
     form = frustum.frustum_form(surface.normalized_monomials(), q_from_view, projection, surface.clip, WIDTH)
     nearest = form.depths[1] - form.depths[0]
     assert nearest < 1e-3 * surface.radius  # geometric slabs: the first is a close-up deep
     depths = np.linspace(form.depths[0], form.depths[1], 5)
     f = f_along(surface, q_from_view, projection, 0.0, 0.0, depths)
     assert np.max(np.abs(f)) < 1e-6  # what the first strip must resolve
-
-
-def test_an_overview_does_without_the_form_a_close_up_or_a_high_degree_uses_it():
-    surface = presets.get("kummer").surface()
-    r = surface.radius
-    overview, close = (
-        view_of(surface, (3 * r, -2 * r, 2 * r)),
-        view_of(surface, (0.1 * r, 0.0, 0.0), (r, 0.0, 0.0)),
-    )
-    assert not frustum.wanted(frustum.WHEN_ZOOMED, *overview, 4)
-    assert frustum.wanted(frustum.WHEN_ZOOMED, *close, 4)
-    assert frustum.wanted(frustum.WHEN_ZOOMED, *overview, frustum.HIGH_DEGREE)
-    assert frustum.wanted(frustum.ALWAYS, *overview, 4)
-    assert not frustum.wanted(frustum.NEVER, *close, 24)

@@ -85,14 +85,11 @@ def test_every_preset_draws_like_the_reference_from_three_directions(gl_renderer
         assert ok, (cam.eye, str(verdict))
 
 
-HIGH = [name for name in ALL if presets.get(name).degree >= frustum.HIGH_DEGREE]
-
-
-@pytest.mark.parametrize("name", HIGH)
-def test_the_volumes_form_draws_presets_of_high_degree_like_the_reference(gl_renderer, name):
-    """From frustum.HIGH_DEGREE view rays read the frustum form, but shadow rays, transparency
-    layers and the `aa` effect's samples still read the volume's form (its blossom, the fan, the
-    inner ball): drawn with it alone (FRUSTUM=0) from the preset's own camera, the same verdict."""
+@pytest.mark.parametrize("name", ALL)
+def test_the_volumes_form_draws_every_preset_like_the_reference(gl_renderer, name):
+    """View rays read the frustum form, but shadow rays, transparency layers and the `aa`
+    effect's samples read the volume's form (its blossom, the fan, the inner ball): drawn with it
+    alone (FRUSTUM=0) from the preset's own camera, the same verdict."""
     s = presets.get(name).surface()
     cam = next(iter(preset_views(presets.get(name))))
     _, depth, _ = gl_renderer.render(s, cam, generator.make_key(s.degree, FRUSTUM=frustum.NEVER))

@@ -28,7 +28,7 @@ def judged(renderer, d, root_finder):
 @pytest.mark.parametrize("degree", range(1, MAX_DEGREE + 1))
 def test_default_finder_draws_a_product_of_d_planes_in_depth(gl_renderer, degree):
     """compare.judge: <= 0.5% of the entering rays wrong (hit/miss or 1e-3 R off), p99 within
-    1e-3 R. From degree 10 this needs the frustum form (the default from frustum.HIGH_DEGREE):
+    1e-3 R. From degree 10 this needs the frustum form (the default):
     the volume's own form put 1-4% of these rays off at degrees 10-12; from degree 19 double precision
     (generator.DOUBLE_FROM_DEGREE, the test below)."""
     verdict = judged(gl_renderer, degree, None)
@@ -75,6 +75,25 @@ def test_the_uniform_block_the_generator_budgets_is_the_one_packed(degree, domai
 def test_seed_refuses_above_its_degree_with_a_clear_message():
     with pytest.raises(generator.GenerationError, match="supports degrees 1 to 12"):
         generator.make_key(13, "seed")
+
+
+def test_only_programs_with_rays_off_the_pixel_centres_hold_the_volumes_path():
+    """View rays through pixel centres read the frustum form; the volume's path (blossom, fan,
+    inner ball) is compiled in only where something else casts rays: `aa`'s supersamples,
+    `shadows`' rays towards the light, FRUSTUM=0, the double path (which reads no frustum form)."""
+    plain = generator.make_key(6)
+    assert not generator.volume_rays(plain)
+    assert "#define VOLUME_RAYS 0" in generator.fragment_source(plain)
+    for key in (
+        generator.make_key(6, effect_set=("aa", "lighting", "two_sided")),
+        generator.make_key(6, effect_set=("lighting", "shadows", "two_sided")),
+        generator.make_key(6, FRUSTUM=0),
+        generator.make_key(20),
+    ):
+        assert generator.volume_rays(key), key
+        assert "#define VOLUME_RAYS 1" in generator.fragment_source(key)
+    with pytest.raises(generator.GenerationError, match="FRUSTUM is 0"):
+        generator.make_key(6, FRUSTUM=2)
 
 
 def test_two_surfaces_of_one_degree_share_one_compiled_program(gl_renderer):

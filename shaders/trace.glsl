@@ -127,7 +127,7 @@ bool volume_first_hit(Ray ray, float t0, float t1, out float t_hit, out float f_
 
 /* First root along the ray inside the volume; also reports f's sign where the ray enters and
  * where it enters (t_entry). View rays read the frustum form where it is compiled in (FRUSTUM)
- * and the view has one, other rays the volume's. */
+ * and the view has one, other rays the volume's where it is (VOLUME_RAYS). */
 bool first_hit_entry(Ray ray, out float t_hit, out float f_entry, out float t_entry)
 {
   float t0;
@@ -146,7 +146,15 @@ bool first_hit_entry(Ray ray, out float t_hit, out float f_entry, out float t_en
     }
   }
 #endif
+#if VOLUME_RAYS
   return volume_first_hit(ray, t0, t1, t_hit, f_entry);
+#else
+  /* Every ray this program casts is a view ray through a pixel centre, and every view has a
+   * form (generator.volume_rays): the volume's path is not compiled in. A CPU rasterizer runs
+   * all of a shader's code on every pixel, branches taken or not (bench/performance.md), so a
+   * path no ray takes is not free there. */
+  return false;
+#endif
 }
 
 bool first_hit(Ray ray, out float t_hit)

@@ -39,8 +39,7 @@ import numpy as np
 
 from .polynomial import value_and_gradient
 
-NEVER, WHEN_ZOOMED, ALWAYS = 0, 1, 2  # when a view uses the frustum form (the FRUSTUM setting)
-HIGH_DEGREE = 7  # from here on WHEN_ZOOMED uses the form in every view (wanted)
+NEVER, ALWAYS = 0, 1  # whether view rays read the frustum form (the FRUSTUM setting)
 MIN_SLABS, MAX_SLABS = 6, 64  # depth slabs per view (slab_count)
 MAX_ROWS = 16  # the screen rectangle is cut into at most MAX_ROWS rows
 STRIP_BUDGET = 1_000_000  # float64 strip coefficients computed per view (8 MB): sets the rows
@@ -220,26 +219,6 @@ def _slab_blocks(monomials, q_from_view, projection, rect, depths):
     cuts[-1] = 1.0
     sub = subdivision_matrices(d, cuts[:-1], cuts[1:])
     return np.einsum("sak,kij->saij", sub, whole, optimize=True)
-
-
-def wanted(mode, q_from_view, projection, degree):
-    """Whether a view reads the frustum form: ALWAYS, or WHEN_ZOOMED at degrees from
-    HIGH_DEGREE on and where the volume covers the whole screen. There the volume's own form
-    runs out of float32's digits — from degree 10 it picks wrong roots among close sheets
-    (products of 10-12 random planes: up to 1%, 3% and 4% of the rays 1e-3 R or more off, none
-    with this form; concentric spheres, degree 14: 26% of the hits) and a close-up spends them on
-    parts out of view — and from degree 7 the form's (d + 1)^2 a pixel draws faster than the
-    volume's blossom (Labs' septic, Endrass' octic: 0.65-0.8 of its frame time, llvmpipe); an
-    overview of a lower degree is drawn as fast from the volume's form."""
-    if mode == ALWAYS:
-        return True
-    if mode != WHEN_ZOOMED:
-        return False
-    if degree >= HIGH_DEGREE:
-        return True
-    view_from_q = np.linalg.inv(np.asarray(q_from_view, float))
-    rect = screen_rect(view_from_q, projection, clip_depths(projection)[0])
-    return rect == (-1.0, -1.0, 1.0, 1.0)
 
 
 def pixel_columns(rect, width):

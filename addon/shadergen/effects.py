@@ -19,12 +19,18 @@ class Effect:
     requires: tuple = ()
     after_shading: bool = False  # its source calls shade_hit()
     after_cast: bool = False  # its source calls cast_surface()
+    volume_rays: bool = False  # it casts rays that are not view rays through pixel centres
 
 
 EFFECTS = {
     e.name: e
     for e in (  # in source order: shadows defines what lighting calls
-        Effect("shadows", "self-shadowing: a second root search towards the key light", ("lighting",)),
+        Effect(
+            "shadows",
+            "self-shadowing: a second root search towards the key light",
+            ("lighting",),
+            volume_rays=True,
+        ),
         Effect("lighting", "Blinn-Phong with a headlight and a key and fill light on the camera"),
         Effect("matcap", "Solid shading's MatCap image, looked up by the view-space normal"),
         Effect("two_sided", "front and back colours by the side the ray meets"),
@@ -33,7 +39,12 @@ EFFECTS = {
         Effect("singular_glow", "glow where |grad f| is small: the nodes"),
         Effect("clip_cap", "the cut where the volume boundary meets the solid f < 0"),
         Effect("transparency", "every root up to a limit, blended back to front", after_shading=True),
-        Effect("aa", "supersampling where neighbouring rays disagree (silhouettes)", after_cast=True),
+        Effect(
+            "aa",
+            "supersampling where neighbouring rays disagree (silhouettes)",
+            after_cast=True,
+            volume_rays=True,
+        ),
     )
 }
 DEFAULT = ("lighting", "two_sided")
@@ -103,6 +114,12 @@ def select(shading="SOLID", light="STUDIO", show_shadows=False, scene_lights=0, 
 
 def _stage(effect):
     return "cast" if effect.after_cast else "shading" if effect.after_shading else "early"
+
+
+def volume_rays(effects):
+    """Whether some of the effects cast rays other than view rays through pixel centres (the
+    frustum form holds only those): `aa`'s supersamples, `shadows`' rays towards the light."""
+    return any(EFFECTS[name].volume_rays for name in effects)
 
 
 def sources(effects, stage="early"):

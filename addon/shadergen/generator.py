@@ -162,6 +162,9 @@ def make_key(degree, root_finder=None, effect_set=effects.DEFAULT, target="moder
         if isinstance(merged[k], int) and float(v) != int(v):
             raise GenerationError(f"setting {k!r} takes a whole number, not {v!r}")
         merged[k] = type(merged[k])(v)  # ints stay ints, floats floats: the GLSL defines need it
+    if merged.get("FRUSTUM", frustum.NEVER) not in (frustum.NEVER, frustum.ALWAYS):
+        asked = merged["FRUSTUM"]
+        raise GenerationError(f"FRUSTUM is 0 (never) or 1 (view rays read the frustum form), not {asked!r}")
     if "ISOLATE_DOUBLE" in merged:
         _resolve_precision(merged, degree, settings)
     effect_set = effects.normalise(effect_set)
@@ -219,6 +222,7 @@ def fragment_source(key):
     defines += [_define(k, v) for k, v in key.settings]
     if "FRUSTUM" not in dict(key.settings):  # finders without the knob: trace.glsl tests it
         defines.append(_define("FRUSTUM", 0))
+    defines.append(_define("VOLUME_RAYS", volume_rays(key)))
     for knob in ("ISOLATE_DOUBLE", "ISOLATE_FLOOR"):  # isolate's; tested in shared sources
         if knob not in dict(key.settings):
             defines.append(_define(knob, 0))
@@ -319,13 +323,22 @@ def domain_of(key):
 
 
 def frustum_mode(key):
-    """When view rays read the frustum form: frustum.NEVER, WHEN_ZOOMED or ALWAYS."""
+    """Whether view rays read the frustum form: frustum.NEVER or ALWAYS."""
     return int(dict(key.settings).get("FRUSTUM", frustum.NEVER))
 
 
 def uses_frustum(key):
     """Whether the shader has the frustum form's path (frustum.glsl; the texture frustum_coef)."""
     return frustum_mode(key) != frustum.NEVER
+
+
+def volume_rays(key):
+    """Whether the shader traces rays through the volume's form (trace.glsl's VOLUME_RAYS):
+    without the frustum form (FRUSTUM=0), or where an effect casts rays the form does not hold
+    (effects.volume_rays). Else the volume's path is left out: llvmpipe runs every line of a
+    shader on every pixel, branch taken or not, and that path cost up to half the frame there
+    (bench/performance.md)."""
+    return frustum_mode(key) == frustum.NEVER or effects.volume_rays(key.effects)
 
 
 def weighted_coefficients(key):

@@ -336,8 +336,8 @@ def volume_rays(key):
     """Whether the shader traces rays through the volume's form (trace.glsl's VOLUME_RAYS):
     without the frustum form (FRUSTUM=0), or where an effect casts rays the form does not hold
     (effects.volume_rays). Else the volume's path is left out: llvmpipe runs every line of a
-    shader on every pixel, branch taken or not, and that path cost up to half the frame there
-    (bench/performance.md)."""
+    shader on every pixel, branch taken or not (bench/branches.md), and leaving it out raised the
+    default's speed over the seed from 0.99-1.09x to 1.16-1.21x there (bench/performance.md)."""
     return frustum_mode(key) == frustum.NEVER or effects.volume_rays(key.effects)
 
 

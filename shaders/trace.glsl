@@ -150,9 +150,9 @@ bool first_hit_entry(Ray ray, out float t_hit, out float f_entry, out float t_en
   return volume_first_hit(ray, t0, t1, t_hit, f_entry);
 #else
   /* Every ray this program casts is a view ray through a pixel centre, and every view that
-   * shows the volume has a form (generator.volume_rays): the volume's path is not compiled in. A CPU rasterizer runs
-   * all of a shader's code on every pixel, branches taken or not (bench/branches.md), so a
-   * path no ray takes is not free there. */
+   * shows the volume has a form (generator.volume_rays): the volume's path is not compiled in.
+   * A CPU rasterizer runs all of a shader's code on every pixel, branches taken or not
+   * (bench/branches.md), so a path no ray takes is not free there. */
   return false;
 #endif
 }

@@ -18,7 +18,7 @@ import numpy as np
 
 from .nodes import find_singular, join
 from .parser import EquationError
-from .polygonize import Lattice, polygonize_steps, run
+from .polygonize import polygonize_steps, run
 from .polynomial import value_and_gradient
 from .project import UNFOLD_ROUNDS, folded, onto_edges, project
 from .threads import split_rows
@@ -64,12 +64,12 @@ def bake_steps(surface, resolution, solid=False, hull=True):
     n = check_resolution(resolution)
     mono, clip, cell = surface.normalized_monomials(), surface.clip, 2.0 / n
     clock = _Clock()
-    raw, _, stats = yield from _scaled(polygonize_steps(mono, n, clip, solid, hull), 0.0, 0.6)
+    raw, lattice, stats = yield from _scaled(polygonize_steps(mono, n, clip, solid, hull), 0.0, 0.6)
     clock("polygonize")
     if not len(raw.triangles):
         raise EquationError("the surface does not meet the view volume: there is nothing to mesh")
     q, grad, moving = yield from _scaled(_project_crossings(mono, raw, clip, cell), 0.6, 0.85)
-    _unfold(mono, raw, n, clip, q, grad)
+    _unfold(mono, raw, lattice, q, grad)
     clock("project")
     points = find_singular(mono, q[moving], grad[moving], clip, cell)
     clock("singular points")
@@ -107,14 +107,13 @@ def _project_crossings(mono, raw, clip, cell):
     return q, grad, moving
 
 
-def _unfold(mono, raw, n, clip, q, grad):
+def _unfold(mono, raw, lattice, q, grad):
     """Where moving crossings along the gradient folded triangles over (face against grad f:
     between close sheets, or where a crossing crossed its neighbour), their crossings are put
     instead at f's root on their own lattice edge, where the marching put them (its triangles
     are oriented by the lattice's signs); repeated while a fold with a crossing not yet so
     placed is left, UNFOLD_ROUNDS times at most. Folds the lattice itself makes (sheets closer
     than a cell) stay. In place on q and grad."""
-    lattice = Lattice(n, clip)
     placed = raw.lattice_point.copy()  # lattice points stay where they are
     surface = raw.triangles[~raw.cap] if raw.cap.any() else raw.triangles
     q_rows, grad_rows = q.T.copy(), grad.T.copy()  # folded's layout, kept up to date below
@@ -124,10 +123,9 @@ def _unfold(mono, raw, n, clip, q, grad):
         corners = corners[~placed[corners]]
         if not len(corners):
             return
-        a, b = np.divmod(raw.keys[corners], lattice.points)
-        ua, ub = lattice.u(lattice.ijk(a)), lattice.u(lattice.ijk(b))
+        ua, ub = lattice.edge_ends(raw.keys[corners])
         q[corners], grad[corners] = split_rows(
-            lambda a, b: onto_edges(mono, a, b, clip), ua, ub, minimum=2000
+            lambda a, b: onto_edges(mono, a, b, lattice.clip), ua, ub, minimum=2000
         )
         q_rows[:, corners], grad_rows[:, corners] = q[corners].T, grad[corners].T
         placed[corners] = True

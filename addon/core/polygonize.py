@@ -89,6 +89,16 @@ class Lattice:
         """Cube coordinates; exactly +-1 on the faces."""
         return -1.0 + 2.0 * np.asarray(ijk, float) / self.n
 
+    def edge_keys(self, a, b):
+        """A crossing's key: the lattice edge (point ids a, b) it lies on; a lattice point's own
+        key is that of the edge (id, id)."""
+        return a * self.points + b
+
+    def edge_ends(self, keys):
+        """Cube coordinates (K, 3) of the two ends of the edges with these keys (edge_keys)."""
+        a, b = np.divmod(keys, self.points)
+        return self.u(self.ijk(a)), self.u(self.ijk(b))
+
 
 def candidate_blocks(mono, lattice, hull=True):
     """Leaf blocks (K, 2, 3) of cell indices [lo, hi) where f may vanish, and test counts."""
@@ -195,11 +205,11 @@ class _Builder:
         ua, ub = lat.u(lat.ijk(a)), lat.u(lat.ijk(b))
         u = ua + t[:, None] * (ub - ua)
         lo, hi = np.minimum(a, b), np.maximum(a, b)
-        return self._add(lo * lat.points + hi, u, False)
+        return self._add(lat.edge_keys(lo, hi), u, False)
 
     def lattice_points(self, ids):
         lat = self.lattice
-        return self._add(ids * lat.points + ids, lat.u(lat.ijk(ids)), True)
+        return self._add(lat.edge_keys(ids, ids), lat.u(lat.ijk(ids)), True)
 
     def _add(self, keys, u, fixed):
         slots = np.arange(self.count, self.count + len(keys))
@@ -313,7 +323,7 @@ def march_cells(lattice, cells, f):
     crossed = neg[:, a] != neg[:, b]  # (M, 19)
     cell, edge = np.nonzero(crossed)
     ida, idb = base[cell] + offsets[a[edge]], base[cell] + offsets[b[edge]]
-    unique, first, inverse = np.unique(ida * lattice.points + idb, return_index=True, return_inverse=True)
+    unique, first, inverse = np.unique(lattice.edge_keys(ida, idb), return_index=True, return_inverse=True)
     cell, edge = cell[first], edge[first]
     fa, fb = f[cell, a[edge]], f[cell, b[edge]]
     ua = lattice.u(cells[cell] + CORNERS[a[edge]])

@@ -338,7 +338,7 @@ def volume_rays(key):
     (effects.volume_rays). Else the volume's path is left out: llvmpipe runs every line of a
     shader on every pixel, branch taken or not (bench/branches.md), and leaving it out raised the
     default's speed over the seed from 0.99-1.09x to 1.16-1.21x there (bench/performance.md)."""
-    return frustum_mode(key) == frustum.NEVER or effects.volume_rays(key.effects)
+    return not uses_frustum(key) or effects.volume_rays(key.effects)
 
 
 def weighted_coefficients(key):

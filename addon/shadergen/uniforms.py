@@ -188,10 +188,10 @@ def view_frustum_form(surface, world_from_q, view_matrix, projection_matrix, mod
     """The frustum form (core/frustum.py) of the surface for this view, drawn width pixels wide,
     or None where the shader reads none (mode NEVER) or the volume is out of view; the last
     FRUSTUM_CACHE views' are kept (a still view redraws without work)."""
-    q_from_view = np.linalg.inv(np.asarray(view_matrix, float) @ np.asarray(world_from_q, float))
-    projection = np.asarray(projection_matrix, float)
     if mode == frustum.NEVER:
         return None
+    q_from_view = np.linalg.inv(np.asarray(view_matrix, float) @ np.asarray(world_from_q, float))
+    projection = np.asarray(projection_matrix, float)
     key = (q_from_view.tobytes(), projection.tobytes(), int(width))
     cache = surface.memo("frustum forms", dict)
     if key not in cache:

@@ -203,6 +203,9 @@ class Scene:
         if args.verb == "bake":
             return
         effect_set = effects.parse(args.effects)
+        if self.jsurf is not None:  # lit by the file's own lights: the shader holds SURFER's lighting
+            lights = jsurf.lighting(self.jsurf, generator.MAX_SCENE_LIGHTS)
+            effect_set, _ = effects.lit_by(effect_set, **lights)
         target = getattr(args, "target", "moderngl") if args.verb == "shader" else "moderngl"
         if args.verb == "render" and args.engine == "blender":
             target = "blender"

@@ -59,6 +59,7 @@ class ModernglRenderer:
         matcap: the image (H, W, 3 or 4) the `matcap` effect looks up, else default_matcap()."""
         if key.degree != surface.degree:
             raise ValueError(f"shader for degree {key.degree}, surface of degree {surface.degree}")
+        key = generator.lit_key(key, **block_options)  # the lighting the lights given call for
         program, vao = self.cache.get(key)
         near, far = camera.clip_range(surface.radius, surface.clip)
         world_from_q = np.diag([surface.radius] * 3 + [1.0])

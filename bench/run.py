@@ -18,7 +18,7 @@ os.environ.setdefault("MESA_SHADER_CACHE_DISABLE", "true")  # measure compiles, 
 
 import numpy as np  # noqa: E402
 
-from addon.core import presets, reference  # noqa: E402
+from addon.core import jsurf, presets, reference  # noqa: E402
 from addon.core.camera import Camera  # noqa: E402
 from addon.core.compare import isolated_wrong, wrong_pixels  # noqa: E402
 from addon.core.surface import Surface  # noqa: E402
@@ -52,8 +52,8 @@ def camera_for(surface):
     return Camera((3 * r, -2 * r, 2 * r), width=SIZE, height=SIZE)
 
 
-def timed_render(renderer, surface, camera, key):
-    _, depth, times = renderer.render(surface, camera, key, frames=FRAMES)
+def timed_render(renderer, surface, camera, key, **lights):
+    _, depth, times = renderer.render(surface, camera, key, frames=FRAMES, **lights)
     return depth, statistics.median(times)
 
 
@@ -276,6 +276,21 @@ def _plot(rows):
 
 
 EFFECT_SURFACES = ["kummer", "endrass_octic", "sarti_dodecic"]  # degrees 4, 8, 12
+# The lights the lighting effects are drawn with (a program holds the lighting its lights call
+# for: effects.lit_by): two scene lights, and a .jsurf file's two lights and materials.
+EFFECT_LIGHTS = {
+    "scene_lighting": {
+        "scene_lights": [
+            {"type": "SUN", "direction": (1.0, -0.5, 0.8), "energy": 3.0},
+            {"type": "POINT", "position": (2.0, -3.0, 2.0), "energy": 400.0},
+        ],
+    },
+    "surfer_lighting": jsurf.surfer_block(
+        [((3.0, -3.0, 3.0), (1.0, 1.0, 1.0), 0.8), ((-3.0, -2.0, 1.0), (1.0, 0.9, 0.8), 0.5)],
+        (0.4, 0.8, 0.5, 30.0),
+        (0.4, 0.8, 0.5, 30.0),
+    ),
+}
 
 
 def effect_costs(renderer):
@@ -289,10 +304,11 @@ def effect_costs(renderer):
         timed_render(renderer, surface, camera, minimal)
         for variant in variants:
             key = generator.make_key(surface.degree, None, variant)
-            timed_render(renderer, surface, camera, key)  # compile and warm up
+            lights = EFFECT_LIGHTS.get(variant[0], {}) if len(variant) == 1 else {}
+            timed_render(renderer, surface, camera, key, **lights)  # compile and warm up
             ratios = []
             for _ in range(5):  # alternate, against drift on a shared machine
-                _, ms = timed_render(renderer, surface, camera, key)
+                _, ms = timed_render(renderer, surface, camera, key, **lights)
                 _, base = timed_render(renderer, surface, camera, minimal)
                 ratios.append(ms / base)
             ratio = statistics.median(ratios)
@@ -305,7 +321,9 @@ def effect_costs(renderer):
         "",
         f"`make bench` writes this file. Frame time at {SIZE}x{SIZE} (median of {FRAMES}) as a ratio to "
         "the minimal shader (flat colour, correct depth) measured right after it, median of 5 such "
-        "pairs, default view; `shadows` includes the `lighting` it needs; in `all`, shadows run per "
+        "pairs, default view; `shadows` includes the `lighting` it needs, and so do `scene_lighting` "
+        "and `surfer_lighting`, drawn with two lights each; in `all` (the camera's rig: no lights "
+        "given), shadows run per "
         "transparent layer and aa multiplies silhouette pixels by five. "
         "llvmpipe times of a few ms are noisy: read differences under about 10% as none.",
         "",

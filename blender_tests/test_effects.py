@@ -68,6 +68,39 @@ def test_switching_between_variants_compiles_each_once(gl_renderer):
     assert renderer.cache.compile_count - before == 2
 
 
+LIGHTS_GIVEN = {
+    "lighting": {},
+    "scene_lighting": {"scene_lights": [{"type": "SUN", "direction": (1.0, 0.0, 0.0), "energy": 2.0}]},
+    "surfer_lighting": {
+        "scene_lights": [],
+        "surfer": {"front": (0.4, 0.8, 0.5, 30.0), "back": (0.4, 0.8, 0.5, 30.0)},
+    },
+}
+
+
+@pytest.mark.parametrize("drawn", list(LIGHTS_GIVEN))
+def test_a_program_holds_only_the_lighting_that_the_lights_given_call_for(gl_renderer, drawn):
+    """The camera's rig without lights, the scene's with scene lights, SURFER's with a .jsurf
+    file's; whatever lighting the key was made with, the lights decide (a block that says
+    SURFER drawn by the rig's program would be silently wrong)."""
+    for asked in LIGHTS_GIVEN:
+        key = generator.lit_key(
+            generator.make_key(4, None, effects.normalise([asked])), **LIGHTS_GIVEN[drawn]
+        )
+        source = generator.fragment_source(key)
+        shading = source[source.index("vec4 shade_hit(Hit hit)") :]
+        for mode in LIGHTS_GIVEN:
+            assert (f"effect_{mode}(hit" in shading) == (mode == drawn), (asked, mode)
+            if mode not in ("lighting", drawn):
+                assert f"vec3 effect_{mode}(" not in source, (asked, mode)  # not even compiled
+    unlit = generator.make_key(4, None, ())  # no lighting asked for: none added
+    assert generator.lit_key(unlit, **LIGHTS_GIVEN[drawn]) == unlit
+    s = presets.get("kummer").surface()
+    cam = Camera((6.0, -4.0, 4.0), width=8, height=8)
+    gl_renderer.render(s, cam, generator.make_key(4), **LIGHTS_GIVEN[drawn])
+    assert generator.lit_key(generator.make_key(4), **LIGHTS_GIVEN[drawn]) in gl_renderer.cache.compile_ms
+
+
 def test_selection_follows_the_viewport_and_the_object():
     assert effects.select("SOLID", "FLAT", two_sided=False)[0] == ()
     chosen, why = effects.select("SOLID", "STUDIO")

@@ -13,11 +13,13 @@
 #define EMPTY_NEGATIVE -2 /* a table entry: the strip's coefficients are all negative (frustum.py) */
 
 /* B_i^d(s) = C(d, i) s^i (1 - s)^(d - i), i = 0 .. d: products of non-negative numbers. The
- * loops here run to the uniform block's degree, not the constant DEGREE, so that the compiler
- * does not unroll them (at degree 16 that took 17 s on llvmpipe, against 1.8 s). */
+ * loops here and in frustum_strip_coefficients run to the constant DEGREE, so that the compiler
+ * unrolls them and every array index is a constant: llvmpipe reads and writes an array at an
+ * index known only at run time lane by lane. Flat loops unroll to O(d) and O(d^2) lines
+ * (compile times: bench/compile_time.md). */
 void bernstein_basis(float s, out float b[DEGREE + 1])
 {
-  int d = surface_degree();
+  const int d = DEGREE;
   float power = 1.0;
   for (int i = 0; i <= d; i++) {
     b[i] = power;
@@ -119,9 +121,8 @@ int frustum_strip(FrustumPixel px, int s)
   return frustum_entry((s * columns + px.column) * rows + px.row);
 }
 
-/* The ray's univariate Bernstein coefficients c on [lo, hi] of a stored strip's tau (eq. 2).
- * One flat loop with a uniform bound (nested loops bounded by the arrays' size are unrolled by
- * the compiler: slow to compile at high degree on llvmpipe). */
+/* The ray's univariate Bernstein coefficients c on [lo, hi] of a stored strip's tau (eq. 2):
+ * (d + 1) K4 texel reads, unrolled (bernstein_basis). */
 void frustum_strip_coefficients(FrustumPixel px, int strip, float lo, float hi, out float c[DEGREE + 1])
 {
   vec4 acc[FRUSTUM_K4];
@@ -129,8 +130,7 @@ void frustum_strip_coefficients(FrustumPixel px, int strip, float lo, float hi, 
     acc[m] = vec4(0.0);
   }
   int first = int(surf.frustum_grid.y + 0.5) + strip * (DEGREE + 1) * FRUSTUM_K4;
-  int width = surface_degree() + 1;
-  for (int j = 0; j < width; j++) {
+  for (int j = 0; j <= DEGREE; j++) {
     float w = px.bv[j];
     for (int m = 0; m < FRUSTUM_K4; m++) {
       acc[m] += w * frustum_texel(first + j * FRUSTUM_K4 + m);

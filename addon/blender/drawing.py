@@ -429,8 +429,9 @@ def draw_scene(depsgraph, view, projection, viewport=None, output_distance=False
         else:
             chosen, reasons = effect_set, {name: "asked for explicitly" for name in effect_set}
         name = object_key(obj)
-        st.effect_reasons[name] = reasons
         lit = surfer_lighting(props, view, matrix) if props.lighting_style == "SURFER" else lighting
+        chosen, lights_reason = effects.lit_by(chosen, **(lit or {}))
+        st.effect_reasons[name] = {**reasons, **lights_reason}
         selected = selection_of(selection, ident)
         try:
             draw_surface(

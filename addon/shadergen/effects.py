@@ -32,6 +32,16 @@ EFFECTS = {
             volume_rays=True,
         ),
         Effect("lighting", "Blinn-Phong with a headlight and a key and fill light on the camera"),
+        Effect(
+            "scene_lighting",
+            "the scene's lights instead of the camera's (Material Preview, Rendered): with lights given",
+            ("lighting",),
+        ),
+        Effect(
+            "surfer_lighting",
+            "a .jsurf file's own lights and materials (SURFER's lighting): with them given",
+            ("lighting",),
+        ),
         Effect("matcap", "Solid shading's MatCap image, looked up by the view-space normal"),
         Effect("two_sided", "front and back colours by the side the ray meets"),
         Effect("contours", "iso-lines of world height"),
@@ -112,6 +122,26 @@ def select(shading="SOLID", light="STUDIO", show_shadows=False, scene_lights=0, 
     return normalise(reasons), reasons
 
 
+LIGHTS = {"scene_lighting": "the scene's lights", "surfer_lighting": "the .jsurf file's lights and materials"}
+
+
+def lit_by(effects, scene_lights=(), surfer=None, **_other_block_options):
+    """The effect set with the lighting source that the lights given to the uniform block call
+    for: `surfer_lighting` with SURFER's lights and materials, `scene_lighting` with the scene's
+    lights, neither with none (the camera's rig). A shader holds only the lighting it draws:
+    llvmpipe runs every line of a shader on every pixel, branches taken or not
+    (bench/branches.md), so the other two modes' loops would cost on every pixel. Derived here,
+    where the host chooses its program, so that the program always matches the block; returns
+    (effects, {added effect: why})."""
+    kept = tuple(e for e in effects if e not in LIGHTS)
+    if "lighting" not in kept:
+        return kept, {}
+    name = "surfer_lighting" if surfer else "scene_lighting" if len(scene_lights) else None
+    if name is None:
+        return kept, {}
+    return normalise(kept + (name,)), {name: LIGHTS[name]}
+
+
 def _stage(effect):
     return "cast" if effect.after_cast else "shading" if effect.after_shading else "early"
 
@@ -159,7 +189,11 @@ def shade_source(effects):
         lines.append("  color = effect_curvature(hit, color);")
     if "clip_cap" in effects:
         lines.append("  color = hit.cap ? surf.cap_color.rgb : color;")
-    if "lighting" in effects:
+    if "surfer_lighting" in effects:
+        lines.append("  color = effect_surfer_lighting(hit, color);")
+    elif "scene_lighting" in effects:
+        lines.append("  color = effect_scene_lighting(hit, color);")
+    elif "lighting" in effects:
         lines.append("  color = effect_lighting(hit, color);")
     if "matcap" in effects:
         lines.append("  color = effect_matcap(hit, color);")

@@ -8,7 +8,7 @@ import math
 import re
 import string
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from ..core import fan, frustum
@@ -169,6 +169,11 @@ def make_key(degree, root_finder=None, effect_set=effects.DEFAULT, target="moder
         _resolve_precision(merged, degree, settings)
     effect_set = effects.normalise(effect_set)
     return ShaderKey(degree, finder.name, effect_set, target, tuple(sorted(merged.items())))
+
+
+def lit_key(key, **block_options):
+    """The key with the lighting source that the block's lights call for (effects.lit_by)."""
+    return replace(key, effects=effects.lit_by(key.effects, **block_options)[0])
 
 
 def _resolve_precision(merged, degree, asked):

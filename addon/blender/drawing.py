@@ -431,7 +431,7 @@ def draw_scene(depsgraph, view, projection, viewport=None, output_distance=False
         name = object_key(obj)
         lit = surfer_lighting(props, view, matrix) if props.lighting_style == "SURFER" else lighting
         chosen, lights_reason = effects.lit_by(chosen, **(lit or {}))
-        st.effect_reasons[name] = {**reasons, **lights_reason}
+        st.effect_reasons[name] = {e: why for e, why in {**reasons, **lights_reason}.items() if e in chosen}
         selected = selection_of(selection, ident)
         try:
             draw_surface(

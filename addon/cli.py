@@ -182,6 +182,7 @@ class Scene:
     def __init__(self, args):
         self.preset = None
         self.jsurf = None
+        self.lighting = None  # a .jsurf file's own lights and materials (uniforms.pack's options)
         params = dict(args.param)
         if args.preset:
             try:
@@ -204,8 +205,8 @@ class Scene:
             return
         effect_set = effects.parse(args.effects)
         if self.jsurf is not None:  # lit by the file's own lights: the shader holds SURFER's lighting
-            lights = jsurf.lighting(self.jsurf, generator.MAX_SCENE_LIGHTS)
-            effect_set, _ = effects.lit_by(effect_set, **lights)
+            self.lighting = jsurf.lighting(self.jsurf, generator.MAX_SCENE_LIGHTS)
+            effect_set, _ = effects.lit_by(effect_set, **self.lighting)
         target = getattr(args, "target", "moderngl") if args.verb == "shader" else "moderngl"
         if args.verb == "render" and args.engine == "blender":
             target = "blender"
@@ -262,14 +263,11 @@ def cmd_render(args):
     cam = scene.camera(args)
     front = scene.preset.front_color if scene.preset else None
     back = scene.preset.back_color if scene.preset else None
-    lighting = None
+    lighting = scene.lighting
     if scene.jsurf:
-        from .shadergen.generator import MAX_SCENE_LIGHTS
-
-        for warning in jsurf.drawing_warnings(scene.jsurf, MAX_SCENE_LIGHTS):
+        for warning in jsurf.drawing_warnings(scene.jsurf, generator.MAX_SCENE_LIGHTS):
             print(f"warning: --jsurf {args.jsurf}: {warning}", file=sys.stderr)
         front, back = jsurf.colours(scene.jsurf)
-        lighting = jsurf.lighting(scene.jsurf, MAX_SCENE_LIGHTS)
     if args.engine == "blender":
         from .blender import headless
 

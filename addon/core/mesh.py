@@ -114,7 +114,9 @@ def _unfold(mono, raw, lattice, q, grad):
     are oriented by the lattice's signs); repeated while a fold with a crossing not yet so
     placed is left, UNFOLD_ROUNDS times at most. Folds the lattice itself makes (sheets closer
     than a cell) stay. In place on q and grad."""
-    placed = raw.lattice_point.copy()  # lattice points stay where they are
+    placed = raw.lattice_point | lattice.is_centre(
+        raw.keys
+    )  # lattice points stay; a cell's own vertex has no edge
     surface = raw.triangles[~raw.cap] if raw.cap.any() else raw.triangles
     q_rows, grad_rows = q.T.copy(), grad.T.copy()  # folded's layout, kept up to date below
     check = surface

@@ -1,11 +1,12 @@
-"""Marching tetrahedra of f = 0 on a lattice over the cube [-1, 1]^3, mapped into the volume.
+"""Marching cubes of f = 0 on a lattice over the cube [-1, 1]^3, mapped into the volume.
 
-The lattice has N cells a side. Each cell is cut into Freudenthal's six tetrahedra (the paths
-000 -> e_a -> e_a + e_b -> 111), which fit across neighbouring cells, so the piecewise-linear
-zero set is a closed manifold inside the cube: every crossing vertex is keyed by its lattice edge
-and shared by every tetrahedron around that edge. With ``solid`` the cube's faces where f < 0
-are added (the cap): they are faces of the boundary tetrahedra, so the crossings on them are the
-surface's own and the solid {f <= 0} is closed (watertight).
+The lattice has N cells a side. f = 0 crosses a lattice edge whose ends differ in sign; each
+crossing is keyed by its lattice edge and shared by the four cells around it, and each cell's
+triangles join its crossings as marching_cubes.cell_table says, every face cut by a rule of that
+face alone, so neighbouring cells agree and the piecewise-linear zero set is a closed manifold
+inside the cube. With ``solid`` the cube's faces where f < 0 are added (the cap), cut by the same
+rule, so the crossings on them are the surface's own and the solid {f <= 0} is closed
+(watertight).
 
 Cells are visited only where the Bernstein form over their block can vanish (``hull``): the
 cube is split into blocks, blocks whose coefficients have one sign are dropped whole, the rest
@@ -20,46 +21,21 @@ import numpy as np
 
 from .hull import may_vanish
 from .lattice_values import LatticeValues
+from .marching_cubes import (
+    CELL_EDGES,
+    CENTRE,
+    CORNERS,
+    EDGE_AXES,
+    cell_index,
+    cell_triangles,
+    negatives_joined,
+)
 from .threads import pool, split_rows
 from .volume_map import image_bounds
 
 LEAF = 8  # cells a side of the smallest block the hull test sees
 FIRST_BLOCKS = 4  # blocks a side at the first level
 CHUNK_CELLS = 200_000
-
-# Freudenthal's tetrahedra as cube-corner indices (corner = x + 2y + 4z).
-_PATHS = [(0, 1, 2), (0, 2, 1), (1, 0, 2), (1, 2, 0), (2, 0, 1), (2, 1, 0)]
-TETRAHEDRA = np.array(
-    [[0, 1 << a, (1 << a) | (1 << b), 7] for a, b, _ in _PATHS],
-    int,
-)
-CORNERS = np.array([[(c >> 0) & 1, (c >> 1) & 1, (c >> 2) & 1] for c in range(8)], int)
-TET_EDGES = np.array([(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)], int)
-
-
-def _edge(p, q):
-    return int(np.nonzero([(a == p and b == q) or (a == q and b == p) for a, b in TET_EDGES])[0][0])
-
-
-def _tet_table():
-    """For each of the 16 sign cases (bit n: vertex n has f < 0): up to two triangles as tet edges."""
-    table = []
-    for case in range(16):
-        neg = [n for n in range(4) if case >> n & 1]
-        pos = [n for n in range(4) if not case >> n & 1]
-        if len(neg) in (0, 4):
-            table.append([])
-        elif len(neg) in (1, 3):
-            lone, others = (neg[0], pos) if len(neg) == 1 else (pos[0], neg)
-            table.append([[_edge(lone, o) for o in others]])
-        else:
-            (a, b), (c, d) = neg, pos
-            ac, ad, bd, bc = _edge(a, c), _edge(a, d), _edge(b, d), _edge(b, c)
-            table.append([[ac, ad, bd], [ac, bd, bc]])
-    return table
-
-
-TET_TABLE = _tet_table()
 
 
 @dataclass
@@ -93,6 +69,14 @@ class Lattice:
         """A crossing's key: the lattice edge (point ids a, b) it lies on; a lattice point's own
         key is that of the edge (id, id)."""
         return a * self.points + b
+
+    def centre_keys(self, ids):
+        """The key of a vertex of a cell's own (marching_cubes.CENTRE), by its lower corner's id:
+        past every edge's key."""
+        return self.points**2 + ids
+
+    def is_centre(self, keys):
+        return keys >= self.points**2
 
     def edge_ends(self, keys):
         """Cube coordinates (K, 3) of the two ends of the edges with these keys (edge_keys)."""
@@ -147,9 +131,9 @@ def leaf_groups(blocks):
 
 
 def boundary_squares(lattice_values):
-    """The cube's boundary squares: corner ids (S, 4) in the order A, B, C, D (the diagonal A-C
-    is the Freudenthal one), f at the corners (S, 4), each square's outward axis and side (+-1).
-    f comes from the blocks' own evaluator, so the cap and the surface agree on every sign."""
+    """The cube's boundary squares: corner ids (S, 4) in cyclic order, f at the corners (S, 4),
+    each square's outward axis and side (+-1). f comes from the blocks' own evaluator, so the
+    cap and the surface agree on every sign."""
     lattice = lattice_values.lattice
     n = lattice.n
     j, k = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
@@ -172,7 +156,7 @@ def boundary_squares(lattice_values):
 
 @dataclass
 class RawMesh:
-    """Marching-tetrahedra output before projection: cube coordinates u of each vertex, whether
+    """Marching-cubes output before projection: cube coordinates u of each vertex, whether
     it is a lattice point (of the cap: it stays) rather than an edge's crossing (it is moved onto
     f = 0), triangles, and which triangles are the cap; keys: each vertex's lattice edge
     a (N+1)^3 + b (a == b for a lattice point), sorted, what merges the chunks' vertices."""
@@ -185,7 +169,7 @@ class RawMesh:
 
 
 def _unique_vertices(keys, u, lattice_point, slots, cap):
-    """One vertex per key (a crossing is met by every tetrahedron around its edge, and by the
+    """One vertex per key (a crossing is met by every cell around its edge, and by the
     chunks on both sides of a block's face), the triangles' slots renumbered to them."""
     keys, first, inverse = np.unique(keys, return_index=True, return_inverse=True)
     return RawMesh(u[first], lattice_point[first], inverse[slots], cap, keys)
@@ -249,93 +233,76 @@ def merge(parts):
     )  # fmt: skip
 
 
-def _crossed_cells(values, size):
-    """The cells of the blocks' lattices (K, sx+1, sy+1, sz+1) whose corners differ in sign:
-    block index, cell offset in the block (M, 3), corner values (M, 8)."""
+def _block_crossings(lattice, lower, values):
+    """Every lattice edge of the blocks (lower corners (K, 3), f at their points (K, X, Y, Z))
+    whose ends differ in sign, once a block: per axis a dense table of the crossings' slots
+    (-1 where none), and the crossings' cube coordinates u and keys. f = 0 on the edge from p to
+    p + e_a is at t = f(p) / (f(p) - f(p + e_a)), linearly."""
     neg = values < 0
-    sx, sy, sz = (int(v) for v in size)
+    slots, u, keys, count = [], [], [], 0
+    for axis in range(3):
+        ahead = [slice(None)] * 4
+        behind = [slice(None)] * 4
+        ahead[axis + 1], behind[axis + 1] = slice(1, None), slice(None, -1)
+        crossed = neg[tuple(behind)] != neg[tuple(ahead)]
+        table = np.full(crossed.shape, -1, np.int64)
+        b, i, j, k = np.nonzero(crossed)
+        table[b, i, j, k] = count + np.arange(len(b))
+        count += len(b)
+        ijk = lower[b] + np.stack([i, j, k], axis=1)
+        step = np.zeros(3, int)
+        step[axis] = 1
+        fa, fb = values[tuple(behind)][b, i, j, k], values[tuple(ahead)][b, i, j, k]
+        at = lattice.u(ijk)
+        at[:, axis] += (fa / (fa - fb)) * (2.0 / lattice.n)
+        slots.append(table)
+        u.append(at)
+        keys.append(lattice.edge_keys(lattice.ids(ijk), lattice.ids(ijk + step)))
+    return slots, np.concatenate(u), np.concatenate(keys)
+
+
+def march_blocks(lattice, lower, values):
+    """(RawMesh, cells crossed) of f = 0 in the blocks (lower corners (K, 3), f at their points
+    (K, X, Y, Z)): each crossing computed once a block (_block_crossings), and each crossed
+    cell's triangles from its corners' signs and its faces' decisions at once
+    (marching_cubes.cell_table); the mesh is None where no cell is crossed. A crossing on a face
+    two blocks share comes twice, with one key: merge makes it one vertex."""
+    sx, sy, sz = (n - 1 for n in values.shape[1:])
+    neg = values < 0
     corners = [neg[:, cx : cx + sx, cy : cy + sy, cz : cz + sz] for cx, cy, cz in CORNERS]
     some, every = np.logical_or.reduce(corners), np.logical_and.reduce(corners)
     b, i, j, k = np.nonzero(some & ~every)
-    f = np.stack([values[b, i + cx, j + cy, k + cz] for cx, cy, cz in CORNERS], axis=1)
-    return b, np.stack([i, j, k], axis=1), f
+    if not len(b):
+        return None, 0
+    f = np.stack([values[b, i + cx, j + cy, k + cz] for cx, cy, cz in CORNERS], axis=1)  # (M, 8)
+    tables, u, keys = _block_crossings(lattice, lower, values)
+    slot = np.full((len(b), CENTRE + 1), -1, np.int64)
+    for e, (c, _) in enumerate(CELL_EDGES):  # edge e runs from corner c along EDGE_AXES[e]
+        cx, cy, cz = CORNERS[c]
+        slot[:, e] = tables[EDGE_AXES[e]][b, i + cx, j + cy, k + cz]
+    cell, edges = cell_triangles(cell_index(f))
+    u, keys = _cell_vertices(
+        lattice, lattice.ids(lower[b] + np.stack([i, j, k], axis=1)), cell, edges, slot, u, keys
+    )
+    triangles = slot[cell[:, None], edges]
+    return RawMesh(u, np.zeros(len(u), bool), triangles, np.zeros(len(triangles), bool), keys), len(b)
 
 
-# The lattice edges of one cell that its tetrahedra use (12 cube edges, 6 face diagonals, the
-# body diagonal) as corner pairs a < b (so a's lattice id is below b's), and each tetrahedron's
-# six edges (TET_EDGES order) as indices into them.
-CELL_EDGES = np.array(sorted({tuple(sorted((t[p], t[q]))) for t in TETRAHEDRA for p, q in TET_EDGES}), int)
-TET_CELL_EDGES = np.array(
-    [[int(np.nonzero((CELL_EDGES == sorted((t[p], t[q]))).all(1))[0][0]) for p, q in TET_EDGES]
-     for t in TETRAHEDRA]
-)  # fmt: skip
-
-
-def _oriented_triangles():
-    """(6, 16, 2, 3): per tetrahedron and sign case, its triangles as tetrahedron edges, -1 where
-    there is none. Each is ordered so that the triangle of its edges' midpoints turns
-    counter-clockwise seen from the f > 0 side (its normal along the centroid of the positive
-    corners minus that of the negative ones): the lattice is uniform in u, so this depends on
-    the tetrahedron and the case only, and holds wherever the crossings' triangle has an area;
-    where crossings coincide (f = 0 exactly at a lattice point) it stays consistent."""
-    table = np.full((len(TETRAHEDRA), 16, 2, 3), -1)
-    for k, tet in enumerate(TETRAHEDRA):
-        corner = CORNERS[tet].astype(float)
-        for case in range(1, 15):
-            inside = np.array([case >> n & 1 for n in range(4)], bool)
-            reference = corner[~inside].mean(0) - corner[inside].mean(0)
-            for slot, tri in enumerate(TET_TABLE[case]):
-                mid = 0.5 * corner[TET_EDGES[tri]].sum(axis=1)
-                normal = np.cross(mid[1] - mid[0], mid[2] - mid[0])
-                table[k, case, slot] = tri if normal @ reference >= 0 else [tri[0], tri[2], tri[1]]
-    return table
-
-
-ORIENTED_TRIANGLES = _oriented_triangles()
-
-
-def _cell_table():
-    """(256, 12, 3): per sign case of a cell's 8 corners (bit c: corner c has f < 0), the
-    triangles of its six tetrahedra as cell edges (CELL_EDGES), oriented; -1 rows pad."""
-    table = np.full((256, 12, 3), -1)
-    for case in range(256):
-        rows = []
-        for k, tet in enumerate(TETRAHEDRA):
-            tet_case = sum(((case >> int(c)) & 1) << n for n, c in enumerate(tet))
-            rows += [TET_CELL_EDGES[k, tri] for tri in ORIENTED_TRIANGLES[k, tet_case] if tri[0] >= 0]
-        if rows:
-            table[case, : len(rows)] = rows
-    return table
-
-
-CELL_TABLE = _cell_table()
-
-
-def march_cells(lattice, cells, f):
-    """RawMesh of f = 0 in the cells (M, 3) (lower corners, every one crossed) with corner values
-    f (M, 8), each crossing once: a crossing is computed per lattice edge, not per tetrahedron,
-    and a cell's triangles come from its corners' signs at once (CELL_TABLE)."""
-    s = lattice.side
-    offsets = CORNERS @ np.array([1, s, s * s])  # lattice id of each corner past the cell's
-    base = lattice.ids(cells)
-    neg = f < 0
-    a, b = CELL_EDGES[:, 0], CELL_EDGES[:, 1]
-    crossed = neg[:, a] != neg[:, b]  # (M, 19)
-    cell, edge = np.nonzero(crossed)
-    ida, idb = base[cell] + offsets[a[edge]], base[cell] + offsets[b[edge]]
-    unique, first, inverse = np.unique(lattice.edge_keys(ida, idb), return_index=True, return_inverse=True)
-    cell, edge = cell[first], edge[first]
-    fa, fb = f[cell, a[edge]], f[cell, b[edge]]
-    ua = lattice.u(cells[cell] + CORNERS[a[edge]])
-    u = ua + (fa / (fa - fb))[:, None] * (2.0 / lattice.n) * (CORNERS[b[edge]] - CORNERS[a[edge]])
-    slot = np.full(crossed.shape, -1)
-    slot[crossed] = inverse
-    case = neg.astype(np.int64) @ (1 << np.arange(8))
-    rows = CELL_TABLE[case]  # (M, 12, 3)
-    present = rows[..., 0] >= 0
-    m = np.nonzero(present)[0]
-    triangles = np.take_along_axis(slot[m], rows[present], axis=1)
-    return RawMesh(u, np.zeros(len(u), bool), triangles, np.zeros(len(triangles), bool), unique)
+def _cell_vertices(lattice, base, cell, edges, slot, u, keys):
+    """A vertex for each cell that fans a loop from CENTRE (marching_cubes._loop_triangles), at
+    the mean of that loop's crossings, keyed past every lattice edge (Lattice.centre_keys): its
+    slot set in place, the vertices' u and keys returned with them appended. base: the cells'
+    lower corners' ids; cell, edges: the cells' triangles (cell_triangles)."""
+    fan = np.nonzero(edges[:, 2] == CENTRE)[0]  # the fans' triangles, CENTRE last
+    if not len(fan):
+        return u, keys
+    cells, inverse = np.unique(cell[fan], return_inverse=True)
+    first = u[slot[cell[fan], edges[fan, 0]]]  # each crossing of the loop once
+    centre = np.zeros((len(cells), 3))
+    np.add.at(centre, inverse, first)
+    centre /= np.bincount(inverse)[:, None]
+    slot[cells, CENTRE] = len(u) + np.arange(len(cells))
+    return np.concatenate([u, centre]), np.concatenate([keys, lattice.centre_keys(base[cells])])
 
 
 def _orient_by_points(slots, p, reference):
@@ -346,51 +313,60 @@ def _orient_by_points(slots, p, reference):
     return slots
 
 
-# Marching triangles for the cap {f < 0} on a boundary triangle (v0, v1, v2): walking its edges,
-# keep a vertex inside and the crossing of an edge whose ends differ.
-def _cap_polygons():
-    table = []
-    for case in range(8):
-        poly = []
-        for n in range(3):
-            m = (n + 1) % 3
-            if case >> n & 1:
-                poly.append(("v", n))
-            if (case >> n & 1) != (case >> m & 1):
-                poly.append(("e", n, m))
-        table.append(poly)
+def _square_polygons():
+    """The cap {f < 0} on a boundary square with corners 0..3 in cyclic order: per sign case
+    (bit n: corner n has f < 0) and whether an ambiguous square's negative corners are joined
+    (marching_cubes.negatives_joined, as the cell behind the square decides), its polygons as
+    corners ("v", n) and side crossings ("e", n, n + 1 mod 4): walking the sides, or a corner
+    triangle for each negative corner cut off."""
+    table = {}
+    for case in range(1, 16):
+        neg = [case >> n & 1 for n in range(4)]
+        walk = []
+        for n in range(4):
+            if neg[n]:
+                walk.append(("v", n))
+            if neg[n] != neg[(n + 1) % 4]:
+                walk.append(("e", n, (n + 1) % 4))
+        cut = [[("e", (n - 1) % 4, n), ("v", n), ("e", n, (n + 1) % 4)] for n in range(4) if neg[n]]
+        ambiguous = neg[0] == neg[2] and neg[1] == neg[3] and neg[0] != neg[1]
+        table[case, True] = [walk]
+        table[case, False] = cut if ambiguous else [walk]
     return table
 
 
-CAP_TABLE = _cap_polygons()
+SQUARE_POLYGONS = _square_polygons()
 
 
 def march_cap(builder, squares, f_all, axes, sides):
-    """The cap: the parts of the boundary squares' two triangles where f < 0."""
+    """The cap: the parts of the boundary squares where f < 0, cut as the cells behind them cut
+    their faces (so the cap's border is the surface's)."""
     lat = builder.lattice
     keep = (f_all < 0).any(axis=1)
     squares, axes, sides, f_all = squares[keep], axes[keep], sides[keep], f_all[keep]
-    for corners in ((0, 1, 2), (0, 2, 3)):
-        ids = squares[:, corners]
-        fv = f_all[:, corners]
-        case = np.sum((fv < 0) << np.arange(3), axis=1)
-        for c in range(1, 8):
-            sel = np.nonzero(case == c)[0]
-            if not len(sel):
-                continue
+    case = np.sum((f_all < 0) << np.arange(4), axis=1)
+    joined = negatives_joined(*f_all.T)  # meaningful on ambiguous squares only
+    for (c, join), polygons in SQUARE_POLYGONS.items():
+        sel = np.nonzero((case == c) & (joined == join))[0]
+        if not len(sel):
+            continue
+        ids, fv = squares[sel], f_all[sel]
+        normal = np.zeros((len(sel), 3))
+        normal[np.arange(len(sel)), axes[sel]] = sides[sel]
+        for polygon in polygons:
             slots = []
-            for item in CAP_TABLE[c]:
+            for item in polygon:
                 if item[0] == "v":
-                    slots.append(builder.lattice_points(ids[sel, item[1]]))
+                    slots.append(builder.lattice_points(ids[:, item[1]]))
                 else:
                     _, p, q = item
-                    slots.append(builder.crossings(ids[sel, p], ids[sel, q], fv[sel, p], fv[sel, q]))
-            fans = [(0, 1, 2)] if len(slots) == 3 else [(0, 1, 2), (0, 2, 3)]
-            normal = np.zeros((len(sel), 3))
-            normal[np.arange(len(sel)), axes[sel]] = sides[sel]
-            for fan in fans:
+                    slots.append(builder.crossings(ids[:, p], ids[:, q], fv[:, p], fv[:, q]))
+            for k in range(
+                1, len(polygon) - 1
+            ):  # a fan: the polygon is convex (corners on the square's sides)
+                fan = (0, k, k + 1)
                 tri = np.stack([slots[i] for i in fan], axis=1)
-                pos = np.stack([_slot_u(lat, ids[sel], CAP_TABLE[c][i]) for i in fan], axis=1)
+                pos = np.stack([_slot_u(lat, ids, polygon[i]) for i in fan], axis=1)
                 builder.triangles(_orient_by_points(tri, pos, normal), True)
 
 
@@ -414,9 +390,8 @@ def _march_chunk(lattice_values, size, lower):
     """Worker: f on the chunk's blocks, their crossed cells marched; (part, crossed, evaluated)."""
     lattice = lattice_values.lattice
     values = lattice_values.blocks(lower, tuple(int(s) + 1 for s in size))
-    b, cell, f = _crossed_cells(values, size)
-    part = march_cells(lattice, lower[b] + cell, f) if len(b) else None
-    return part, len(b), values.size, len(lower) * int(np.prod(size))
+    part, crossed = march_blocks(lattice, lower, values)
+    return part, crossed, values.size, len(lower) * int(np.prod(size))
 
 
 def polygonize_steps(mono, n, clip, solid=False, hull=True):

@@ -196,8 +196,6 @@ def _fmt(x):
 
 
 def write(rows, hull_rows):
-    from addon.core.polygonize import LEAF
-
     lines = [
         "# Exact mesh vs Geometry Nodes (Volume Cube → Volume to Mesh)",
         "",
@@ -231,7 +229,8 @@ def write(rows, hull_rows):
         "## The hull test",
         "",
         "Blocks of the lattice whose Bernstein coefficients (tensor form over the block's box) have one",
-        f"sign hold no surface and are skipped whole; the rest are split down to {LEAF}-cell blocks.",
+        "sign hold no surface and are skipped whole; the rest are split down to blocks of 8 cells a",
+        "side (16 from degree 8: polygonize.leaf_cells).",
         "",
         "| surface | N | cells visited with / without | seconds with / without |",
         "|---|---|---|---|",

@@ -10,9 +10,9 @@ rule, so the crossings on them are the surface's own and the solid {f <= 0} is c
 
 Cells are visited only where the Bernstein form over their block can vanish (``hull``): the
 cube is split into blocks, blocks whose coefficients have one sign are dropped whole, the rest
-are split again down to LEAF cells, so the work follows the surface, not the volume. f at the
-blocks' lattice points comes from lattice_values (tables over the lattice's planes, the same
-bits for a point whichever block or cap reads it).
+are split again down to leaf_cells(d) cells a side, so the work follows the surface, not the
+volume. f at the blocks' lattice points comes from lattice_values (tables over the lattice's
+planes, the same bits for a point whichever block or cap reads it).
 """
 
 from dataclasses import dataclass
@@ -33,7 +33,16 @@ from .marching_cubes import (
 from .threads import pool, split_rows
 from .volume_map import image_bounds
 
-LEAF = 8  # cells a side of the smallest block the hull test sees
+
+def leaf_cells(degree):
+    """Cells a side of the smallest block the hull test sees. A test costs about (d + 1)^4 (the
+    tensor form over the block), a cell about d (f at its points), so at high degree a larger
+    leaf is cheaper. Polygonizing at N = 256 on one core (a scratch run), leaves of 8 / 16:
+    Kummer (4) 1.6 / 2.3 s, Barth sextic (6) 1.9 / 2.3, Endrass (8) 3.4 / 3.1, Barth decic
+    (10) 3.8 / 3.7, Sarti (12) 5.3 / 4.1."""
+    return 8 if degree < 8 else 16
+
+
 FIRST_BLOCKS = 4  # blocks a side at the first level
 CHUNK_CELLS = 200_000
 
@@ -86,7 +95,7 @@ class Lattice:
 
 def candidate_blocks(mono, lattice, hull=True):
     """Leaf blocks (K, 2, 3) of cell indices [lo, hi) where f may vanish, and test counts."""
-    n = lattice.n
+    n, leaf_size = lattice.n, leaf_cells(np.asarray(mono).shape[0] - 1)
     edges = np.unique(np.linspace(0, n, min(FIRST_BLOCKS, n) + 1).round().astype(int))
     grid = np.stack(
         np.meshgrid(range(len(edges) - 1), range(len(edges) - 1), range(len(edges) - 1), indexing="ij"), -1
@@ -101,18 +110,18 @@ def candidate_blocks(mono, lattice, hull=True):
             tested += len(blocks)
             blocks = blocks[keep]
         size = blocks[:, 1] - blocks[:, 0]
-        leaf = np.all(size <= LEAF, axis=1)
+        leaf = np.all(size <= leaf_size, axis=1)
         leaves.append(blocks[leaf])
-        blocks = _split(blocks[~leaf])
+        blocks = _split(blocks[~leaf], leaf_size)
     return np.concatenate(leaves) if leaves else np.zeros((0, 2, 3), int), tested
 
 
-def _split(blocks):
-    """Each block into up to 8 halves (axes longer than LEAF are halved)."""
+def _split(blocks, leaf_size):
+    """Each block into up to 8 halves (axes longer than leaf_size are halved)."""
     if not len(blocks):
         return blocks
     lo, hi = blocks[:, 0], blocks[:, 1]
-    mid = np.where(hi - lo > LEAF, (lo + hi) // 2, hi)
+    mid = np.where(hi - lo > leaf_size, (lo + hi) // 2, hi)
     out = []
     for bits in range(8):
         pick = np.array([(bits >> a) & 1 for a in range(3)], bool)

@@ -318,3 +318,22 @@ def test_the_singular_point_search_uses_the_derivatives_of_horner_s_f(name):
                 - evaluate(c, p - step * (eye[a] - eye[b])) + evaluate(c, p - step * (eye[a] + eye[b]))
             ) / (4 * step * step)  # fmt: skip
             assert np.allclose(h[:, a, b], fd2, rtol=0, atol=1e-5 * scale)
+
+
+def test_beside_close_sheets_few_triangles_fold_over_and_the_solid_stays_closed():
+    """Endrass's octic at N = 64 has sheets closer than a cell: the share of triangles whose face
+    normal is against grad f (central differences of Horner's f at the centroid) stays under 4%
+    (Geometry Nodes' Volume to Mesh: 2.9% on the same lattice, bench/bake.md), and the flips that
+    repair folds keep the solid closed and oriented."""
+    surface = preset_surface("endrass_octic")
+    mesh = bake(surface, 64, solid=True)
+    inner = ~mesh.cap & ~np.isin(mesh.triangles, mesh.nodes).any(axis=1)
+    p = mesh.vertices[mesh.triangles[inner]]
+    face = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+    along = np.einsum("ij,ij->i", face, gradient(surface, p.mean(axis=1))) > 0
+    assert min(along.mean(), 1 - along.mean()) < 0.04
+    _, counts = edge_counts(mesh.triangles)
+    assert np.all(counts == 2), "an edge without exactly two faces"
+    t = mesh.triangles
+    directed = np.concatenate([t[:, [0, 1]], t[:, [1, 2]], t[:, [2, 0]]]).astype(np.int64)
+    assert len(np.unique(directed[:, 0] << 32 | directed[:, 1])) == len(directed), "faces not oriented alike"

@@ -1,12 +1,13 @@
 """The exact surface as a triangle mesh (float64): what F12, exporters and 3D printers see.
 
 Steps (``bake_steps`` yields its progress, so a host can show it and cancel between steps):
-1. marching tetrahedra on an N-cell lattice over the cube, mapped into the volume, with the
-   hull test skipping blocks where f has one sign (polygonize.py); with ``solid`` the cap on the
-   volume's boundary where f < 0, sharing the surface's crossings (watertight);
+1. marching cubes on an N-cell lattice over the cube, mapped into the volume, with the hull
+   test skipping blocks where f has one sign (polygonize.py, marching_cubes.py); with ``solid``
+   the cap on the volume's boundary where f < 0, sharing the surface's crossings (watertight);
 2. every crossing moved onto f = 0 by Newton along the gradient, those on the boundary held on
    it (project.py), so every vertex is on f = 0 or on the boundary; where that folded triangles
-   over (close sheets), their crossings put at f's root on their own lattice edge instead;
+   over (close sheets), their crossings put at f's root on their own lattice edge instead, and
+   where a fold is left, its diagonal with a neighbour swapped if that unfolds both (flips.py);
 3. each isolated singular point made a vertex where its sheets meet (nodes.py);
 4. normals from the exact gradient (surface) and the boundary's normal (cap), per corner.
 """
@@ -16,6 +17,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .flips import unfold_by_flips
 from .nodes import find_singular, join
 from .parser import EquationError
 from .polygonize import polygonize_steps, run
@@ -69,7 +71,8 @@ def bake_steps(surface, resolution, solid=False, hull=True):
     if not len(raw.triangles):
         raise EquationError("the surface does not meet the view volume: there is nothing to mesh")
     q, grad, moving = yield from _scaled(_project_crossings(mono, raw, clip, cell), 0.6, 0.85)
-    _unfold(mono, raw, lattice, q, grad)
+    still_folded = _unfold(mono, raw, lattice, q, grad)
+    raw.triangles, flips = unfold_by_flips(q, grad, raw.triangles, raw.cap, still_folded)
     clock("project")
     points = find_singular(mono, q[moving], grad[moving], clip, cell)
     clock("singular points")
@@ -85,7 +88,7 @@ def bake_steps(surface, resolution, solid=False, hull=True):
     stats.update(
         resolution=n, solid=bool(solid), hull=bool(hull), vertices=int(len(q)), faces=int(len(triangles)),
         singular_points_found=int(len(points)), singular_points_joined=int(len(nodes)),
-        singular_points_left=int(skipped), max_distance=farthest * surface.radius,
+        singular_points_left=int(skipped), flips=int(flips), max_distance=farthest * surface.radius,
         seconds=clock.total(), seconds_by_step=clock.seconds,
     )  # fmt: skip
     yield 1.0
@@ -113,18 +116,20 @@ def _unfold(mono, raw, lattice, q, grad):
     instead at f's root on their own lattice edge, where the marching put them (its triangles
     are oriented by the lattice's signs); repeated while a fold with a crossing not yet so
     placed is left, UNFOLD_ROUNDS times at most. Folds the lattice itself makes (sheets closer
-    than a cell) stay. In place on q and grad."""
-    placed = raw.lattice_point | lattice.is_centre(
-        raw.keys
-    )  # lattice points stay; a cell's own vertex has no edge
+    than a cell) stay. In place on q and grad; returns the surface triangles still folded (their
+    indices among the triangles that are not the cap's)."""
+    # lattice points stay where they are; a cell's own vertex (marching_cubes.CENTRE) has no edge
+    placed = raw.lattice_point | lattice.is_centre(raw.keys)
     surface = raw.triangles[~raw.cap] if raw.cap.any() else raw.triangles
     q_rows, grad_rows = q.T.copy(), grad.T.copy()  # folded's layout, kept up to date below
-    check = surface
-    for _ in range(UNFOLD_ROUNDS):
-        corners = np.unique(check[split_rows(lambda t: folded(q_rows, grad_rows, t), check)])
+    check = np.arange(len(surface))
+    bad = np.zeros(len(surface), bool)
+    for _ in range(UNFOLD_ROUNDS + 1):
+        bad[check] = split_rows(lambda t: folded(q_rows, grad_rows, t), surface[check])
+        corners = np.unique(surface[check[bad[check]]])
         corners = corners[~placed[corners]]
-        if not len(corners):
-            return
+        if not len(corners) or _ == UNFOLD_ROUNDS:
+            break
         ua, ub = lattice.edge_ends(raw.keys[corners])
         q[corners], grad[corners] = split_rows(
             lambda a, b: onto_edges(mono, a, b, lattice.clip), ua, ub, minimum=2000
@@ -134,7 +139,8 @@ def _unfold(mono, raw, lattice, q, grad):
         moved = np.zeros(len(q), bool)
         moved[corners] = True
         touched = moved[surface[:, 0]] | moved[surface[:, 1]] | moved[surface[:, 2]]
-        check = surface[touched]  # only these can have folded or unfolded
+        check = np.nonzero(touched)[0]  # only these can have folded or unfolded
+    return np.nonzero(bad)[0]
 
 
 def _farthest(mono, q, grad, surface_triangles, nodes):

@@ -24,6 +24,7 @@ import numpy as np
 OUT = Path(__file__).resolve().parent
 SURFACES = ["kummer", "barth_sextic", "endrass_octic", "sarti_dodecic"]
 RESOLUTIONS = [64, 128, 256, 512]
+REPEATS = {64: 3, 128: 3, 256: 3, 512: 1}  # alternating ours / GN, the median kept: the machine is shared
 
 
 def _surface(name):
@@ -191,6 +192,11 @@ def _child(method, name, n, hull):
     return json.loads(line[3:])
 
 
+def _median(rows):
+    """The run of median time among repeated runs (an odd count)."""
+    return sorted(rows, key=lambda r: r["seconds"])[len(rows) // 2]
+
+
 def _fmt(x):
     return f"{x:.1e}"
 
@@ -200,8 +206,10 @@ def write(rows, hull_rows):
         "# Exact mesh vs Geometry Nodes (Volume Cube → Volume to Mesh)",
         "",
         "`make bench` (`python -m bench.bake`): same f, same lattice N, same run, each bake in its own",
-        "process on this two-core machine. Distances are |f| / |grad f| in units of R, at the vertices",
-        "and at the triangles' centroids (the chord error between vertices). Nodes: singular points made",
+        "process on this two-core machine; times are the median of three runs alternating ours and",
+        "Geometry Nodes' (one run at N = 512), as this machine is shared and noisy. Distances are",
+        "|f| / |grad f| in units of R, at the vertices and at the triangles' centroids (the chord error",
+        "between vertices). Nodes: singular points made",
         "single mesh vertices (of those found). Geometry Nodes' vertices on its sphere cap are left out",
         "of its distances; its nodes are never vertices (a gap or a thin tube at every N). Folded: the",
         "share of triangles whose face normal is against grad f (folded over), ours / GN.",
@@ -249,13 +257,13 @@ def main():
     rows, hull_rows = [], []
     for name in SURFACES:
         for n in resolutions:
-            row = {
-                "name": name,
-                "n": n,
-                "ours": _child("ours", name, n, True),
-                "gn": _child("geometry_nodes", name, n, True),
-            }
-            print(name, n, row["ours"]["seconds"], row["gn"]["seconds"], flush=True)
+            runs = {"ours": [], "gn": []}
+            for _ in range(REPEATS[n]):
+                runs["ours"].append(_child("ours", name, n, True))
+                runs["gn"].append(_child("geometry_nodes", name, n, True))
+            row = {"name": name, "n": n} | {key: _median(rows_) for key, rows_ in runs.items()}
+            row["seconds_each"] = {key: [r["seconds"] for r in rows_] for key, rows_ in runs.items()}
+            print(name, n, row["seconds_each"], flush=True)
             rows.append(row)
         n = 256 if not args.quick else 64
         hull_rows.append(

@@ -12,7 +12,8 @@ the surface is a closed manifold inside the lattice.
 The segments, each directed with the face's negative part on its left seen from outside the
 cell, chain into closed loops (each crossed edge is on two faces, one segment on each); a loop
 of n crossings gives n - 2 triangles, the triangulation that leans least against f's rise (a
-loop wound round the cell, n triangles fanned from a vertex of the cell's own). The table
+loop wound round the cell, n triangles fanned from a vertex of the cell's own). The faces alone
+fix the topology: inside a cell nothing more is decided (no tunnel joins two loops). The table
 is indexed by ``case << 6 | face bits`` (``cell_index``), built once on first use.
 """
 
@@ -20,6 +21,8 @@ import functools
 import math
 
 import numpy as np
+
+from .loops import closed_loops
 
 CORNERS = np.array([[(c >> 0) & 1, (c >> 1) & 1, (c >> 2) & 1] for c in range(8)], int)
 
@@ -127,6 +130,7 @@ def _directed(x, y, group, negative, normal):
 
 
 def _loops(case, bits):
+    """The cell's loops of crossed edges, each turning counter-clockwise seen from f > 0."""
     negative = [bool(case >> c & 1) for c in range(8)]
     nxt = {}
     for face in range(6):
@@ -134,18 +138,9 @@ def _loops(case, bits):
         for tail, head in _face_segments(face, signs, bool(bits >> face & 1)):
             assert tail not in nxt
             nxt[tail] = head
-    loops, seen = [], set()
-    for start in nxt:
-        if start in seen:
-            continue
-        loop, v = [], start
-        while v not in seen:
-            seen.add(v)
-            loop.append(v)
-            v = nxt[v]
-        assert v == start
-        loops.append(loop[::-1])  # negative part on the right: counter-clockwise seen from f > 0
-    return loops
+    loops = closed_loops(nxt)
+    assert loops is not None, "a face's segments that do not close"
+    return [loop[::-1] for loop in loops]  # negative part on the right: counter-clockwise seen from f > 0
 
 
 def _cross(u, v):

@@ -11,6 +11,7 @@ f = 0): the tangent cone at a node is made of lines through it, a sheet passing 
 
 import numpy as np
 
+from .loops import closed_loops
 from .project import distance
 from .singular import refine
 
@@ -111,21 +112,7 @@ def _rims(removed):
         if a in nxt:
             return None, rim
         nxt[int(a)] = int(b)
-    loops, seen = [], set()
-    for start in nxt:
-        if start in seen:
-            continue
-        loop, v = [], start
-        while v not in seen:
-            seen.add(v)
-            loop.append(v)
-            v = nxt.get(v)
-            if v is None:
-                return None, rim
-        if v != start:
-            return None, rim
-        loops.append(loop)
-    return loops, rim
+    return closed_loops(nxt), rim
 
 
 def join(mono, q, triangles, cap, points, cell, clip):

@@ -72,12 +72,12 @@ def bake_steps(surface, resolution, solid=False, hull=True):
         raise EquationError("the surface does not meet the view volume: there is nothing to mesh")
     q, grad, moving = yield from _scaled(_project_crossings(mono, raw, clip, cell), 0.6, 0.85)
     still_folded = _unfold(mono, raw, lattice, q, grad)
-    raw.triangles, flips = unfold_by_flips(q, grad, raw.triangles, raw.cap, still_folded)
+    triangles, flips = unfold_by_flips(q, grad, raw.triangles, raw.cap, still_folded)
     clock("project")
     points = find_singular(mono, q[moving], grad[moving], clip, cell)
     clock("singular points")
     yield 0.9
-    q, triangles, cap, nodes, skipped = join(mono, q, raw.triangles, raw.cap, points, cell, clip)
+    q, triangles, cap, nodes, skipped = join(mono, q, triangles, raw.cap, points, cell, clip)
     clock("join")
     grad = np.concatenate([grad, np.zeros((len(q) - len(grad), 3))])
     triangles, cap = _drop_degenerate(triangles, cap)
@@ -124,11 +124,11 @@ def _unfold(mono, raw, lattice, q, grad):
     q_rows, grad_rows = q.T.copy(), grad.T.copy()  # folded's layout, kept up to date below
     check = np.arange(len(surface))
     bad = np.zeros(len(surface), bool)
-    for _ in range(UNFOLD_ROUNDS + 1):
+    for done in range(UNFOLD_ROUNDS + 1):
         bad[check] = split_rows(lambda t: folded(q_rows, grad_rows, t), surface[check])
         corners = np.unique(surface[check[bad[check]]])
         corners = corners[~placed[corners]]
-        if not len(corners) or _ == UNFOLD_ROUNDS:
+        if not len(corners) or done == UNFOLD_ROUNDS:
             break
         ua, ub = lattice.edge_ends(raw.keys[corners])
         q[corners], grad[corners] = split_rows(

@@ -168,7 +168,9 @@ class RawMesh:
     """Marching-cubes output before projection: cube coordinates u of each vertex, whether
     it is a lattice point (of the cap: it stays) rather than an edge's crossing (it is moved onto
     f = 0), triangles, and which triangles are the cap; keys: each vertex's lattice edge
-    a (N+1)^3 + b (a == b for a lattice point), sorted, what merges the chunks' vertices."""
+    a (N+1)^3 + b (a == b for a lattice point; Lattice.centre_keys for a cell's own vertex), what
+    merges the chunks' vertices (a chunk's part may repeat a key; merged, they are unique and
+    sorted)."""
 
     u: np.ndarray
     lattice_point: np.ndarray

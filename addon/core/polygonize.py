@@ -413,6 +413,7 @@ def polygonize_steps(mono, n, clip, solid=False, hull=True):
     total = max(1, int(np.prod(blocks[:, 1] - blocks[:, 0], axis=1).sum()))
     parts, done, crossed, evaluated = [], 0, 0, 0
     lattice_values = LatticeValues(mono, lattice)
+    cell_triangles(np.zeros(0, np.int64))  # the case table built here, not by every worker at once
     jobs = [pool().submit(_march_chunk, lattice_values, size, lower) for size, lower in _chunks(blocks)]
     try:
         for job in jobs:

@@ -69,14 +69,19 @@ def negatives_joined(f0, f1, f2, f3):
     return np.where(first_negative, first > second, second > first)
 
 
+def ambiguous(n0, n1, n2, n3):
+    """Whether a face whose corners, in cyclic order, are negative or not (bools or bool
+    arrays) is ambiguous: diagonal corners agree, neighbours differ."""
+    return (n0 == n2) & (n1 == n3) & (n0 != n1)
+
+
 def face_bits(f):
     """(M,) the bits of ``cell_index`` for cells with corner values f (M, 8): bit k set where
     face k is ambiguous and its negative corners are joined."""
     neg = f < 0
     bits = np.zeros(len(f), np.int64)
     for k, (p0, p1, p2, p3) in enumerate(FACES):
-        ambiguous = (neg[:, p0] == neg[:, p2]) & (neg[:, p1] == neg[:, p3]) & (neg[:, p0] != neg[:, p1])
-        m = np.nonzero(ambiguous)[0]
+        m = np.nonzero(ambiguous(neg[:, p0], neg[:, p1], neg[:, p2], neg[:, p3]))[0]
         if len(m):
             joined = negatives_joined(f[m, p0], f[m, p1], f[m, p2], f[m, p3])
             bits[m[joined]] |= 1 << k
@@ -152,7 +157,7 @@ def _lean_table():
     """For crossings given as 2 edge + (1 if the edge's lower corner is the negative end), per
     ordered triple: the cosine between the triangle's normal (crossings at the midpoints) and
     the sum of its edges' negative-to-positive directions (f's rise), a triangle's lean."""
-    mid = np.repeat(0.5 * (CORNERS[CELL_EDGES[:, 0]] + CORNERS[CELL_EDGES[:, 1]]), 2, axis=0)
+    mid = np.repeat(np.array(_MIDPOINTS), 2, axis=0)
     along = (CORNERS[CELL_EDGES[:, 1]] - CORNERS[CELL_EDGES[:, 0]]).astype(float)
     rise = np.stack([-along, along], axis=1).reshape(-1, 3)  # lower end positive, negative
     a, b, c = np.meshgrid(*[np.arange(24)] * 3, indexing="ij")
@@ -200,25 +205,21 @@ def _loop_triangles(loop, negative):
 
 
 def _ambiguous_faces(case):
-    negative = [case >> c & 1 for c in range(8)]
-    return [
-        k
-        for k, (p0, p1, p2, p3) in enumerate(FACES)
-        if negative[p0] == negative[p2] and negative[p1] == negative[p3] and negative[p0] != negative[p1]
-    ]
+    negative = [bool(case >> c & 1) for c in range(8)]
+    return [k for k, face in enumerate(FACES) if ambiguous(*(negative[c] for c in face))]
 
 
 @functools.cache
 def cell_table():
     """(256 * 64, MAX_TRIANGLES, 3) int8: per cell_index, the cell's triangles as cell edges
-    (CELL_EDGES) or CENTRE, counter-clockwise seen from f > 0; -1 rows pad (and fill the rows of face bits
-    that no cell can have)."""
+    (CELL_EDGES) or CENTRE, counter-clockwise seen from f > 0; -1 rows pad (and fill the rows
+    of face bits that no cell can have)."""
     table = np.full((256 << 6, MAX_TRIANGLES, 3), -1, np.int8)
     for case in range(1, 255):
         faces = _ambiguous_faces(case)
+        negative = tuple(bool(case >> c & 1) for c in range(8))
         for choice in range(1 << len(faces)):
             bits = sum(1 << face for n, face in enumerate(faces) if choice >> n & 1)
-            negative = tuple(bool(case >> c & 1) for c in range(8))
             rows = [tri for loop in _loops(case, bits) for tri in _loop_triangles(loop, negative)]
             table[case << 6 | bits, : len(rows)] = rows
     return table

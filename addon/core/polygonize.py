@@ -26,6 +26,7 @@ from .marching_cubes import (
     CENTRE,
     CORNERS,
     EDGE_AXES,
+    ambiguous,
     cell_index,
     cell_triangles,
     negatives_joined,
@@ -244,12 +245,11 @@ def merge(parts):
     )  # fmt: skip
 
 
-def _block_crossings(lattice, lower, values):
+def _block_crossings(lattice, lower, values, neg):
     """Every lattice edge of the blocks (lower corners (K, 3), f at their points (K, X, Y, Z))
     whose ends differ in sign, once a block: per axis a dense table of the crossings' slots
     (-1 where none), and the crossings' cube coordinates u and keys. f = 0 on the edge from p to
-    p + e_a is at t = f(p) / (f(p) - f(p + e_a)), linearly."""
-    neg = values < 0
+    p + e_a is at t = f(p) / (f(p) - f(p + e_a)), linearly. neg: values < 0."""
     slots, u, keys, count = [], [], [], 0
     for axis in range(3):
         ahead = [slice(None)] * 4
@@ -286,7 +286,7 @@ def march_blocks(lattice, lower, values):
     if not len(b):
         return None, 0
     f = np.stack([values[b, i + cx, j + cy, k + cz] for cx, cy, cz in CORNERS], axis=1)  # (M, 8)
-    tables, u, keys = _block_crossings(lattice, lower, values)
+    tables, u, keys = _block_crossings(lattice, lower, values, neg)
     slot = np.full((len(b), CENTRE + 1), -1, np.int64)
     for e, (c, _) in enumerate(CELL_EDGES):  # edge e runs from corner c along EDGE_AXES[e]
         cx, cy, cz = CORNERS[c]
@@ -340,9 +340,8 @@ def _square_polygons():
             if neg[n] != neg[(n + 1) % 4]:
                 walk.append(("e", n, (n + 1) % 4))
         cut = [[("e", (n - 1) % 4, n), ("v", n), ("e", n, (n + 1) % 4)] for n in range(4) if neg[n]]
-        ambiguous = neg[0] == neg[2] and neg[1] == neg[3] and neg[0] != neg[1]
         table[case, True] = [walk]
-        table[case, False] = cut if ambiguous else [walk]
+        table[case, False] = cut if ambiguous(*neg) else [walk]
     return table
 
 

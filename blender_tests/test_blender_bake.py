@@ -123,29 +123,78 @@ def test_f12_renders_a_live_surface_where_the_ray_caster_draws_it(clean_scene, t
     assert iou(rendered, ray_cast) >= 0.98
 
 
+def _render_frames(bpy, tmp_path, first=1, last=24):
+    """An animation render of frames first and last; their coverage, rendered."""
+    scene = bpy.context.scene
+    scene.frame_start, scene.frame_end, scene.frame_step = first, last, max(last - first, 1)
+    scene.render.filepath = str(tmp_path / "frame_")
+    bpy.ops.render.render(animation=True)
+    return {frame: _coverage(bpy, tmp_path / f"frame_{frame:04d}.png") for frame in (first, last)}
+
+
+def _assert_frames_as_ray_cast(bpy, cam, surface_obj, rendered):
+    """Each rendered frame covers the ray caster's pixels at that frame, and the frames differ as
+    the ray caster's do."""
+    scene, ray_cast = bpy.context.scene, {}
+    for frame in rendered:
+        scene.frame_set(frame)
+        ray_cast[frame] = _ray_cast_coverage(bpy, cam, surface_obj)
+        covered = (frame, rendered[frame].sum(), ray_cast[frame].sum())
+        assert iou(rendered[frame], ray_cast[frame]) >= 0.98, covered
+    first, last = sorted(rendered)
+    assert iou(ray_cast[first], ray_cast[last]) < 0.9  # the frames differ ...
+    changed, expected = rendered[first] != rendered[last], ray_cast[first] != ray_cast[last]
+    assert iou(changed, expected) >= 0.9  # ... as the ray caster's do (measured 0.97 on 4.2, 0.99 on 5.3)
+
+
+def _key(param, frames_values):
+    for frame, value in frames_values:
+        param.value = value
+        param.keyframe_insert("value", frame=frame)
+
+
 def test_an_animation_render_rebuilds_the_live_mesh_for_each_frame(clean_scene, tmp_path):
     bpy = clean_scene
     surface_obj = add_surface(bpy, preset="kummer")
     cam = _scene_camera(bpy)
-    param = surface_obj.algebraic_surface.params[0]
-    for frame, value in ((1, 1.1), (24, 1.65)):
-        param.value = value
-        param.keyframe_insert("value", frame=frame)
-    scene = bpy.context.scene
-    scene.frame_set(12)  # the mesh is baked at frame 12's value: neither rendered frame
+    _key(surface_obj.algebraic_surface.params[0], ((1, 1.1), (24, 1.65)))
+    bpy.context.scene.frame_set(12)  # the mesh is baked at frame 12's value: neither rendered frame
     _bake(bpy, resolution=96, live=True)
-    scene.frame_start, scene.frame_end, scene.frame_step = 1, 24, 23
-    scene.render.filepath = str(tmp_path / "frame_")
-    bpy.ops.render.render(animation=True)
-    rendered, ray_cast = {}, {}
-    for frame in (1, 24):
-        rendered[frame] = _coverage(bpy, tmp_path / f"frame_{frame:04d}.png")
-        scene.frame_set(frame)
-        ray_cast[frame] = _ray_cast_coverage(bpy, cam, surface_obj)
-        assert iou(rendered[frame], ray_cast[frame]) >= 0.98, frame
-    assert iou(ray_cast[1], ray_cast[24]) < 0.9  # the frames differ ...
-    changed, expected = rendered[1] != rendered[24], ray_cast[1] != ray_cast[24]
-    assert iou(changed, expected) >= 0.9  # ... as the ray caster's do (measured 0.97 on 4.2, 0.99 on 5.3)
+    _assert_frames_as_ray_cast(bpy, cam, surface_obj, _render_frames(bpy, tmp_path))
+
+
+@pytest.mark.parametrize("engine", ["BLENDER_WORKBENCH", "CYCLES"])
+def test_an_animation_render_follows_a_driven_parameter(clean_scene, tmp_path, engine):
+    """A driver (here on the frame) is evaluated by Blender for the frame being rendered."""
+    bpy = clean_scene
+    surface_obj = add_surface(bpy, preset="kummer")
+    cam = _scene_camera(bpy)
+    scene = bpy.context.scene
+    scene.render.engine = engine
+    if engine == "CYCLES":
+        scene.cycles.device, scene.cycles.samples = "CPU", 4
+    curve = surface_obj.driver_add(surface_obj.algebraic_surface.params[0].path_from_id("value"))
+    curve.driver.type = "SCRIPTED"
+    curve.driver.expression = "1.1 + 0.55 * (frame - 1) / 23"
+    bpy.context.scene.frame_set(12)
+    _bake(bpy, resolution=96, live=True)
+    _assert_frames_as_ray_cast(bpy, cam, surface_obj, _render_frames(bpy, tmp_path))
+
+
+def test_an_animation_render_follows_a_parameter_keyed_in_an_nla_strip(clean_scene, tmp_path):
+    """Keys pushed down into an NLA strip (the object has no active action left)."""
+    bpy = clean_scene
+    surface_obj = add_surface(bpy, preset="kummer")
+    cam = _scene_camera(bpy)
+    _key(surface_obj.algebraic_surface.params[0], ((1, 1.1), (24, 1.65)))
+    anim = surface_obj.animation_data
+    action = anim.action
+    track = anim.nla_tracks.new()
+    track.strips.new("keys", 1, action)
+    anim.action = None
+    bpy.context.scene.frame_set(12)
+    _bake(bpy, resolution=96, live=True)
+    _assert_frames_as_ray_cast(bpy, cam, surface_obj, _render_frames(bpy, tmp_path))
 
 
 @pytest.mark.parametrize("suffix", [".obj", ".stl", ".ply"])
@@ -211,19 +260,18 @@ def test_a_saved_file_reopened_renders_its_live_surface_frame_by_frame(clean_sce
     assert iou(rendered, _ray_cast_coverage(bpy, scene.camera, surface_obj)) >= 0.98
 
 
-def test_a_live_render_reads_a_parameter_s_keys_after_an_equation_edit_moved_it(clean_scene):
-    """render_pre evaluates the curves itself; after an edit the curve of "r" has a name path."""
+def test_a_live_render_follows_a_parameter_s_keys_after_an_equation_edit_moved_it(clean_scene, tmp_path):
+    """After the edit the curve of "r" has a name path (animation.py) and "r" another index."""
     bpy = clean_scene
-    from addon.blender import mesh_bake
-
-    props = add_surface(bpy, equation="r*x^2+y^2+z^2-1").algebraic_surface
-    for frame, value in ((1, 0.5), (24, 2.0)):
-        props.params["r"].value = value
-        props.params["r"].keyframe_insert("value", frame=frame)
+    surface_obj = add_surface(bpy, equation="r*x^2+y^2+z^2-1")
+    cam = _scene_camera(bpy)
+    props = surface_obj.algebraic_surface
+    _key(props.params["r"], ((1, 1.5), (24, 6.0)))
     props.equation = "a*x^2+r*y^2+z^2-1"
-    surface = mesh_bake.surface_at_frame(props.id_data, 24)
-    assert surface.params == pytest.approx({"a": 1.0, "r": 2.0})
-    assert mesh_bake.surface_at_frame(props.id_data, 1).params == pytest.approx({"a": 1.0, "r": 0.5})
+    assert [p.name for p in props.params] == ["a", "r"]
+    bpy.context.scene.frame_set(12)
+    _bake(bpy, resolution=64, live=True)
+    _assert_frames_as_ray_cast(bpy, cam, surface_obj, _render_frames(bpy, tmp_path))
 
 
 @pytest.mark.parametrize("resolution", [32, 48])

@@ -1,7 +1,10 @@
 """Live meshes: F12 and animation renders (also ``blender -b file.blend -a`` on a farm worker with
-the extension installed) show the exact surface. render_pre runs before each rendered frame is
-evaluated, so a mesh rewritten there is what that frame renders; the parameters are read from
-their F-curves at that frame (the render's own depsgraph has not evaluated them yet)."""
+the extension installed) show the exact surface. A render evaluates its own dependency graph for
+each frame it renders, still or animation, and then calls frame_change_post with it; the
+surface's parameters are read there from the surface object as that graph evaluated it — with
+everything Blender's animation system applies: keyframes, drivers, NLA strips — and the mesh is
+rebuilt and the graph updated before the frame is drawn. The viewport's own graph is left alone:
+there the ray caster draws the surface and the live mesh is hidden."""
 
 import sys
 
@@ -11,6 +14,7 @@ from bpy.app.handlers import persistent
 from ..core import mesh as core_mesh
 from ..core.parser import EquationError
 from . import mesh_bake
+from .surface_cache import build
 
 
 def live_objects(scene):
@@ -19,17 +23,18 @@ def live_objects(scene):
     ]
 
 
-def rebuild(obj, frame):
-    """Bake obj's surface at frame unless its mesh already shows it; errors keep the last mesh."""
+def rebuild(obj, source, label):
+    """Bake obj's surface as the object source (evaluated) describes it unless its mesh already
+    shows it; errors keep the last mesh. label names the frame in the message."""
     link = obj.algebraic_bake
     try:
-        surface = mesh_bake.surface_at_frame(link.source, frame)
+        surface = build(source.algebraic_surface)
         wanted = mesh_bake.bake_key(surface, link.resolution, link.solid)
         if wanted == link.baked:
             return False
         mesh = core_mesh.bake(surface, link.resolution, link.solid)
     except EquationError as exc:
-        print(f"algebraic_surfaces: {obj.name}: frame {frame}: {exc}; the last mesh is kept", file=sys.stderr)
+        print(f"algebraic_surfaces: {obj.name}: {label}: {exc}; the last mesh is kept", file=sys.stderr)
         return False
     mesh_bake.write_mesh(obj.data, mesh)
     link.baked = wanted
@@ -37,16 +42,22 @@ def rebuild(obj, frame):
 
 
 @persistent
-def on_render_pre(scene, _depsgraph=None):
+def on_frame_change_post(scene, depsgraph=None):
+    if depsgraph is None or depsgraph.mode != "RENDER":
+        return
+    rebuilt = False
     for obj in live_objects(scene):
-        rebuild(obj, scene.frame_current)
+        source = obj.algebraic_bake.source
+        rebuilt |= rebuild(obj, source.evaluated_get(depsgraph), f"frame {scene.frame_current}")
+    if rebuilt:
+        depsgraph.update()  # the frame renders the meshes just written
 
 
 def register():
-    if on_render_pre not in bpy.app.handlers.render_pre:
-        bpy.app.handlers.render_pre.append(on_render_pre)
+    if on_frame_change_post not in bpy.app.handlers.frame_change_post:
+        bpy.app.handlers.frame_change_post.append(on_frame_change_post)
 
 
 def unregister():
-    if on_render_pre in bpy.app.handlers.render_pre:
-        bpy.app.handlers.render_pre.remove(on_render_pre)
+    if on_frame_change_post in bpy.app.handlers.frame_change_post:
+        bpy.app.handlers.frame_change_post.remove(on_frame_change_post)

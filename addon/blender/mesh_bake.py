@@ -1,13 +1,10 @@
 """A baked surface in Blender: the core's exact mesh written into a mesh datablock, its material,
-its link to the surface it came from, and the surface at a given frame (for live renders)."""
+its link to the surface it came from."""
 
 import hashlib
 
 import bpy
 import numpy as np
-
-from . import animation
-from .surface_cache import build
 
 MESH_SUFFIX = " Mesh"
 
@@ -118,19 +115,3 @@ def set_live(target, source, live):
     target.hide_viewport = live
     target.hide_select = live
     target.hide_render = False
-
-
-def surface_at_frame(source, frame):
-    """The core Surface of source with its keyframed values at frame (what the ray caster shows
-    when the frame is played); the render depsgraph has not evaluated them when render_pre runs.
-    A parameter's curve is found under its name path or its index path (animation.py)."""
-    curves = animation.fcurves(source)
-
-    def value(owner, attr):
-        paths = [owner.path_from_id(attr)]
-        if animation.INDEX_PATH.match(paths[0]):  # a parameter: its name path first
-            paths.insert(0, animation.name_path(owner.name, attr))
-        curve = next((curves[p, 0] for p in paths if (p, 0) in curves), None)
-        return curve.evaluate(frame) if curve else getattr(owner, attr)
-
-    return build(source.algebraic_surface, value)

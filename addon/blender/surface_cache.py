@@ -24,17 +24,17 @@ def surface_key(props):
     return source + (props.radius, props.clip)
 
 
-def build(props, value=getattr):
-    """The core Surface the properties describe; value(owner, name) reads each number (the
-    properties as they are, or their keyframes at some frame)."""
-    clip, radius = props.clip.lower(), value(props, "radius")
+def build(props):
+    """The core Surface the properties describe (an original object's, or an evaluated copy's,
+    which carries the values of a render's frame: live.py)."""
+    clip, radius = props.clip.lower(), props.radius
     if props.use_coefficients:
         d = max((c.i + c.j + c.k for c in props.coefficients), default=0)
         mono = np.zeros((d + 1,) * 3)
         for c in props.coefficients:
-            mono[c.i, c.j, c.k] += value(c, "value")
+            mono[c.i, c.j, c.k] += c.value
         return Surface("", {}, radius, clip, monomials=mono)
-    return Surface(props.valid_equation, {p.name: value(p, "value") for p in props.params}, radius, clip)
+    return Surface(props.valid_equation, {p.name: p.value for p in props.params}, radius, clip)
 
 
 def object_key(id_data):

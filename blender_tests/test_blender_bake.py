@@ -187,11 +187,7 @@ def test_an_animation_render_follows_a_parameter_keyed_in_an_nla_strip(clean_sce
     surface_obj = add_surface(bpy, preset="kummer")
     cam = _scene_camera(bpy)
     _key(surface_obj.algebraic_surface.params[0], ((1, 1.1), (24, 1.65)))
-    anim = surface_obj.animation_data
-    action = anim.action
-    track = anim.nla_tracks.new()
-    track.strips.new("keys", 1, action)
-    anim.action = None
+    _push_down(surface_obj)
     bpy.context.scene.frame_set(12)
     _bake(bpy, resolution=96, live=True)
     _assert_frames_as_ray_cast(bpy, cam, surface_obj, _render_frames(bpy, tmp_path))
@@ -260,16 +256,34 @@ def test_a_saved_file_reopened_renders_its_live_surface_frame_by_frame(clean_sce
     assert iou(rendered, _ray_cast_coverage(bpy, scene.camera, surface_obj)) >= 0.98
 
 
-def test_a_live_render_follows_a_parameter_s_keys_after_an_equation_edit_moved_it(clean_scene, tmp_path):
-    """After the edit the curve of "r" has a name path (animation.py) and "r" another index."""
+def _push_down(obj):
+    """The object's keys moved into an NLA strip; no active action is left."""
+    anim = obj.animation_data
+    action = anim.action
+    anim.nla_tracks.new().strips.new("keys", 1, action)
+    anim.action = None
+
+
+@pytest.mark.parametrize("keys_in", ["action", "nla_strip"])
+def test_a_live_render_follows_a_parameter_s_keys_after_an_equation_edit_moved_it(
+    clean_scene, tmp_path, keys_in
+):
+    """After the edit "r" has another index; its curve (in the active action or an NLA strip)
+    follows it by name (animation.py)."""
     bpy = clean_scene
     surface_obj = add_surface(bpy, equation="r*x^2+y^2+z^2-1")
     cam = _scene_camera(bpy)
     props = surface_obj.algebraic_surface
     _key(props.params["r"], ((1, 1.5), (24, 6.0)))
+    if keys_in == "nla_strip":
+        _push_down(surface_obj)
     props.equation = "a*x^2+r*y^2+z^2-1"
     assert [p.name for p in props.params] == ["a", "r"]
-    bpy.context.scene.frame_set(12)
+    scene = bpy.context.scene
+    for frame, r in ((1, 1.5), (24, 6.0)):  # the keyed values, where the user put them
+        scene.frame_set(frame)
+        assert (props.params["a"].value, props.params["r"].value) == pytest.approx((1.0, r))
+    scene.frame_set(12)
     _bake(bpy, resolution=64, live=True)
     _assert_frames_as_ray_cast(bpy, cam, surface_obj, _render_frames(bpy, tmp_path))
 

@@ -1,4 +1,5 @@
-"""Keyframes and drivers on a surface's parameters follow the parameter's name.
+"""Keyframes (in the active action or in NLA strips) and drivers on a surface's parameters follow
+the parameter's name.
 
 The parameters are a collection, and Blender keys an item by its index
 (``algebraic_surface.params[0].value``); an equation edit that adds, removes or reorders
@@ -13,20 +14,26 @@ import re
 INDEX_PATH = re.compile(r"^algebraic_surface\.params\[(\d+)\]\.(\w+)$")
 
 
-def fcurves(obj):
-    """{(data_path, index): F-curve} of the object's action (legacy and slotted actions)."""
-    anim = obj.animation_data
-    if anim is None or anim.action is None:
-        return {}
-    action = anim.action
+def _action_curves(action, slot):
+    """The F-curves of an action (legacy, or the channel bag of a slotted action's slot)."""
+    if action is None:
+        return []
     if hasattr(action, "fcurves"):
-        curves = action.fcurves
-    else:
-        from bpy_extras import anim_utils
+        return list(action.fcurves)
+    from bpy_extras import anim_utils
 
-        bag = anim_utils.action_get_channelbag_for_slot(action, anim.action_slot)
-        curves = bag.fcurves if bag else ()
-    return {(c.data_path, c.array_index): c for c in curves}
+    bag = anim_utils.action_get_channelbag_for_slot(action, slot)
+    return list(bag.fcurves) if bag else []
+
+
+def curves(anim):
+    """Every curve that animates the object: its active action's, its NLA strips' actions' and
+    its drivers."""
+    found = _action_curves(anim.action, getattr(anim, "action_slot", None))
+    for track in anim.nla_tracks:
+        for strip in track.strips:
+            found += _action_curves(strip.action, getattr(strip, "action_slot", None))
+    return found + list(anim.drivers)
 
 
 def name_path(name, attr="value"):
@@ -39,8 +46,7 @@ def follow_names(obj, names):
     anim = getattr(obj, "animation_data", None)
     if anim is None:
         return
-    curves = list(fcurves(obj).values()) + list(anim.drivers)
-    for curve in curves:
+    for curve in curves(anim):
         match = INDEX_PATH.match(curve.data_path)
         if match and int(match[1]) < len(names):
             curve.data_path = name_path(names[int(match[1])], match[2])

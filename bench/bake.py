@@ -8,6 +8,7 @@ error between them). Geometry Nodes gets density min(-f, R^2 - |p|^2), so both c
 by the same sphere; its vertices on that cap are left out of its distances.
 
     python -m bench.bake [--quick]
+    python -m bench.bake --write    # bake.md again from bake.json, the last run's measurements
 """
 
 import argparse
@@ -201,6 +202,13 @@ def _fmt(x):
     return f"{x:.1e}"
 
 
+def _nodes(name, row):
+    from addon.core import presets
+
+    inside = presets.get(name).facts["singular_points"]
+    return f"{row['nodes']} of {inside} ({row['found']} found)"
+
+
 def write(rows, hull_rows):
     lines = [
         "# Exact mesh vs Geometry Nodes (Volume Cube → Volume to Mesh)",
@@ -209,8 +217,10 @@ def write(rows, hull_rows):
         "process on this two-core machine; times are the median of three runs alternating ours and",
         "Geometry Nodes' (one run at N = 512), as this machine is shared and noisy. Distances are",
         "|f| / |grad f| in units of R, at the vertices and at the triangles' centroids (the chord error",
-        "between vertices). Nodes: singular points made",
-        "single mesh vertices (of those found). Geometry Nodes' vertices on its sphere cap are left out",
+        "between vertices). Nodes: singular points made single mesh vertices, of the singular points",
+        "inside the volume (the preset's checked count, presets/*.toml `singular_points`: Newton on",
+        "grad f = 0 from 20000-60000 starts), and how many the mesher's own search found (seeded from",
+        "the mesh's vertices of least |grad f|). Geometry Nodes' vertices on its sphere cap are left out",
         "of its distances; its nodes are never vertices (a gap or a thin tube at every N). Folded: the",
         "share of triangles whose face normal is against grad f (folded over), ours / GN.",
         "",
@@ -230,7 +240,7 @@ def write(rows, hull_rows):
         ]
         cells += [f"{_fmt(m['median_vertex'])} / {_fmt(m['max_vertex'])}" for m in (o, g)]
         cells += [f"{_fmt(o['max_centroid'])} / {_fmt(g['max_centroid'])}"]
-        cells += [f"{o['folded']:.2%} / {g['folded']:.2%}", f"{o['nodes']} of {o['found']}"]
+        cells += [f"{o['folded']:.2%} / {g['folded']:.2%}", _nodes(r["name"], o)]
         lines.append("| " + " | ".join(str(c) for c in cells + [f"{o['peak_mb']:.0f}"]) + " |")
     lines += [
         "",
@@ -252,7 +262,11 @@ def write(rows, hull_rows):
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--quick", action="store_true", help="N up to 128")
+    parser.add_argument("--write", action="store_true", help="rewrite bake.md from bake.json, the last run's")
     args = parser.parse_args()
+    if args.write:
+        last = json.loads((OUT / "bake.json").read_text())
+        return write(last["rows"], last["hull"])
     resolutions = RESOLUTIONS[:2] if args.quick else RESOLUTIONS
     rows, hull_rows = [], []
     for name in SURFACES:

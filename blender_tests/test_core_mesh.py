@@ -150,6 +150,38 @@ def test_record_surfaces_have_every_node_as_one_vertex_of_a_double_cone(name, co
         assert_double_cone(mesh, vertex)
 
 
+@pytest.mark.parametrize("solid", [False, True], ids=["open", "solid"])
+@pytest.mark.parametrize("name", ["endrass_octic", "barth_decic", "sarti_dodecic"])
+def test_every_node_of_a_record_surface_is_a_double_cone_at_n_128(name, solid):
+    """Every node the preset's own check counts inside the volume (Newton from 60000 random
+    starts: 144, 300, 440) is a mesh vertex at N = 128, each a double cone where the ball does not
+    cut it, and the mesh is closed (solid) or closed up to the boundary. The hard ones: Endrass's
+    flat cones (Hessian eigenvalues -8686, -511, 248), whose nappes' tips the lattice misses for
+    about three cells, and close sheets passing within a cut's radius of a node."""
+    surface, count = preset_surface(name), presets.get(name).facts["singular_points"]
+    cell = 2 * surface.radius / 128
+    open_mesh = bake(surface, 128)
+    assert len(open_mesh.nodes) == count
+    nodes = open_mesh.vertices[open_mesh.nodes]
+    inner = np.linalg.norm(nodes, axis=1) < surface.radius - 3 * cell  # cones the ball does not cut
+    assert np.sum(inner) >= 0.85 * count
+    mesh = bake(surface, 128, True) if solid else open_mesh
+    typical = np.median(np.linalg.norm(gradient(surface, mesh.vertices[:5000]), axis=1))
+    assert np.all(np.linalg.norm(gradient(surface, mesh.vertices[mesh.nodes]), axis=1) <= 1e-6 * typical)
+    for node in nodes[inner]:  # the solid leaves only a node nearer its cap than its cut
+        nearest = np.argmin(np.linalg.norm(mesh.vertices - node, axis=1))
+        assert np.linalg.norm(mesh.vertices[nearest] - node) <= 1e-9 * surface.radius
+        assert nearest in mesh.nodes
+        assert_double_cone(mesh, nearest)
+    keys, counts = edge_counts(mesh.triangles)
+    if solid:
+        assert np.all(counts == 2), "an edge without exactly two faces"
+    else:
+        assert set(np.unique(counts)) <= {1, 2}
+        rim = keys[counts == 1]
+        assert np.all(on_boundary(surface, mesh.vertices[np.concatenate([rim >> 32, rim & 0xFFFFFFFF])]))
+
+
 def signed_volume(mesh):
     p = mesh.vertices[mesh.triangles]
     return np.sum(np.einsum("ij,ij->i", p[:, 0], np.cross(p[:, 1], p[:, 2]))) / 6.0

@@ -9,11 +9,13 @@ segment from the point to each rim vertex runs along the surface (its midpoint w
 f = 0): the tangent cone at a node is made of lines through it, a sheet passing by is not.
 """
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from .loops import closed_loops
 from .project import distance
-from .singular import refine
+from .singular import distinct, refine, value_gradient_hessian
 
 SEED_CELL = 1 / 48  # one seed per box of this side (in R), whatever the resolution
 # f and grad f below this share of their terms' sizes: a node, also where a parameter is a
@@ -21,22 +23,63 @@ SEED_CELL = 1 / 48  # one seed per box of this side (in R), whatever the resolut
 # of width ~sqrt(1e-8) R, far below any lattice cell.
 NEAR_SINGULAR = 1e-6
 RIM_CELLS = 3.0  # r in lattice cells
+APART_SHARE = 0.4  # of the distance to the nearest other point (_rim_radius)
+WIDE_RIM_CELLS, WIDE_SHARE = 4.0, 0.6  # the last try's radius
 MIN_RIM_CELLS = 1.5
 RETRY_SHARES = (1.0, 0.75, 0.55)  # of the largest radius: a smaller cut where a rim is pinched
 MIDPOINT_SHARE = 0.2
+AXIS_SEED_CELLS = 0.5  # _axis_starts: seeds whose |grad f| / |H| is below this many cells
+AXIS_STEP_CELLS = 2.0  # and their starts this many cells along the axis, either way
 
 
 def find_singular(mono, q, grad, clip, cell):
     """Singular points (M, 3) in q: Newton on grad f = 0 (singular.refine) from the vertex of
-    least |grad f| in each box of side SEED_CELL (or two cells, if larger). A node is where
-    |grad f| falls to 0, so its box's least is beside it; a global threshold would not do, as
-    |grad f| spans orders of magnitude across the volume at high degree."""
+    least |grad f| in each box of side SEED_CELL (or two cells, if larger), then from beside
+    those seeds along a cone's axis (_axis_starts). A node is where |grad f| falls to 0, so its
+    box's least is beside it; a global threshold would not do, as |grad f| spans orders of
+    magnitude across the volume at high degree."""
     side = max(2 * cell, SEED_CELL)
     order = np.argsort(np.einsum("ij,ij->i", grad, grad))  # least |grad f| first
     _, first = np.unique(_box_keys(q[order], side), return_index=True)  # each box's first
-    first = order[first]
+    seeds = q[order[first]]
     # A node's seeds lie in its box or the next: one that leaves for farther is given up.
-    return refine(mono, 1.0, clip, q[first], iterations=30, tolerance=NEAR_SINGULAR, reach=3 * side)
+    found = refine(mono, 1.0, clip, seeds, iterations=30, tolerance=NEAR_SINGULAR, reach=3 * side)
+    starts = _axis_starts(mono, seeds, found, side, cell)
+    if not len(starts):
+        return found
+    more = refine(mono, 1.0, clip, starts, iterations=30, tolerance=NEAR_SINGULAR, reach=side)
+    return distinct(np.concatenate([found, more]), 1e-6)
+
+
+def _axis_starts(mono, seeds, found, side, cell):
+    """Starts AXIS_STEP_CELLS either way along the axis of a cone that a seed may lie on, for the
+    seeds no found point explains. Where a node's cone is flat (Endrass's octic has nodes whose
+    Hessian has eigenvalues -8686, -511 and 248: the nappes 0.17 by 0.7 of their distance from
+    the node across) the lattice misses each nappe's tip for about three cells at N = 128, and
+    Newton from the nearest vertices lands on a neighbouring node; those vertices lie on the cone
+    near its axis, the eigenvector of the Hessian's eigenvalue of the odd sign, and two cells
+    along it is about a cell from the node, where Newton reaches it (three starts in four from
+    two cells off, one in four from three). A seed is taken when |grad f| is within
+    AXIS_SEED_CELLS cells of the Hessian's largest eigenvalue (near a node grad f ~ H (p - s))."""
+    _, g, h = value_gradient_hessian(mono, seeds)
+    w, v = np.linalg.eigh(h)
+    minority = np.where(np.sum(np.sign(w), axis=1, keepdims=True) > 0, w < 0, w > 0)
+    pick = (np.sum(minority, axis=1) == 1) & (
+        np.linalg.norm(g, axis=1) <= AXIS_SEED_CELLS * cell * np.max(np.abs(w), axis=1)
+    )
+    pick = np.nonzero(pick)[0]
+    if len(found) and len(pick):  # explained: a found point within a box's side
+        pick = pick[_nearest_distance(seeds[pick], found) > side]
+    axis = v[pick, :, np.argmax(minority[pick], axis=1)]
+    step = AXIS_STEP_CELLS * cell * axis
+    return np.concatenate([seeds[pick] + step, seeds[pick] - step])
+
+
+def _nearest_distance(q, points, chunk=2048):
+    """The distance from each of q (N, 3) to the nearest of points (M, 3), chunk rows at a time."""
+    parts = [np.min(np.linalg.norm(q[a : a + chunk, None] - points[None], axis=-1), axis=1)
+             for a in range(0, len(q), chunk)]  # fmt: skip
+    return np.concatenate(parts)
 
 
 def _cell_keys(cells):
@@ -115,39 +158,67 @@ def _rims(removed):
     return closed_loops(nxt), rim
 
 
+@dataclass
+class _Around:
+    """What the cuts read of the mesh: vertices q, triangles, cap flags, the vertex grid, each
+    vertex's triangles (tri_of[starts[v]:starts[v + 1]]) and the vertices on the volume's boundary."""
+
+    q: np.ndarray
+    triangles: np.ndarray
+    cap: np.ndarray
+    grid: _VertexGrid
+    tri_of: np.ndarray
+    starts: np.ndarray
+    border: np.ndarray
+
+    def star(self, verts):
+        return np.unique(np.concatenate([self.tri_of[self.starts[v] : self.starts[v + 1]] for v in verts]))
+
+
 def join(mono, q, triangles, cap, points, cell, clip):
     """Make each isolated singular point a vertex joined to its sheets. Returns the new vertices
     (q with the points appended), triangles, cap flags, the points' vertex indices, and a count of
     the points left alone (clustered, at the boundary, or rims that are not the node's cones)."""
-    reach = RIM_CELLS * cell
+    reach = WIDE_RIM_CELLS * cell
     nearby = np.nonzero(_near_any(q, points, reach)[triangles].any(axis=1))[0]  # the cuts' candidates
-    grid = _VertexGrid(q, reach, np.unique(triangles[nearby]))
     tri_of, starts = _incidence(triangles[nearby], len(q))
-    tri_of = nearby[tri_of]
-    drop, added, node_ids, node_points, skipped = [], [], [], [], 0
+    extent = np.max(np.abs(q), axis=1) if clip == "box" else np.linalg.norm(q, axis=1)
+    grid = _VertexGrid(q, reach, np.unique(triangles[nearby]))
+    m = _Around(q, triangles, cap, grid, nearby[tri_of], starts, extent >= 1.0 - 1e-9)
+    drop, added, node_ids, node_points, skipped, cuts = [], [], [], [], 0, []
     taken = np.zeros(len(triangles), bool)  # cut out for a node already: balls' triangles may touch
     solid = bool(cap.any())
     limits = [_rim_radius(s, np.delete(points, n, axis=0), clip, cell, solid) for n, s in enumerate(points)]
-    first = _first_cuts(mono, points, limits, q, triangles, cap, grid, tri_of, starts, cell)
+    first = _first_cuts(mono, points, limits, m, cell)
+    left = []
     for n, s in enumerate(points):
         cut = first[n]
         if cut is not None and taken[cut[0]].any():
             cut = None
         if cut is None:  # the smaller radii, one by one
             for r in (limits[n] * f for f in RETRY_SHARES[1:] if limits[n] * f >= MIN_RIM_CELLS * cell):
-                cut = _cut(mono, s, r, q, triangles, cap, taken, grid, tri_of, starts)
+                cut = _cut(mono, s, r, m, taken)
                 if cut is not None:
                     break
         if cut is None:
+            left.append(n)
+            continue
+        cuts.append((n, cut))
+        taken[cut[0]] = True
+    for n in left:  # last, where the others' cuts are made: a wider one (_rim_radius)
+        r = _rim_radius(points[n], np.delete(points, n, axis=0), clip, cell, solid, wide=True)
+        cut = _cut(mono, points[n], r, m, taken, wide=True) if r > limits[n] else None
+        if cut is None:
             skipped += 1
             continue
-        tris, rim = cut
-        taken[tris] = True
+        cuts.append((n, cut))
+        taken[cut[0]] = True
+    for n, (tris, rim) in sorted(cuts, key=lambda item: item[0]):
         node = len(q) + len(node_ids)
         drop.append(tris)
         added.append(np.column_stack([rim[:, 0], rim[:, 1], np.full(len(rim), node)]))
         node_ids.append(node)
-        node_points.append(s)
+        node_points.append(points[n])
     keep = np.ones(len(triangles), bool)
     if drop:
         keep[np.concatenate(drop)] = False
@@ -158,33 +229,110 @@ def join(mono, q, triangles, cap, points, cell, clip):
     return vertices, out_tris, out_cap, np.array(node_ids, int), skipped
 
 
-def _cut(mono, s, r, q, triangles, cap, taken, grid, tri_of, starts):
+def _cut(mono, s, r, m, taken, wide=False):
     """The triangles within r of s and the rim they leave (directed edges), or None where the
     rim is not made of closed loops swept by lines through s (or touches the cap or another
-    point's cut)."""
-    found = _cut_geometry(s, r, q, triangles, cap, grid, tri_of, starts)
+    point's cut). wide (the last try, _rim_radius): another point's cut is left out instead, so
+    the two rims may share edges, each fanned from its own side."""
+    found = _cut_geometry(s, r, m, taken if wide else None)
     if found is None or taken[found[0]].any():
         return None
     tris, rim, loops = found
-    return (tris, rim) if _cones_hold(mono, q, [(s, loops, r)])[0] else None
+    return (tris, rim) if _cones_hold(mono, m.q, [(s, loops, r)])[0] else None
 
 
-def _cut_geometry(s, r, q, triangles, cap, grid, tri_of, starts):
+def _cut_geometry(s, r, m, avoid=None):
     """_cut's part that needs no f: (triangles, rim, loops), or None (no vertex, the cap, or a rim
-    that is not closed loops of three or more)."""
-    verts = grid.near(s, r)
+    that is not a cone's: two closed loops on opposite sides of s, or one or two where the cut
+    reaches the volume's boundary); avoid: triangles left out. A kept triangle the cut surrounds
+    is cut too (_holes), and of pieces beyond a cone's two nappes the two opposite ones are kept
+    (_nappes)."""
+    verts = m.grid.near(s, r)
     if not len(verts):
         return None
-    tris = np.unique(np.concatenate([tri_of[starts[v] : starts[v + 1]] for v in verts]))
-    if cap[tris].any():
+    tris = m.star(verts)
+    if avoid is not None:
+        tris = tris[~avoid[tris]]
+    if not len(tris) or m.cap[tris].any():
         return None
-    loops, rim = _rims(triangles[tris])
-    if not loops or any(len(loop) < 3 for loop in loops):
-        return None
+    loops, rim = _rims(m.triangles[tris])
+    if not _a_cone(loops, rim, m, s):  # mended, where it can be, then judged again
+        barred = m.cap if avoid is None else m.cap | avoid
+        tris = _nappes(np.union1d(tris, _holes(loops, m, tris, barred)), m, s)
+        loops, rim = _rims(m.triangles[tris])
+        if not _a_cone(loops, rim, m, s):
+            return None
     return tris, rim, loops
 
 
-def _first_cuts(mono, points, limits, q, triangles, cap, grid, tri_of, starts, cell):
+def _a_cone(loops, rim, m, s):
+    """Whether a cut's rims are a cone's: closed loops of three or more, two on opposite sides of
+    s, or one or two where they run along the surface's border (the volume's boundary)."""
+    if not loops or any(len(loop) < 3 for loop in loops):
+        return False
+    if m.border[rim].any():
+        return len(loops) <= 2
+    return len(loops) == 2 and _opposite(m.q, s, *loops)
+
+
+def _opposite(q, s, a, b):
+    """Whether two rims lie on opposite sides of s, as a cone's two nappes do."""
+    return float(np.dot(np.mean(q[a], axis=0) - s, np.mean(q[b], axis=0) - s)) < 0.0
+
+
+def _holes(loops, m, tris, barred):
+    """The kept triangles that a cut surrounds, each a rim of three edges on its own (all its
+    corners just outside r): cut out with the rest, or its fan would be a third small cone."""
+    holes = []
+    for loop in loops or ():
+        if len(loop) != 3:
+            continue
+        around = m.star([loop[0]])
+        match = around[np.all(np.isin(m.triangles[around], loop), axis=1)]
+        holes += [t for t in match.tolist() if not barred[t] and t not in tris]
+    return np.array(holes, int)
+
+
+def _nappes(tris, m, s):
+    """Of the pieces (joined by edges) the cut would take, those holding the two most opposite
+    rims: a node's cone has two nappes, each cut across at r, and a piece beyond them is another
+    sheet passing within r (Endrass's close sheets: the star of one vertex just inside r, whose
+    fan to s would be a spike)."""
+    pieces = _pieces(m.triangles[tris])
+    if len(pieces) == 1:
+        return tris
+    rims = [(k, loop) for k, p in enumerate(pieces) for loop in (_rims(m.triangles[tris[p]])[0] or [])]
+    if len(rims) <= 2:
+        return tris
+    sides = np.array([np.mean(m.q[loop], axis=0) - s for _, loop in rims])
+    sides /= np.maximum(np.linalg.norm(sides, axis=1, keepdims=True), 1e-300)
+    cosine = sides @ sides.T
+    i, j = np.unravel_index(np.argmin(cosine), cosine.shape)
+    chosen = {rims[i][0], rims[j][0]}
+    return np.sort(tris[np.concatenate([pieces[k] for k in sorted(chosen)])])
+
+
+def _pieces(tris):
+    """The triangles (T, 3) grouped into pieces joined by shared edges: a list of index arrays."""
+    edges = np.sort(np.concatenate([tris[:, [0, 1]], tris[:, [1, 2]], tris[:, [2, 0]]]), axis=1)
+    owner = np.tile(np.arange(len(tris)), 3)
+    parent = list(range(len(tris)))
+
+    def root(a):
+        while parent[a] != a:
+            parent[a] = parent[parent[a]]
+            a = parent[a]
+        return a
+
+    seen = {}
+    for (a, b), t in zip(edges.tolist(), owner.tolist(), strict=True):
+        other = seen.setdefault((a, b), t)
+        parent[root(t)] = root(other)
+    roots = np.array([root(t) for t in range(len(tris))])
+    return [np.nonzero(roots == r)[0] for r in np.unique(roots)]
+
+
+def _first_cuts(mono, points, limits, m, cell):
     """Every point's cut at its full radius (RETRY_SHARES[0]), the cone test of all of them in
     one evaluation of f: per point (triangles, rim) or None (also where the radius is below
     MIN_RIM_CELLS). Whether another point's cut took its triangles is the caller's to check."""
@@ -193,20 +341,25 @@ def _first_cuts(mono, points, limits, q, triangles, cap, grid, tri_of, starts, c
         r = limit * RETRY_SHARES[0]
         geometry = None
         if r >= MIN_RIM_CELLS * cell:
-            geometry = _cut_geometry(s, r, q, triangles, cap, grid, tri_of, starts)
+            geometry = _cut_geometry(s, r, m)
         found.append((s, geometry, r))
     tested = [(s, g[2], r) for s, g, r in found if g is not None]
-    held = iter(_cones_hold(mono, q, tested))
+    held = iter(_cones_hold(mono, m.q, tested))
     return [None if g is None or not next(held) else (g[0], g[1]) for _, g, _ in found]
 
 
-def _rim_radius(s, others, clip, cell, solid):
-    """RIM_CELLS cells, less where another singular point is nearer (the cut-out balls stay
-    apart) and, for the solid, where the boundary is (its cap is not cut); under MIN_RIM_CELLS
-    the point is left alone. In the open surface a cut may reach the boundary: its rim then runs
-    along the surface's own border there, and the fan closes it just the same."""
+def _rim_radius(s, others, clip, cell, solid, wide=False):
+    """RIM_CELLS cells, less where another singular point is nearer (APART_SHARE of the way: the
+    cut-out balls stay apart) and, for the solid, where the boundary is (its cap is not cut);
+    under MIN_RIM_CELLS the point is left alone. In the open surface a cut may reach the
+    boundary: its rim then runs along the surface's own border there, and the fan closes it just
+    the same. wide: the last try for a point whose cuts found no rim of its cones, made once the
+    other points' cuts are (a cut never takes a triangle another took), WIDE_RIM_CELLS cells or
+    WIDE_SHARE of the way: where the lattice lost a flat cone's tips (find_singular's
+    _axis_starts) no vertex lies within the first radius."""
     apart = np.min(np.linalg.norm(others - s, axis=1)) if len(others) else np.inf
-    r = min(RIM_CELLS * cell, 0.4 * apart)
+    cells, share = (WIDE_RIM_CELLS, WIDE_SHARE) if wide else (RIM_CELLS, APART_SHARE)
+    r = min(cells * cell, share * apart)
     if solid:
         r = min(r, (1.0 - (np.max(np.abs(s)) if clip == "box" else np.linalg.norm(s))) / 1.25)
     return r

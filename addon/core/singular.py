@@ -95,7 +95,7 @@ def refine(c, radius, clip, starts, iterations=60, tolerance=1e-9, reach=None):
     reached = split_rows(
         lambda s: _newton(c, radius, clip, s, iterations, tolerance, reach), starts, minimum=2000
     )
-    return _dedupe(reached, 1e-6 * radius)
+    return distinct(reached, 1e-6 * radius)
 
 
 def _pseudo_solve(h, g, rcond=1e-12):
@@ -140,7 +140,7 @@ def _newton(c, radius, clip, starts, iterations, tolerance, reach=None):
     return pts[ok]
 
 
-def _dedupe(points, tol):
+def distinct(points, tol):
     """Merge points closer than tol (grid cells of size tol, neighbours checked). Newton's many
     arrivals at one point share a cell: one per cell is kept first (vectorized; points in one
     cell are within sqrt(3) tol), then the greedy pass merges across neighbouring cells."""
@@ -195,4 +195,4 @@ def points_at_infinity(c, starts=4000, iterations=80, seed=2):
     )
     u = u[ok]
     u = np.where((u @ np.array([0.577, 0.513, 0.634]))[:, None] < 0, -u, u)  # one of +-u
-    return _dedupe(u, 1e-6)
+    return distinct(u, 1e-6)

@@ -28,7 +28,7 @@ WIDE_RIM_CELLS, WIDE_SHARE = 4.0, 0.6  # the last try's radius
 MIN_RIM_CELLS = 1.5
 RETRY_SHARES = (1.0, 0.75, 0.55)  # of the largest radius: a smaller cut where a rim is pinched
 MIDPOINT_SHARE = 0.2
-AXIS_SEED_CELLS = 0.5  # _axis_starts: seeds whose |grad f| / |H| is below this many cells
+AXIS_SEED_CELLS = 0.4  # _axis_starts: seeds whose |grad f| / |H| is below this many cells
 AXIS_STEP_CELLS = 2.0  # and their starts this many cells along the axis, either way
 
 
@@ -47,7 +47,7 @@ def find_singular(mono, q, grad, clip, cell):
     starts = _axis_starts(mono, seeds, found, side, cell)
     if not len(starts):
         return found
-    more = refine(mono, 1.0, clip, starts, iterations=30, tolerance=NEAR_SINGULAR, reach=side)
+    more = refine(mono, 1.0, clip, starts, iterations=12, tolerance=NEAR_SINGULAR, reach=side)
     return distinct(np.concatenate([found, more]), 1e-6)
 
 
@@ -175,45 +175,41 @@ class _Around:
         return np.unique(np.concatenate([self.tri_of[self.starts[v] : self.starts[v + 1]] for v in verts]))
 
 
+def _around(q, triangles, cap, points, reach, clip):
+    """The _Around of the triangles within reach of the points (the cuts' candidates)."""
+    nearby = np.nonzero(_near_any(q, points, reach)[triangles].any(axis=1))[0]
+    tri_of, starts = _incidence(triangles[nearby], len(q))
+    extent = np.max(np.abs(q), axis=1) if clip == "box" else np.linalg.norm(q, axis=1)
+    grid = _VertexGrid(q, reach, np.unique(triangles[nearby]))
+    return _Around(q, triangles, cap, grid, nearby[tri_of], starts, extent >= 1.0 - 1e-9)
+
+
 def join(mono, q, triangles, cap, points, cell, clip):
     """Make each isolated singular point a vertex joined to its sheets. Returns the new vertices
     (q with the points appended), triangles, cap flags, the points' vertex indices, and a count of
     the points left alone (clustered, at the boundary, or rims that are not the node's cones)."""
-    reach = WIDE_RIM_CELLS * cell
-    nearby = np.nonzero(_near_any(q, points, reach)[triangles].any(axis=1))[0]  # the cuts' candidates
-    tri_of, starts = _incidence(triangles[nearby], len(q))
-    extent = np.max(np.abs(q), axis=1) if clip == "box" else np.linalg.norm(q, axis=1)
-    grid = _VertexGrid(q, reach, np.unique(triangles[nearby]))
-    m = _Around(q, triangles, cap, grid, nearby[tri_of], starts, extent >= 1.0 - 1e-9)
-    drop, added, node_ids, node_points, skipped, cuts = [], [], [], [], 0, []
+    m = _around(q, triangles, cap, points, RIM_CELLS * cell, clip)
+    drop, added, node_ids, node_points = [], [], [], []
     taken = np.zeros(len(triangles), bool)  # cut out for a node already: balls' triangles may touch
     solid = bool(cap.any())
-    limits = [_rim_radius(s, np.delete(points, n, axis=0), clip, cell, solid) for n, s in enumerate(points)]
-    first = _first_cuts(mono, points, limits, m, cell)
-    left = []
-    for n, s in enumerate(points):
-        cut = first[n]
-        if cut is not None and taken[cut[0]].any():
-            cut = None
-        if cut is None:  # the smaller radii, one by one
-            for r in (limits[n] * f for f in RETRY_SHARES[1:] if limits[n] * f >= MIN_RIM_CELLS * cell):
-                cut = _cut(mono, s, r, m, taken)
-                if cut is not None:
-                    break
+    apart = _apart(points)
+    limits = _rim_radius(points, apart, clip, cell, solid)
+    wide = _rim_radius(points, apart, clip, cell, solid, wide=True)
+    cuts, left = {}, []
+    tries = _tries(mono, points, limits, m, cell)
+    for n in range(len(points)):  # in order, each its largest cut that holds and is free
+        cut = next((c for c in tries(n) if not taken[c[0]].any()), None)
         if cut is None:
             left.append(n)
             continue
-        cuts.append((n, cut))
+        cuts[n] = cut
         taken[cut[0]] = True
-    for n in left:  # last, where the others' cuts are made: a wider one (_rim_radius)
-        r = _rim_radius(points[n], np.delete(points, n, axis=0), clip, cell, solid, wide=True)
-        cut = _cut(mono, points[n], r, m, taken, wide=True) if r > limits[n] else None
-        if cut is None:
-            skipped += 1
-            continue
-        cuts.append((n, cut))
-        taken[cut[0]] = True
-    for n, (tris, rim) in sorted(cuts, key=lambda item: item[0]):
+    # Last, once the others' cuts are made, a wider one where no vertex was in reach (_rim_radius).
+    if left:
+        m = _around(q, triangles, cap, points[left], WIDE_RIM_CELLS * cell, clip)
+        left = _cut_round(mono, points, left, np.where(wide > limits, wide, 0.0), m, taken, cuts, wide=True)
+    skipped = len(left)
+    for n, (tris, rim) in sorted(cuts.items()):
         node = len(q) + len(node_ids)
         drop.append(tris)
         added.append(np.column_stack([rim[:, 0], rim[:, 1], np.full(len(rim), node)]))
@@ -229,16 +225,60 @@ def join(mono, q, triangles, cap, points, cell, clip):
     return vertices, out_tris, out_cap, np.array(node_ids, int), skipped
 
 
-def _cut(mono, s, r, m, taken, wide=False):
-    """The triangles within r of s and the rim they leave (directed edges), or None where the
-    rim is not made of closed loops swept by lines through s (or touches the cap or another
-    point's cut). wide (the last try, _rim_radius): another point's cut is left out instead, so
-    the two rims may share edges, each fanned from its own side."""
-    found = _cut_geometry(s, r, m, taken if wide else None)
-    if found is None or taken[found[0]].any():
-        return None
-    tris, rim, loops = found
-    return (tris, rim) if _cones_hold(mono, m.q, [(s, loops, r)])[0] else None
+def _tries(mono, points, limits, m, cell):
+    """tries(n): point n's cuts that hold, at the shares of its radius (RETRY_SHARES, down to
+    MIN_RIM_CELLS), largest first, each (triangles, rim). A share is judged for every point that
+    has no holding cut at a larger one in one evaluation of f; one whose holding cut is taken by
+    another point's has its smaller ones judged when asked."""
+    held = [[] for _ in points]
+    pending = list(range(len(points)))
+    for k, share in enumerate(RETRY_SHARES):
+        radii = np.where(limits * share >= MIN_RIM_CELLS * cell, limits * share, 0.0)
+        found = _judged(mono, points, pending, radii, m)
+        for n in pending:
+            if n in found:
+                held[n].append((k, found[n]))
+        pending = [n for n in pending if n not in found]
+
+    def tries(n):
+        done = -1
+        for k, cut in held[n]:
+            done = k
+            yield cut
+        for share in RETRY_SHARES[done + 1 :] if held[n] else ():
+            r = limits[n] * share
+            if r >= MIN_RIM_CELLS * cell:
+                cut = _judged(mono, points, [n], {n: r}, m).get(n)
+                if cut is not None:
+                    yield cut
+
+    return tries
+
+
+def _judged(mono, points, which, radii, m, avoid=None):
+    """{n: (triangles, rim)} of the points `which` whose cut at radii[n] (0: none) is a cone's
+    and holds (_cones_hold), judged in one evaluation of f."""
+    found = [(n, _cut_geometry(points[n], radii[n], m, avoid)) for n in which if radii[n] > 0]
+    found = [(n, g) for n, g in found if g is not None]
+    held = _cones_hold(mono, m.q, [(points[n], g[2], radii[n]) for n, g in found])
+    return {n: (g[0], g[1]) for (n, g), ok in zip(found, held, strict=True) if ok}
+
+
+def _cut_round(mono, points, left, radii, m, taken, cuts, wide=False):
+    """One round of cuts for the points left (radius 0: none this round), judged together
+    (_judged); in the points' order each that takes no triangle another took is made (cuts[n],
+    taken marked). Returns the points still left. wide (the last round, _rim_radius): the cuts
+    already made are left out instead, so two rims may share edges, each fanned from its own
+    side."""
+    found = _judged(mono, points, left, radii, m, taken if wide else None)
+    for n in left:
+        cut = found.get(n)
+        if cut is not None and taken[cut[0]].any() and wide:  # judged again beside the cuts since
+            cut = _judged(mono, points, [n], radii, m, taken).get(n)
+        if cut is not None and not taken[cut[0]].any():
+            cuts[n] = cut
+            taken[cut[0]] = True
+    return [n for n in left if n not in cuts]
 
 
 def _cut_geometry(s, r, m, avoid=None):
@@ -313,55 +353,50 @@ def _nappes(tris, m, s):
 
 
 def _pieces(tris):
-    """The triangles (T, 3) grouped into pieces joined by shared edges: a list of index arrays."""
-    edges = np.sort(np.concatenate([tris[:, [0, 1]], tris[:, [1, 2]], tris[:, [2, 0]]]), axis=1)
+    """The triangles (T, 3) grouped into pieces joined by shared edges: a list of index arrays
+    (labels spread along the shared edges, each to the least, until they settle)."""
+    edges = np.sort(np.concatenate([tris[:, [0, 1]], tris[:, [1, 2]], tris[:, [2, 0]]]), axis=1).astype(
+        np.int64
+    )
+    keys = edges[:, 0] << 32 | edges[:, 1]
+    order = np.argsort(keys, kind="stable")
+    same = keys[order[1:]] == keys[order[:-1]]
     owner = np.tile(np.arange(len(tris)), 3)
-    parent = list(range(len(tris)))
-
-    def root(a):
-        while parent[a] != a:
-            parent[a] = parent[parent[a]]
-            a = parent[a]
-        return a
-
-    seen = {}
-    for (a, b), t in zip(edges.tolist(), owner.tolist(), strict=True):
-        other = seen.setdefault((a, b), t)
-        parent[root(t)] = root(other)
-    roots = np.array([root(t) for t in range(len(tris))])
-    return [np.nonzero(roots == r)[0] for r in np.unique(roots)]
+    a, b = owner[order[:-1][same]], owner[order[1:][same]]
+    labels = np.arange(len(tris))
+    while True:
+        low = np.minimum(labels[a], labels[b])
+        new = labels.copy()
+        np.minimum.at(new, a, low)
+        np.minimum.at(new, b, low)
+        new = new[new]
+        if np.array_equal(new, labels):
+            break
+        labels = new
+    return [np.nonzero(labels == r)[0] for r in np.unique(labels)]
 
 
-def _first_cuts(mono, points, limits, m, cell):
-    """Every point's cut at its full radius (RETRY_SHARES[0]), the cone test of all of them in
-    one evaluation of f: per point (triangles, rim) or None (also where the radius is below
-    MIN_RIM_CELLS). Whether another point's cut took its triangles is the caller's to check."""
-    found = []
-    for s, limit in zip(points, limits, strict=True):
-        r = limit * RETRY_SHARES[0]
-        geometry = None
-        if r >= MIN_RIM_CELLS * cell:
-            geometry = _cut_geometry(s, r, m)
-        found.append((s, geometry, r))
-    tested = [(s, g[2], r) for s, g, r in found if g is not None]
-    held = iter(_cones_hold(mono, m.q, tested))
-    return [None if g is None or not next(held) else (g[0], g[1]) for _, g, _ in found]
+def _apart(points):
+    """Each point's distance to the nearest other one (inf for a lone point)."""
+    d = np.linalg.norm(points[:, None] - points[None], axis=-1) if len(points) else np.zeros((0, 0))
+    np.fill_diagonal(d, np.inf)
+    return np.min(d, axis=1) if len(points) > 1 else np.full(len(points), np.inf)
 
 
-def _rim_radius(s, others, clip, cell, solid, wide=False):
-    """RIM_CELLS cells, less where another singular point is nearer (APART_SHARE of the way: the
-    cut-out balls stay apart) and, for the solid, where the boundary is (its cap is not cut);
-    under MIN_RIM_CELLS the point is left alone. In the open surface a cut may reach the
-    boundary: its rim then runs along the surface's own border there, and the fan closes it just
-    the same. wide: the last try for a point whose cuts found no rim of its cones, made once the
-    other points' cuts are (a cut never takes a triangle another took), WIDE_RIM_CELLS cells or
-    WIDE_SHARE of the way: where the lattice lost a flat cone's tips (find_singular's
-    _axis_starts) no vertex lies within the first radius."""
-    apart = np.min(np.linalg.norm(others - s, axis=1)) if len(others) else np.inf
+def _rim_radius(points, apart, clip, cell, solid, wide=False):
+    """Per point: RIM_CELLS cells, less where another singular point is nearer (APART_SHARE of
+    the way, apart: _apart; the cut-out balls stay apart) and, for the solid, where the boundary
+    is (its cap is not cut); under MIN_RIM_CELLS the point is left alone. In the open surface a
+    cut may reach the boundary: its rim then runs along the surface's own border there, and the
+    fan closes it just the same. wide: the last try for a point whose cuts found no rim of its
+    cones, made once the other points' cuts are (a cut never takes a triangle another took),
+    WIDE_RIM_CELLS cells or WIDE_SHARE of the way: where the lattice lost a flat cone's tips
+    (find_singular's _axis_starts) no vertex lies within the first radius."""
     cells, share = (WIDE_RIM_CELLS, WIDE_SHARE) if wide else (RIM_CELLS, APART_SHARE)
-    r = min(cells * cell, share * apart)
+    r = np.minimum(cells * cell, share * apart)
     if solid:
-        r = min(r, (1.0 - (np.max(np.abs(s)) if clip == "box" else np.linalg.norm(s))) / 1.25)
+        extent = np.max(np.abs(points), axis=1) if clip == "box" else np.linalg.norm(points, axis=1)
+        r = np.minimum(r, (1.0 - extent) / 1.25)
     return r
 
 

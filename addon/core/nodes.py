@@ -2,11 +2,13 @@
 
 Near a node the lattice cannot tell the two nappes of the cone apart (the piecewise-linear zero
 set shows a thin tube or a gap there). The mesher therefore finds the singular points themselves
-(Newton on grad f = 0, singular.refine, started from the vertices where |grad f| is least), cuts
-out the triangles within ``r`` of each, and joins each rim left behind (one per sheet through the
-point) to the point by a fan of triangles. A rim is joined only when it is a closed loop and the
-segment from the point to each rim vertex runs along the surface (its midpoint within r/5 of
-f = 0): the tangent cone at a node is made of lines through it, a sheet passing by is not.
+(Newton on grad f = 0, singular.refine, started from the vertices where |grad f| is least and
+from beside them along a cone's axis), cuts out the triangles within ``r`` of each, and joins
+each rim left behind (one per nappe of the cone) to the point by a fan of triangles. A cut is made
+only when its rims are a cone's — two closed loops on opposite sides of the point, or one or two
+where the cut reaches the volume's boundary — and the segment from the point to each rim vertex
+runs along the surface (its midpoint within r/5 of f = 0): the tangent cone at a node is made of
+lines through it, a sheet passing by is not.
 """
 
 from dataclasses import dataclass
@@ -172,6 +174,7 @@ class _Around:
     border: np.ndarray
 
     def star(self, verts):
+        """The triangles around the vertices."""
         return np.unique(np.concatenate([self.tri_of[self.starts[v] : self.starts[v + 1]] for v in verts]))
 
 
@@ -207,7 +210,7 @@ def join(mono, q, triangles, cap, points, cell, clip):
     # Last, once the others' cuts are made, a wider one where no vertex was in reach (_rim_radius).
     if left:
         m = _around(q, triangles, cap, points[left], WIDE_RIM_CELLS * cell, clip)
-        left = _cut_round(mono, points, left, np.where(wide > limits, wide, 0.0), m, taken, cuts, wide=True)
+        left = _wide_round(mono, points, left, np.where(wide > limits, wide, 0.0), m, taken, cuts)
     skipped = len(left)
     for n, (tris, rim) in sorted(cuts.items()):
         node = len(q) + len(node_ids)
@@ -264,16 +267,15 @@ def _judged(mono, points, which, radii, m, avoid=None):
     return {n: (g[0], g[1]) for (n, g), ok in zip(found, held, strict=True) if ok}
 
 
-def _cut_round(mono, points, left, radii, m, taken, cuts, wide=False):
-    """One round of cuts for the points left (radius 0: none this round), judged together
-    (_judged); in the points' order each that takes no triangle another took is made (cuts[n],
-    taken marked). Returns the points still left. wide (the last round, _rim_radius): the cuts
-    already made are left out instead, so two rims may share edges, each fanned from its own
-    side."""
-    found = _judged(mono, points, left, radii, m, taken if wide else None)
+def _wide_round(mono, points, left, radii, m, taken, cuts):
+    """The last round (_rim_radius's wide radii, 0: none) for the points left, judged together
+    (_judged) with the cuts already made left out, so two rims may share edges, each fanned from
+    its own side; in the points' order each that takes no triangle another took is made
+    (cuts[n], taken marked). Returns the points still left."""
+    found = _judged(mono, points, left, radii, m, taken)
     for n in left:
         cut = found.get(n)
-        if cut is not None and taken[cut[0]].any() and wide:  # judged again beside the cuts since
+        if cut is not None and taken[cut[0]].any():  # judged again beside the cuts made since
             cut = _judged(mono, points, [n], radii, m, taken).get(n)
         if cut is not None and not taken[cut[0]].any():
             cuts[n] = cut
@@ -376,11 +378,14 @@ def _pieces(tris):
     return [np.nonzero(labels == r)[0] for r in np.unique(labels)]
 
 
-def _apart(points):
-    """Each point's distance to the nearest other one (inf for a lone point)."""
-    d = np.linalg.norm(points[:, None] - points[None], axis=-1) if len(points) else np.zeros((0, 0))
-    np.fill_diagonal(d, np.inf)
-    return np.min(d, axis=1) if len(points) > 1 else np.full(len(points), np.inf)
+def _apart(points, chunk=2048):
+    """Each point's distance to the nearest other one (inf for a lone point), chunk rows at a time."""
+    out = np.full(len(points), np.inf)
+    for a in range(0, len(points), chunk):
+        d = np.linalg.norm(points[a : a + chunk, None] - points[None], axis=-1)
+        d[np.arange(len(d)), a + np.arange(len(d))] = np.inf
+        out[a : a + chunk] = np.min(d, axis=1, initial=np.inf)
+    return out
 
 
 def _rim_radius(points, apart, clip, cell, solid, wide=False):

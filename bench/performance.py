@@ -1,7 +1,8 @@
 """`make bench` → bench/performance.md: frame time of the default pipeline as a ratio to the 2007
 seed in the same run, 512x512, in a perspective, an orthographic and a close-up view of each
 preset of degree 4-12; beside it the floor (the default's shader computing only the ray's d + 1
-coefficients: ISOLATE_FLOOR) and how frame time grows with degree up to 20.
+coefficients: ISOLATE_FLOOR), the shared part (no search at all: ISOLATE_NO_SEARCH) and the
+ceiling it sets on the speed-up, and how frame time grows with degree up to 20.
 
 On llvmpipe (CPU rasterizer): ratios are what to read, absolute ms are this machine's. Every ratio
 is the median of ROUNDS back-to-back pairs (bench/run.py's paired_ratio), so load from other
@@ -72,13 +73,16 @@ def speed_rows(renderer, names, rounds):
     for name in names:
         surface = presets.get(name).surface()
         d = surface.degree
-        keys = [generator.make_key(d, "seed"), generator.make_key(d), generator.make_key(d, ISOLATE_FLOOR=1)]
+        keys = [generator.make_key(d, "seed"), generator.make_key(d), generator.make_key(d, ISOLATE_FLOOR=1),
+                generator.make_key(d, ISOLATE_NO_SEARCH=1)]  # fmt: skip
         for view in VIEWS:
             camera = view_camera(surface, view)
             for key in keys:
                 renderer.render(surface, camera, key, frames=1)  # compile, warm up
             timed = [[best_frame(renderer, surface, camera, key) for key in keys] for _ in range(rounds)]
-            seed_ms, default_ms, floor_ms = (statistics.median(t[i] for t in timed) for i in range(3))
+            seed_ms, default_ms, floor_ms, shared_ms = (
+                statistics.median(t[i] for t in timed) for i in range(4)
+            )
             rows.append(
                 {
                     "surface": name,
@@ -89,6 +93,8 @@ def speed_rows(renderer, names, rounds):
                     "speed_up": statistics.median(t[0] / t[1] for t in timed),
                     "floor_ms": floor_ms,
                     "floor_share": statistics.median(t[2] / t[1] for t in timed),
+                    "shared_ms": shared_ms,
+                    "ceiling": statistics.median(t[0] / t[3] for t in timed),
                 }  # fmt: skip
             )
             r = rows[-1]
@@ -153,24 +159,38 @@ def write(rows, growth, view_ms):
         "(Mesa's CPU rasterizer, two cores). speed-up = seed's frame time / the default's, median of",
         "rounds of the three back to back in one run. floor = the default's shader computing only each",
         "ray's d + 1 coefficients on the first piece of the ray that can vanish (`ISOLATE_FLOOR=1`), as",
-        "a share of the default's frame.",
+        "a share of the default's frame. shared = the default's shader with no search at all, every ray",
+        "that meets the volume shaded where it enters (`ISOLATE_NO_SEARCH=1`): the ray set-up, gradient",
+        "and shading that the seed pays too; ceiling = seed / shared, the speed-up a search that cost",
+        "nothing would give.",
         "Views: perspective (eye at (3, -2, 2) R), orthographic (numpad front, 2.2 R high), close-up",
         f"({CLOSE} R from the surface point at the perspective view's centre). Degrees 19-24 draw in double",
         "precision (not in this table: the seed stops at 12).",
         "",
-        "| surface | d | view | seed ms | default ms | speed-up vs seed | floor ms | floor share |",
-        "|---|---|---|---|---|---|---|---|",
+        "| surface | d | view | seed ms | default ms | speed-up vs seed | floor ms | floor share |"
+        " shared ms | ceiling |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         lines.append(
             f"| {r['surface']} | {r['degree']} | {r['view']} | {r['seed_ms']:.0f} | {r['default_ms']:.0f} | "
-            f"{r['speed_up']:.2f}x | {r['floor_ms']:.0f} | {r['floor_share']:.0%} |"
+            f"{r['speed_up']:.2f}x | {r['floor_ms']:.0f} | {r['floor_share']:.0%} | {r['shared_ms']:.0f} | "
+            f"{r['ceiling']:.2f}x |"
         )
-    lines += ["", "| view | geometric-mean speed-up, degrees 4-12 | at degree 12 |", "|---|---|---|"]
+    lines += [
+        "",
+        "| view | geometric-mean speed-up, degrees 4-12 | at degree 12 | ceiling: geometric mean |"
+        " at degree 12 |",
+        "|---|---|---|---|---|",
+    ]
     for view in VIEWS:
         mine = [r for r in rows if r["view"] == view]
-        top = [r["speed_up"] for r in mine if r["degree"] == 12] or [float("nan")]
-        lines.append(f"| {view} | {geomean(r['speed_up'] for r in mine):.2f}x | {top[0]:.2f}x |")
+        top = [r for r in mine if r["degree"] == 12]
+        at_12 = [f"{top[0][k]:.2f}x" if top else "-" for k in ("speed_up", "ceiling")]
+        lines.append(
+            f"| {view} | {geomean(r['speed_up'] for r in mine):.2f}x | {at_12[0]} | "
+            f"{geomean(r['ceiling'] for r in mine):.2f}x | {at_12[1]} |"
+        )
     lines += [
         "",
         f"## Growth with degree ({GROWTH_SIZE}x{GROWTH_SIZE}, perspective, the product of d planes)",

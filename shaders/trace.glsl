@@ -138,6 +138,13 @@ bool first_hit_entry(Ray ray, out float t_hit, out float f_entry, out float t_en
     return false;
   }
   t_entry = t0;
+#if ISOLATE_NO_SEARCH
+  /* The bench's shared part (bench/performance.py): every ray that meets the volume is shaded
+   * where it enters, no root searched: the ray set-up, the gradient and the shading that the
+   * seed and the default both pay. */
+  t_hit = t0;
+  return true;
+#else
 #if FRUSTUM
   if (ray.depth_scale > 0.0 && surf.frustum_info.x > 0.5) {
     FrustumPixel px = frustum_pixel(ray);
@@ -154,6 +161,7 @@ bool first_hit_entry(Ray ray, out float t_hit, out float f_entry, out float t_en
    * A CPU rasterizer runs all of a shader's code on every pixel, branches taken or not
    * (bench/branches.md), so a path no ray takes is not free there. */
   return false;
+#endif
 #endif
 }
 

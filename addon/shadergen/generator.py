@@ -71,6 +71,7 @@ ROOT_FINDERS = {
             "FRUSTUM": 1,
             "ISOLATE_DOUBLE": -1,
             "ISOLATE_FLOOR": 0,  # 1: the bench's floor pass, coefficients only (bench/performance.py)
+            "ISOLATE_NO_SEARCH": 0,  # 1: the bench's shared part, shaded at the volume's entry, no search
         },
         MAX_DEGREE,
         "subdivide until one sign change, then safeguarded Newton; view rays read the frustum form "
@@ -228,7 +229,7 @@ def fragment_source(key):
     if "FRUSTUM" not in dict(key.settings):  # finders without the knob: trace.glsl tests it
         defines.append(_define("FRUSTUM", 0))
     defines.append(_define("VOLUME_RAYS", volume_rays(key)))
-    for knob in ("ISOLATE_DOUBLE", "ISOLATE_FLOOR"):  # isolate's; tested in shared sources
+    for knob in ("ISOLATE_DOUBLE", "ISOLATE_FLOOR", "ISOLATE_NO_SEARCH"):  # isolate's knobs
         if knob not in dict(key.settings):
             defines.append(_define(knob, 0))
     if finder.source == "root_seed.glsl":

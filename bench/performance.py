@@ -2,13 +2,14 @@
 seed in the same run, 512x512, in a perspective, an orthographic and a close-up view of each
 preset of degree 4-12; beside it the floor (the default's shader computing only the ray's d + 1
 coefficients: ISOLATE_FLOOR), the shared part (no search at all: ISOLATE_NO_SEARCH) and the
-ceiling it sets on the speed-up, and how frame time grows with degree up to 20.
+seed's frame over it, and how frame time grows with degree up to 20.
 
 On llvmpipe (CPU rasterizer): ratios are what to read, absolute ms are this machine's. Every ratio
 is the median of ROUNDS back-to-back pairs (bench/run.py's paired_ratio), so load from other
 jobs cancels.
 
     python -m bench.performance [--quick]
+    python -m bench.performance --write    # performance.md again from performance.json, the last run's
 """
 
 import argparse
@@ -94,7 +95,7 @@ def speed_rows(renderer, names, rounds):
                     "floor_ms": floor_ms,
                     "floor_share": statistics.median(t[2] / t[1] for t in timed),
                     "shared_ms": shared_ms,
-                    "ceiling": statistics.median(t[0] / t[3] for t in timed),
+                    "seed_over_shared": statistics.median(t[0] / t[3] for t in timed),
                 }  # fmt: skip
             )
             r = rows[-1]
@@ -161,35 +162,36 @@ def write(rows, growth, view_ms):
         "ray's d + 1 coefficients on the first piece of the ray that can vanish (`ISOLATE_FLOOR=1`), as",
         "a share of the default's frame. shared = the default's shader with no search at all, every ray",
         "that meets the volume shaded where it enters (`ISOLATE_NO_SEARCH=1`): the ray set-up, gradient",
-        "and shading that the seed pays too; ceiling = seed / shared, the speed-up a search that cost",
-        "nothing would give.",
+        "and shading that the seed pays too, as if every pixel of the volume were a hit. seed / shared",
+        "is about the speed-up a search costing nothing would give (more, where the surface covers",
+        "much less of the screen than the volume: shared then shades more pixels than either frame).",
         "Views: perspective (eye at (3, -2, 2) R), orthographic (numpad front, 2.2 R high), close-up",
         f"({CLOSE} R from the surface point at the perspective view's centre). Degrees 19-24 draw in double",
         "precision (not in this table: the seed stops at 12).",
         "",
         "| surface | d | view | seed ms | default ms | speed-up vs seed | floor ms | floor share |"
-        " shared ms | ceiling |",
+        " shared ms | seed / shared |",
         "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         lines.append(
             f"| {r['surface']} | {r['degree']} | {r['view']} | {r['seed_ms']:.0f} | {r['default_ms']:.0f} | "
             f"{r['speed_up']:.2f}x | {r['floor_ms']:.0f} | {r['floor_share']:.0%} | {r['shared_ms']:.0f} | "
-            f"{r['ceiling']:.2f}x |"
+            f"{r['seed_over_shared']:.2f}x |"
         )
     lines += [
         "",
-        "| view | geometric-mean speed-up, degrees 4-12 | at degree 12 | ceiling: geometric mean |"
+        "| view | geometric-mean speed-up, degrees 4-12 | at degree 12 | seed / shared: geometric mean |"
         " at degree 12 |",
         "|---|---|---|---|---|",
     ]
     for view in VIEWS:
         mine = [r for r in rows if r["view"] == view]
         top = [r for r in mine if r["degree"] == 12]
-        at_12 = [f"{top[0][k]:.2f}x" if top else "-" for k in ("speed_up", "ceiling")]
+        at_12 = [f"{top[0][k]:.2f}x" if top else "-" for k in ("speed_up", "seed_over_shared")]
         lines.append(
             f"| {view} | {geomean(r['speed_up'] for r in mine):.2f}x | {at_12[0]} | "
-            f"{geomean(r['ceiling'] for r in mine):.2f}x | {at_12[1]} |"
+            f"{geomean(r['seed_over_shared'] for r in mine):.2f}x | {at_12[1]} |"
         )
     lines += [
         "",
@@ -222,7 +224,11 @@ def write(rows, growth, view_ms):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="every third preset and degree, two rounds")
+    parser.add_argument("--write", action="store_true", help="performance.md again from performance.json")
     args = parser.parse_args()
+    if args.write:
+        last = json.loads((OUT / "performance.json").read_text())
+        return write(last["views"], last["growth"], last["view_change_ms"])
     renderer = ModernglRenderer()
     rounds = 2 if args.quick else 3
     names = PRESETS[::3] if args.quick else PRESETS

@@ -77,11 +77,16 @@ def _axis_starts(mono, seeds, found, side, cell):
     return np.concatenate([seeds[pick] + step, seeds[pick] - step])
 
 
-def _nearest_distance(q, points, chunk=2048):
-    """The distance from each of q (N, 3) to the nearest of points (M, 3), chunk rows at a time."""
-    parts = [np.min(np.linalg.norm(q[a : a + chunk, None] - points[None], axis=-1), axis=1)
-             for a in range(0, len(q), chunk)]  # fmt: skip
-    return np.concatenate(parts)
+def _nearest_distance(q, points, same=False, chunk=2048):
+    """The distance from each of q (N, 3) to the nearest of points (M, 3), chunk rows at a time
+    (inf where there is none); same: q is points, and each point's distance to itself is left out."""
+    out = np.full(len(q), np.inf)
+    for a in range(0, len(q), chunk):
+        d = np.linalg.norm(q[a : a + chunk, None] - points[None], axis=-1)
+        if same:
+            d[np.arange(len(d)), a + np.arange(len(d))] = np.inf
+        out[a : a + chunk] = np.min(d, axis=1, initial=np.inf)
+    return out
 
 
 def _cell_keys(cells):
@@ -143,14 +148,19 @@ def _incidence(triangles, count):
     return order // 3, starts
 
 
+def _edges(tris):
+    """The triangles' directed edges (3T, 2), triangle t's at rows t, T + t and 2T + t, and one
+    int64 key per edge that its reverse shares."""
+    edges = np.concatenate([tris[:, [0, 1]], tris[:, [1, 2]], tris[:, [2, 0]]])
+    undirected = np.sort(edges, axis=1).astype(np.int64)
+    return edges, undirected[:, 0] << 32 | undirected[:, 1]
+
+
 def _rims(removed):
     """Closed loops of the directed edges that the removed triangles share with kept ones (edges
     used once among the removed), or None where they do not chain into simple loops."""
-    edges = np.concatenate([removed[:, [0, 1]], removed[:, [1, 2]], removed[:, [2, 0]]])
-    undirected = np.sort(edges, axis=1).astype(np.int64)
-    _, inverse, counts = np.unique(
-        undirected[:, 0] << 32 | undirected[:, 1], return_inverse=True, return_counts=True
-    )
+    edges, keys = _edges(removed)
+    _, inverse, counts = np.unique(keys, return_inverse=True, return_counts=True)
     rim = edges[counts[inverse] == 1]
     nxt = {}
     for a, b in rim:
@@ -178,24 +188,25 @@ class _Around:
         return np.unique(np.concatenate([self.tri_of[self.starts[v] : self.starts[v + 1]] for v in verts]))
 
 
-def _around(q, triangles, cap, points, reach, clip):
+def _around(q, triangles, cap, points, reach, border):
     """The _Around of the triangles within reach of the points (the cuts' candidates)."""
     nearby = np.nonzero(_near_any(q, points, reach)[triangles].any(axis=1))[0]
     tri_of, starts = _incidence(triangles[nearby], len(q))
-    extent = np.max(np.abs(q), axis=1) if clip == "box" else np.linalg.norm(q, axis=1)
     grid = _VertexGrid(q, reach, np.unique(triangles[nearby]))
-    return _Around(q, triangles, cap, grid, nearby[tri_of], starts, extent >= 1.0 - 1e-9)
+    return _Around(q, triangles, cap, grid, nearby[tri_of], starts, border)
 
 
 def join(mono, q, triangles, cap, points, cell, clip):
     """Make each isolated singular point a vertex joined to its sheets. Returns the new vertices
     (q with the points appended), triangles, cap flags, the points' vertex indices, and a count of
     the points left alone (clustered, at the boundary, or rims that are not the node's cones)."""
-    m = _around(q, triangles, cap, points, RIM_CELLS * cell, clip)
+    extent = np.max(np.abs(q), axis=1) if clip == "box" else np.linalg.norm(q, axis=1)
+    border = extent >= 1.0 - 1e-9
+    m = _around(q, triangles, cap, points, RIM_CELLS * cell, border)
     drop, added, node_ids, node_points = [], [], [], []
     taken = np.zeros(len(triangles), bool)  # cut out for a node already: balls' triangles may touch
     solid = bool(cap.any())
-    apart = _apart(points)
+    apart = _nearest_distance(points, points, same=True)
     limits = _rim_radius(points, apart, clip, cell, solid)
     wide = _rim_radius(points, apart, clip, cell, solid, wide=True)
     cuts, left = {}, []
@@ -209,7 +220,7 @@ def join(mono, q, triangles, cap, points, cell, clip):
         taken[cut[0]] = True
     # Last, once the others' cuts are made, a wider one where no vertex was in reach (_rim_radius).
     if left:
-        m = _around(q, triangles, cap, points[left], WIDE_RIM_CELLS * cell, clip)
+        m = _around(q, triangles, cap, points[left], WIDE_RIM_CELLS * cell, border)
         left = _wide_round(mono, points, left, np.where(wide > limits, wide, 0.0), m, taken, cuts)
     skipped = len(left)
     for n, (tris, rim) in sorted(cuts.items()):
@@ -233,22 +244,19 @@ def _tries(mono, points, limits, m, cell):
     MIN_RIM_CELLS), largest first, each (triangles, rim). A share is judged for every point that
     has no holding cut at a larger one in one evaluation of f; one whose holding cut is taken by
     another point's has its smaller ones judged when asked."""
-    held = [[] for _ in points]
+    first = {}  # n: (the share's index, the cut)
     pending = list(range(len(points)))
     for k, share in enumerate(RETRY_SHARES):
         radii = np.where(limits * share >= MIN_RIM_CELLS * cell, limits * share, 0.0)
-        found = _judged(mono, points, pending, radii, m)
-        for n in pending:
-            if n in found:
-                held[n].append((k, found[n]))
-        pending = [n for n in pending if n not in found]
+        first |= {n: (k, cut) for n, cut in _judged(mono, points, pending, radii, m).items()}
+        pending = [n for n in pending if n not in first]
 
     def tries(n):
-        done = -1
-        for k, cut in held[n]:
-            done = k
-            yield cut
-        for share in RETRY_SHARES[done + 1 :] if held[n] else ():
+        if n not in first:
+            return
+        k, cut = first[n]
+        yield cut
+        for share in RETRY_SHARES[k + 1 :]:
             r = limits[n] * share
             if r >= MIN_RIM_CELLS * cell:
                 cut = _judged(mono, points, [n], {n: r}, m).get(n)
@@ -299,8 +307,7 @@ def _cut_geometry(s, r, m, avoid=None):
         return None
     loops, rim = _rims(m.triangles[tris])
     if not _a_cone(loops, rim, m, s):  # mended, where it can be, then judged again
-        barred = m.cap if avoid is None else m.cap | avoid
-        tris = _nappes(np.union1d(tris, _holes(loops, m, tris, barred)), m, s)
+        tris = _nappes(np.union1d(tris, _holes(loops, m, tris, avoid)), m, s)
         loops, rim = _rims(m.triangles[tris])
         if not _a_cone(loops, rim, m, s):
             return None
@@ -322,16 +329,18 @@ def _opposite(q, s, a, b):
     return float(np.dot(np.mean(q[a], axis=0) - s, np.mean(q[b], axis=0) - s)) < 0.0
 
 
-def _holes(loops, m, tris, barred):
+def _holes(loops, m, tris, avoid):
     """The kept triangles that a cut surrounds, each a rim of three edges on its own (all its
-    corners just outside r): cut out with the rest, or its fan would be a third small cone."""
+    corners just outside r): cut out with the rest, or its fan would be a third small cone. The
+    cap and the triangles to avoid (avoid, or None) are not taken."""
     holes = []
     for loop in loops or ():
         if len(loop) != 3:
             continue
         around = m.star([loop[0]])
         match = around[np.all(np.isin(m.triangles[around], loop), axis=1)]
-        holes += [t for t in match.tolist() if not barred[t] and t not in tris]
+        free = ~m.cap[match] if avoid is None else ~(m.cap[match] | avoid[match])
+        holes += [t for t in match[free].tolist() if t not in tris]
     return np.array(holes, int)
 
 
@@ -357,10 +366,7 @@ def _nappes(tris, m, s):
 def _pieces(tris):
     """The triangles (T, 3) grouped into pieces joined by shared edges: a list of index arrays
     (labels spread along the shared edges, each to the least, until they settle)."""
-    edges = np.sort(np.concatenate([tris[:, [0, 1]], tris[:, [1, 2]], tris[:, [2, 0]]]), axis=1).astype(
-        np.int64
-    )
-    keys = edges[:, 0] << 32 | edges[:, 1]
+    _, keys = _edges(tris)
     order = np.argsort(keys, kind="stable")
     same = keys[order[1:]] == keys[order[:-1]]
     owner = np.tile(np.arange(len(tris)), 3)
@@ -378,25 +384,16 @@ def _pieces(tris):
     return [np.nonzero(labels == r)[0] for r in np.unique(labels)]
 
 
-def _apart(points, chunk=2048):
-    """Each point's distance to the nearest other one (inf for a lone point), chunk rows at a time."""
-    out = np.full(len(points), np.inf)
-    for a in range(0, len(points), chunk):
-        d = np.linalg.norm(points[a : a + chunk, None] - points[None], axis=-1)
-        d[np.arange(len(d)), a + np.arange(len(d))] = np.inf
-        out[a : a + chunk] = np.min(d, axis=1, initial=np.inf)
-    return out
-
-
 def _rim_radius(points, apart, clip, cell, solid, wide=False):
     """Per point: RIM_CELLS cells, less where another singular point is nearer (APART_SHARE of
-    the way, apart: _apart; the cut-out balls stay apart) and, for the solid, where the boundary
-    is (its cap is not cut); under MIN_RIM_CELLS the point is left alone. In the open surface a
-    cut may reach the boundary: its rim then runs along the surface's own border there, and the
-    fan closes it just the same. wide: the last try for a point whose cuts found no rim of its
-    cones, made once the other points' cuts are (a cut never takes a triangle another took),
-    WIDE_RIM_CELLS cells or WIDE_SHARE of the way: where the lattice lost a flat cone's tips
-    (find_singular's _axis_starts) no vertex lies within the first radius."""
+    the way; apart: each point's distance to the nearest other, so the cut-out balls stay apart)
+    and, for the solid, where the boundary is (its cap is not cut); under MIN_RIM_CELLS the point
+    is left alone. In the open surface a cut may reach the boundary: its rim then runs along the
+    surface's own border there, and the fan closes it just the same. wide: the last try for a
+    point whose cuts found no rim of its cones, made once the other points' cuts are (a cut never
+    takes a triangle another took), WIDE_RIM_CELLS cells or WIDE_SHARE of the way: where the
+    lattice lost a flat cone's tips (find_singular's _axis_starts) no vertex lies within the
+    first radius."""
     cells, share = (WIDE_RIM_CELLS, WIDE_SHARE) if wide else (RIM_CELLS, APART_SHARE)
     r = np.minimum(cells * cell, share * apart)
     if solid:

@@ -182,6 +182,36 @@ def test_every_node_of_a_record_surface_is_a_double_cone_at_n_128(name, solid):
         assert np.all(on_boundary(surface, mesh.vertices[np.concatenate([rim >> 32, rim & 0xFFFFFFFF])]))
 
 
+@pytest.mark.parametrize("solid", [False, True], ids=["open", "solid"])
+@pytest.mark.parametrize(
+    "name, least", [("barth_decic", 300), ("sarti_dodecic", 410), ("endrass_octic", 110)]
+)
+def test_nodes_two_cells_apart_are_double_cones_at_n_64(name, least, solid):
+    """At N = 64 Sarti's nearest nodes are two cells apart and Endrass's three: a cut that keeps
+    clear of its neighbour's is under the cell and a half a first cut may be. At least `least`
+    of the preset's own count (300, 440, 144: Newton from 60000 random starts) are singular
+    vertices where a double cone meets (240, 314 and 92 were before the close round), and the
+    mesh is closed (solid) or closed up to the boundary."""
+    surface, count = preset_surface(name), presets.get(name).facts["singular_points"]
+    mesh = bake(surface, 64, solid)
+    assert least <= len(mesh.nodes) <= count
+    typical = np.median(np.linalg.norm(gradient(surface, mesh.vertices[:5000]), axis=1))
+    apexes = mesh.vertices[mesh.nodes]
+    assert np.all(np.linalg.norm(gradient(surface, apexes), axis=1) <= 1e-6 * typical), (
+        "a joined point is not singular"
+    )
+    assert np.min(np.linalg.norm(apexes[:, None] - apexes[None], axis=2) + np.eye(len(apexes)) * 9) > 1e-3
+    for vertex in mesh.nodes:
+        assert_double_cone(mesh, vertex)
+    keys, counts = edge_counts(mesh.triangles)
+    if solid:
+        assert np.all(counts == 2), "an edge without exactly two faces"
+    else:
+        assert set(np.unique(counts)) <= {1, 2}
+        rim = keys[counts == 1]
+        assert np.all(on_boundary(surface, mesh.vertices[np.concatenate([rim >> 32, rim & 0xFFFFFFFF])]))
+
+
 def signed_volume(mesh):
     p = mesh.vertices[mesh.triangles]
     return np.sum(np.einsum("ij,ij->i", p[:, 0], np.cross(p[:, 1], p[:, 2]))) / 6.0

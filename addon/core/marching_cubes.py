@@ -14,11 +14,12 @@ cell, chain into closed loops (each crossed edge is on two faces, one segment on
 of n crossings gives n - 2 triangles, the triangulation that leans least against f's rise (a
 loop wound round the cell, n triangles fanned from a vertex of the cell's own). The faces alone
 fix the topology: inside a cell nothing more is decided (no tunnel joins two loops). The table
-is indexed by ``case << 6 | face bits`` (``cell_index``), built once on first use.
+is indexed by ``case << 6 | face bits`` (``cell_index``), each row built when a cell first needs it.
 """
 
 import functools
 import math
+import threading
 
 import numpy as np
 
@@ -54,8 +55,7 @@ _SHARE_FACE = [
     [bool(np.any(np.all(CORNERS[[a, b, c, d]] == CORNERS[a], axis=0))) for c, d in _EDGE_LIST]
     for a, b in _EDGE_LIST
 ]
-CENTRE = len(CELL_EDGES)  # in cell_table's rows: the cell's own vertex (_loop_triangles)
-MAX_TRIANGLES = 12  # 12 crossings at most: n - 2 triangles a loop, n for a loop fanned from CENTRE
+CENTRE = len(CELL_EDGES)  # in cell_rows: the cell's own vertex (_loop_triangles)
 
 
 def negatives_joined(f0, f1, f2, f3):
@@ -89,7 +89,7 @@ def face_bits(f):
 
 
 def cell_index(f):
-    """Row of ``cell_table()`` for cells with corner values f (M, 8)."""
+    """``cell_rows``' index for cells with corner values f (M, 8)."""
     case = (f < 0).astype(np.int64) @ (1 << np.arange(8))
     return case << 6 | face_bits(f)
 
@@ -204,40 +204,60 @@ def _loop_triangles(loop, negative):
     return [[loop[a], loop[b], loop[c]] for a, b, c in triangles]
 
 
-def _ambiguous_faces(case):
-    negative = [bool(case >> c & 1) for c in range(8)]
-    return [k for k, face in enumerate(FACES) if ambiguous(*(negative[c] for c in face))]
+def cell_rows(index):
+    """One cell_index's triangles (k, 3) as cell edges (CELL_EDGES) or CENTRE, counter-clockwise
+    seen from f > 0 (none for a cell that f = 0 does not cross)."""
+    case, bits = index >> 6, index & 63
+    if case in (0, 255):
+        return np.empty((0, 3), np.int64)
+    negative = tuple(bool(case >> c & 1) for c in range(8))
+    rows = [tri for loop in _loops(case, bits) for tri in _loop_triangles(loop, negative)]
+    return np.array(rows, np.int64).reshape(-1, 3)
 
 
-@functools.cache
-def cell_table():
-    """(256 * 64, MAX_TRIANGLES, 3) int8: per cell_index, the cell's triangles as cell edges
-    (CELL_EDGES) or CENTRE, counter-clockwise seen from f > 0; -1 rows pad (and fill the rows
-    of face bits that no cell can have)."""
-    table = np.full((256 << 6, MAX_TRIANGLES, 3), -1, np.int8)
-    for case in range(1, 255):
-        faces = _ambiguous_faces(case)
-        negative = tuple(bool(case >> c & 1) for c in range(8))
-        for choice in range(1 << len(faces)):
-            bits = sum(1 << face for n, face in enumerate(faces) if choice >> n & 1)
-            rows = [tri for loop in _loops(case, bits) for tri in _loop_triangles(loop, negative)]
-            table[case << 6 | bits, : len(rows)] = rows
-    return table
+class _Table:
+    """cell_rows packed for the indices met so far, filled as cells meet new ones (a bake meets a
+    few hundred of the 16384: building all on first use cost a tenth of a second, each process).
+    state: (known (16384,) bool, count per index, first row per index, the rows (R, 3)),
+    replaced whole under the lock, so a worker reads one consistent state without it."""
+
+    def __init__(self):
+        size = 256 << 6
+        self.lock = threading.Lock()
+        self.state = (np.zeros(size, bool), np.zeros(size, np.int64), np.zeros(size, np.int64),
+                      np.empty((0, 3), np.int64))  # fmt: skip
+
+    def get(self, index):
+        state = self.state
+        if not state[0][index].all():
+            with self.lock:
+                state = self._add(self.state, index)
+        return state
+
+    def _add(self, state, index):
+        known, counts, starts, rows = state
+        new = np.unique(index[~known[index]])
+        if not len(new):
+            return state
+        known, counts, starts = known.copy(), counts.copy(), starts.copy()
+        parts = [rows]
+        at = len(rows)
+        for i in new.tolist():
+            part = cell_rows(i)
+            known[i], counts[i], starts[i] = True, len(part), at
+            parts.append(part)
+            at += len(part)
+        self.state = (known, counts, starts, np.concatenate(parts))
+        return self.state
 
 
-@functools.cache
-def _packed_table():
-    """cell_table's rows packed: (count per index, first row per index, the rows (R, 3))."""
-    table = cell_table()
-    present = table[..., 0] >= 0
-    counts = present.sum(axis=1)
-    return counts, np.cumsum(counts) - counts, table[present].astype(np.int64)
+_TABLE = _Table()
 
 
 def cell_triangles(index):
     """The triangles of cells with these cell_index values: (cell (T,), its edges (T, 3)), the
-    edges as in cell_table's rows."""
-    counts, starts, rows = _packed_table()
+    edges as in cell_rows."""
+    _, counts, starts, rows = _TABLE.get(index)
     n = counts[index]
     cell = np.repeat(np.arange(len(index)), n)
     within = np.arange(len(cell)) - np.repeat(np.cumsum(n) - n, n)

@@ -18,6 +18,7 @@ import numpy as np
 from .loops import closed_loops
 from .project import distance
 from .singular import distinct, refine, value_gradient_hessian
+from .symmetric3 import eigh
 
 SEED_CELL = 1 / 48  # one seed per box of this side (in R), whatever the resolution
 # f and grad f below this share of their terms' sizes: a node, also where a parameter is a
@@ -28,6 +29,7 @@ RIM_CELLS = 3.0  # r in lattice cells
 APART_SHARE = 0.4  # of the distance to the nearest other point (_rim_radius)
 WIDE_RIM_CELLS, WIDE_SHARE = 4.0, 0.6  # the last try's radius
 MIN_RIM_CELLS = 1.5
+CLOSE_RIM_CELLS = 0.5  # the last round's least radius, for points nearer each other (join)
 RETRY_SHARES = (1.0, 0.75, 0.55)  # of the largest radius: a smaller cut where a rim is pinched
 MIDPOINT_SHARE = 0.2
 AXIS_SEED_CELLS = 0.4  # _axis_starts: seeds whose |grad f| / |H| is below this many cells
@@ -64,7 +66,7 @@ def _axis_starts(mono, seeds, found, side, cell):
     two cells off, one in four from three). A seed is taken when |grad f| is within
     AXIS_SEED_CELLS cells of the Hessian's largest eigenvalue (near a node grad f ~ H (p - s))."""
     _, g, h = value_gradient_hessian(mono, seeds)
-    w, v = np.linalg.eigh(h)
+    w, v = eigh(h)
     minority = np.where(np.sum(np.sign(w), axis=1, keepdims=True) > 0, w < 0, w > 0)
     pick = (np.sum(minority, axis=1) == 1) & (
         np.linalg.norm(g, axis=1) <= AXIS_SEED_CELLS * cell * np.max(np.abs(w), axis=1)
@@ -218,10 +220,17 @@ def join(mono, q, triangles, cap, points, cell, clip):
             continue
         cuts[n] = cut
         taken[cut[0]] = True
-    # Last, once the others' cuts are made, a wider one where no vertex was in reach (_rim_radius).
+    # Once the others' cuts are made, a wider one where no vertex was in reach (_rim_radius);
+    # last, a point nearer another than its smallest cut's radius allows, cuts down to
+    # CLOSE_RIM_CELLS (made after every other, so that none of them is lost to it).
     if left:
         m = _around(q, triangles, cap, points[left], WIDE_RIM_CELLS * cell, border)
-        left = _wide_round(mono, points, left, np.where(wide > limits, wide, 0.0), m, taken, cuts)
+        left = _late_round(mono, points, left, np.where(wide > limits, wide, 0.0), m, taken, cuts)
+    for share in RETRY_SHARES:
+        r = limits * share
+        close = (r < MIN_RIM_CELLS * cell) & (r >= CLOSE_RIM_CELLS * cell)
+        if left and close[left].any():
+            left = _late_round(mono, points, left, np.where(close, r, 0.0), m, taken, cuts)
     skipped = len(left)
     for n, (tris, rim) in sorted(cuts.items()):
         node = len(q) + len(node_ids)
@@ -275,8 +284,8 @@ def _judged(mono, points, which, radii, m, avoid=None):
     return {n: (g[0], g[1]) for (n, g), ok in zip(found, held, strict=True) if ok}
 
 
-def _wide_round(mono, points, left, radii, m, taken, cuts):
-    """The last round (_rim_radius's wide radii, 0: none) for the points left, judged together
+def _late_round(mono, points, left, radii, m, taken, cuts):
+    """A round after the first (at radii, 0: none) for the points left, judged together
     (_judged) with the cuts already made left out, so two rims may share edges, each fanned from
     its own side; in the points' order each that takes no triangle another took is made
     (cuts[n], taken marked). Returns the points still left."""
@@ -388,7 +397,7 @@ def _rim_radius(points, apart, clip, cell, solid, wide=False):
     """Per point: RIM_CELLS cells, less where another singular point is nearer (APART_SHARE of
     the way; apart: each point's distance to the nearest other, so the cut-out balls stay apart)
     and, for the solid, where the boundary is (its cap is not cut); under MIN_RIM_CELLS the point
-    is left alone. In the open surface a cut may reach the boundary: its rim then runs along the
+    waits for the last round, which cuts down to CLOSE_RIM_CELLS (join). In the open surface a cut may reach the boundary: its rim then runs along the
     surface's own border there, and the fan closes it just the same. wide: the last try for a
     point whose cuts found no rim of its cones, made once the other points' cuts are (a cut never
     takes a triangle another took), WIDE_RIM_CELLS cells or WIDE_SHARE of the way: where the

@@ -2,7 +2,7 @@
 
 The lattice has N cells a side. f = 0 crosses a lattice edge whose ends differ in sign; each
 crossing is keyed by its lattice edge and shared by the four cells around it, and each cell's
-triangles join its crossings as marching_cubes.cell_table says, every face cut by a rule of that
+triangles join its crossings as marching_cubes.cell_rows says, every face cut by a rule of that
 face alone, so neighbouring cells agree and the piecewise-linear zero set is a closed manifold
 inside the cube. With ``solid`` the cube's faces where f < 0 are added (the cap), cut by the same
 rule, so the crossings on them are the surface's own and the solid {f <= 0} is closed
@@ -276,7 +276,7 @@ def march_blocks(lattice, lower, values):
     """(RawMesh, cells crossed) of f = 0 in the blocks (lower corners (K, 3), f at their points
     (K, X, Y, Z)): each crossing computed once a block (_block_crossings), and each crossed
     cell's triangles from its corners' signs and its faces' decisions at once
-    (marching_cubes.cell_table); the mesh is None where no cell is crossed. A crossing on a face
+    (marching_cubes.cell_rows); the mesh is None where no cell is crossed. A crossing on a face
     two blocks share comes twice, with one key: merge makes it one vertex."""
     sx, sy, sz = (n - 1 for n in values.shape[1:])
     neg = values < 0

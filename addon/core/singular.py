@@ -7,6 +7,7 @@ merged. This checks the facts the presets claim (node counts) instead of copying
 
 import numpy as np
 
+from .symmetric3 import eigh
 from .threads import split_rows
 from .volume_map import inside
 
@@ -101,7 +102,7 @@ def refine(c, radius, clip, starts, iterations=60, tolerance=1e-9, reach=None):
 def _pseudo_solve(h, g, rcond=1e-12):
     """pinv(h) g for symmetric h (n, 3, 3), by its eigen-decomposition (a rank-deficient h, along
     a line of singular points, steps within its range)."""
-    w, v = np.linalg.eigh(h)
+    w, v = eigh(h)
     big = np.abs(w) > rcond * np.max(np.abs(w), axis=1, keepdims=True)
     with np.errstate(all="ignore"):
         inv = np.where(big, 1.0 / np.where(big, w, 1.0), 0.0)

@@ -397,12 +397,12 @@ def _rim_radius(points, apart, clip, cell, solid, wide=False):
     """Per point: RIM_CELLS cells, less where another singular point is nearer (APART_SHARE of
     the way; apart: each point's distance to the nearest other, so the cut-out balls stay apart)
     and, for the solid, where the boundary is (its cap is not cut); under MIN_RIM_CELLS the point
-    waits for the last round, which cuts down to CLOSE_RIM_CELLS (join). In the open surface a cut may reach the boundary: its rim then runs along the
-    surface's own border there, and the fan closes it just the same. wide: the last try for a
-    point whose cuts found no rim of its cones, made once the other points' cuts are (a cut never
-    takes a triangle another took), WIDE_RIM_CELLS cells or WIDE_SHARE of the way: where the
-    lattice lost a flat cone's tips (find_singular's _axis_starts) no vertex lies within the
-    first radius."""
+    waits for the last round, which cuts down to CLOSE_RIM_CELLS (join). In the open surface a
+    cut may reach the boundary: its rim then runs along the surface's own border there, and the
+    fan closes it just the same. wide: a later try for a point whose cuts found no rim of its
+    cones, made once the first round's cuts are (a cut never takes a triangle another took),
+    WIDE_RIM_CELLS cells or WIDE_SHARE of the way: where the lattice lost a flat cone's tips
+    (find_singular's _axis_starts) no vertex lies within the first radius."""
     cells, share = (WIDE_RIM_CELLS, WIDE_SHARE) if wide else (RIM_CELLS, APART_SHARE)
     r = np.minimum(cells * cell, share * apart)
     if solid:

@@ -212,6 +212,46 @@ def test_nodes_two_cells_apart_are_double_cones_at_n_64(name, least, solid):
         assert np.all(on_boundary(surface, mesh.vertices[np.concatenate([rim >> 32, rim & 0xFFFFFFFF])]))
 
 
+@pytest.mark.parametrize("solid", [False, True], ids=["open", "solid"])
+@pytest.mark.parametrize("n", [64, 128])
+def test_every_cusp_is_a_vertex_where_its_one_sheet_comes_to_a_point(n, solid):
+    """A cusp (x^2 + y^2 = z^3 up to coordinates: the Hessian degenerate) has one sheet, not a
+    cone's two nappes: each of the quintic's 15 (the preset's own check) is a vertex whose
+    triangles close round it in one cycle, and the mesh stays closed. Before, 2 and 4 were."""
+    surface, count = (
+        preset_surface("quintic_15_cusps"),
+        presets.get("quintic_15_cusps").facts["singular_points"],
+    )
+    mesh = bake(surface, n, solid)
+    assert len(mesh.nodes) == count
+    typical = np.median(np.linalg.norm(gradient(surface, mesh.vertices[:5000]), axis=1))
+    apexes = mesh.vertices[mesh.nodes]
+    assert np.all(np.linalg.norm(gradient(surface, apexes), axis=1) <= 1e-6 * typical)
+    h = 1e-4 * surface.radius  # the Hessian by central differences of the gradient: rank 2
+    hessian = np.stack([(gradient(surface, apexes + h * e) - gradient(surface, apexes - h * e)) / (2 * h)
+                        for e in np.eye(3)], axis=1)  # fmt: skip
+    w = np.sort(np.abs(np.linalg.eigvalsh(0.5 * (hessian + hessian.transpose(0, 2, 1)))), axis=1)
+    assert np.all(w[:, 0] <= 1e-3 * w[:, 2])
+    for vertex in mesh.nodes:
+        assert len(link_cycles(mesh.triangles, vertex)) == 1
+    keys, counts = edge_counts(mesh.triangles)
+    assert np.all(counts == 2) if solid else set(np.unique(counts)) <= {1, 2}
+
+
+def test_a_smooth_sheet_where_grad_f_vanishes_along_a_curve_is_left_as_it_is():
+    """The Taubin heart's f = (x^2 + 9/4 y^2 + z^2 - 1)^3 - x^2 z^3 - 9/80 y^2 z^3 has grad f = 0
+    along the ellipse x^2 + 9/4 y^2 = 1, z = 0, where the surface itself is smooth (a sheet
+    through it, f vanishing to third order): its points have degenerate Hessians too, but only
+    the two isolated singular points (0, 0, +-1) are made vertices, not the curve's."""
+    surface = preset_surface("heart")
+    mesh = bake(surface, 96)
+    apexes = mesh.vertices[mesh.nodes]
+    assert len(apexes) == 2
+    assert np.allclose(np.sort(apexes[:, 2]), [-1.0, 1.0], atol=1e-6) and np.allclose(
+        apexes[:, :2], 0, atol=1e-6
+    )
+
+
 def signed_volume(mesh):
     p = mesh.vertices[mesh.triangles]
     return np.sum(np.einsum("ij,ij->i", p[:, 0], np.cross(p[:, 1], p[:, 2]))) / 6.0

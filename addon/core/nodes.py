@@ -6,9 +6,10 @@ set shows a thin tube or a gap there). The mesher therefore finds the singular p
 from beside them along a cone's axis), cuts out the triangles within ``r`` of each, and joins
 each rim left behind (one per nappe of the cone) to the point by a fan of triangles. A cut is made
 only when its rims are a cone's — two closed loops on opposite sides of the point, or one or two
-where the cut reaches the volume's boundary — and the segment from the point to each rim vertex
-runs along the surface (its midpoint within r/5 of f = 0): the tangent cone at a node is made of
-lines through it, a sheet passing by is not.
+where the cut reaches the volume's boundary; one at an isolated cusp, whose one sheet comes to a
+point (its Hessian degenerate, _cusps) — and the segment from the point to each rim vertex runs
+along the surface (its midpoint within r/5 of f = 0): the tangent cone at a node is made of lines
+through it, a sheet passing by is not.
 """
 
 from dataclasses import dataclass
@@ -34,6 +35,10 @@ RETRY_SHARES = (1.0, 0.75, 0.55)  # of the largest radius: a smaller cut where a
 MIDPOINT_SHARE = 0.2
 AXIS_SEED_CELLS = 0.4  # _axis_starts: seeds whose |grad f| / |H| is below this many cells
 AXIS_STEP_CELLS = 2.0  # and their starts this many cells along the axis, either way
+AXIS_ITERATIONS = 12
+SAME_POINT_CELLS = 0.01  # an axis start's point this near a found one is that one
+DEGENERATE = 1e-3  # a Hessian's eigenvalue ratio below which a point may be a cusp (_cusps)
+CURVE_REACH, CURVE_ALIGNED = 4.0, 0.8  # seed boxes, and the cosine with the Hessian's null space
 
 
 def find_singular(mono, q, grad, clip, cell):
@@ -42,7 +47,7 @@ def find_singular(mono, q, grad, clip, cell):
     those seeds along a cone's axis (_axis_starts). A node is where |grad f| falls to 0, so its
     box's least is beside it; a global threshold would not do, as |grad f| spans orders of
     magnitude across the volume at high degree."""
-    side = max(2 * cell, SEED_CELL)
+    side = _seed_side(cell)
     order = np.argsort(np.einsum("ij,ij->i", grad, grad))  # least |grad f| first
     _, first = np.unique(_box_keys(q[order], side), return_index=True)  # each box's first
     seeds = q[order[first]]
@@ -51,8 +56,14 @@ def find_singular(mono, q, grad, clip, cell):
     starts = _axis_starts(mono, seeds, found, side, cell)
     if not len(starts):
         return found
-    more = refine(mono, 1.0, clip, starts, iterations=12, tolerance=NEAR_SINGULAR, reach=side)
+    more = refine(mono, 1.0, clip, starts, iterations=AXIS_ITERATIONS, tolerance=NEAR_SINGULAR, reach=side)
+    if len(found) and len(more):  # a degenerate point (a cusp) converges linearly: the same, less near
+        more = more[_nearest_distance(more, found) > SAME_POINT_CELLS * cell]
     return distinct(np.concatenate([found, more]), 1e-6)
+
+
+def _seed_side(cell):
+    return max(2 * cell, SEED_CELL)
 
 
 def _axis_starts(mono, seeds, found, side, cell):
@@ -211,8 +222,9 @@ def join(mono, q, triangles, cap, points, cell, clip):
     apart = _nearest_distance(points, points, same=True)
     limits = _rim_radius(points, apart, clip, cell, solid)
     wide = _rim_radius(points, apart, clip, cell, solid, wide=True)
+    cusps = _cusps(mono, points, cell)
     cuts, left = {}, []
-    tries = _tries(mono, points, limits, m, cell)
+    tries = _tries(mono, points, limits, m, cell, cusps)
     for n in range(len(points)):  # in order, each its largest cut that holds and is free
         cut = next((c for c in tries(n) if not taken[c[0]].any()), None)
         if cut is None:
@@ -225,12 +237,12 @@ def join(mono, q, triangles, cap, points, cell, clip):
     # CLOSE_RIM_CELLS (made after every other, so that none of them is lost to it).
     if left:
         m = _around(q, triangles, cap, points[left], WIDE_RIM_CELLS * cell, border)
-        left = _late_round(mono, points, left, np.where(wide > limits, wide, 0.0), m, taken, cuts)
+        left = _late_round(mono, points, left, np.where(wide > limits, wide, 0.0), m, taken, cuts, cusps)
     for share in RETRY_SHARES:
         r = limits * share
         close = (r < MIN_RIM_CELLS * cell) & (r >= CLOSE_RIM_CELLS * cell)
         if left and close[left].any():
-            left = _late_round(mono, points, left, np.where(close, r, 0.0), m, taken, cuts)
+            left = _late_round(mono, points, left, np.where(close, r, 0.0), m, taken, cuts, cusps)
     skipped = len(left)
     for n, (tris, rim) in sorted(cuts.items()):
         node = len(q) + len(node_ids)
@@ -248,7 +260,7 @@ def join(mono, q, triangles, cap, points, cell, clip):
     return vertices, out_tris, out_cap, np.array(node_ids, int), skipped
 
 
-def _tries(mono, points, limits, m, cell):
+def _tries(mono, points, limits, m, cell, cusps):
     """tries(n): point n's cuts that hold, at the shares of its radius (RETRY_SHARES, down to
     MIN_RIM_CELLS), largest first, each (triangles, rim). A share is judged for every point that
     has no holding cut at a larger one in one evaluation of f; one whose holding cut is taken by
@@ -257,7 +269,7 @@ def _tries(mono, points, limits, m, cell):
     pending = list(range(len(points)))
     for k, share in enumerate(RETRY_SHARES):
         radii = np.where(limits * share >= MIN_RIM_CELLS * cell, limits * share, 0.0)
-        first |= {n: (k, cut) for n, cut in _judged(mono, points, pending, radii, m).items()}
+        first |= {n: (k, cut) for n, cut in _judged(mono, points, pending, radii, m, cusps).items()}
         pending = [n for n in pending if n not in first]
 
     def tries(n):
@@ -268,44 +280,44 @@ def _tries(mono, points, limits, m, cell):
         for share in RETRY_SHARES[k + 1 :]:
             r = limits[n] * share
             if r >= MIN_RIM_CELLS * cell:
-                cut = _judged(mono, points, [n], {n: r}, m).get(n)
+                cut = _judged(mono, points, [n], {n: r}, m, cusps).get(n)
                 if cut is not None:
                     yield cut
 
     return tries
 
 
-def _judged(mono, points, which, radii, m, avoid=None):
+def _judged(mono, points, which, radii, m, cusps, avoid=None):
     """{n: (triangles, rim)} of the points `which` whose cut at radii[n] (0: none) is a cone's
-    and holds (_cones_hold), judged in one evaluation of f."""
-    found = [(n, _cut_geometry(points[n], radii[n], m, avoid)) for n in which if radii[n] > 0]
+    (one rim may do for a cusp, cusps[n]) and holds (_cones_hold), judged in one evaluation of f."""
+    found = [(n, _cut_geometry(points[n], radii[n], m, cusps[n], avoid)) for n in which if radii[n] > 0]
     found = [(n, g) for n, g in found if g is not None]
     held = _cones_hold(mono, m.q, [(points[n], g[2], radii[n]) for n, g in found])
     return {n: (g[0], g[1]) for (n, g), ok in zip(found, held, strict=True) if ok}
 
 
-def _late_round(mono, points, left, radii, m, taken, cuts):
+def _late_round(mono, points, left, radii, m, taken, cuts, cusps):
     """A round after the first (at radii, 0: none) for the points left, judged together
     (_judged) with the cuts already made left out, so two rims may share edges, each fanned from
     its own side; in the points' order each that takes no triangle another took is made
     (cuts[n], taken marked). Returns the points still left."""
-    found = _judged(mono, points, left, radii, m, taken)
+    found = _judged(mono, points, left, radii, m, cusps, taken)
     for n in left:
         cut = found.get(n)
         if cut is not None and taken[cut[0]].any():  # judged again beside the cuts made since
-            cut = _judged(mono, points, [n], radii, m, taken).get(n)
+            cut = _judged(mono, points, [n], radii, m, cusps, taken).get(n)
         if cut is not None and not taken[cut[0]].any():
             cuts[n] = cut
             taken[cut[0]] = True
     return [n for n in left if n not in cuts]
 
 
-def _cut_geometry(s, r, m, avoid=None):
+def _cut_geometry(s, r, m, cusp, avoid=None):
     """_cut's part that needs no f: (triangles, rim, loops), or None (no vertex, the cap, or a rim
     that is not a cone's: two closed loops on opposite sides of s, or one or two where the cut
-    reaches the volume's boundary); avoid: triangles left out. A kept triangle the cut surrounds
-    is cut too (_holes), and of pieces beyond a cone's two nappes the two opposite ones are kept
-    (_nappes)."""
+    reaches the volume's boundary, or one for a cusp); avoid: triangles left out. A kept triangle
+    the cut surrounds is cut too (_holes), and of pieces beyond a cone's two nappes the two
+    opposite ones are kept (_nappes)."""
     verts = m.grid.near(s, r)
     if not len(verts):
         return None
@@ -315,22 +327,48 @@ def _cut_geometry(s, r, m, avoid=None):
     if not len(tris) or m.cap[tris].any():
         return None
     loops, rim = _rims(m.triangles[tris])
-    if not _a_cone(loops, rim, m, s):  # mended, where it can be, then judged again
+    if not _a_cone(loops, rim, m, s, cusp):  # mended, where it can be, then judged again
         tris = _nappes(np.union1d(tris, _holes(loops, m, tris, avoid)), m, s)
         loops, rim = _rims(m.triangles[tris])
-        if not _a_cone(loops, rim, m, s):
+        if not _a_cone(loops, rim, m, s, cusp):
             return None
     return tris, rim, loops
 
 
-def _a_cone(loops, rim, m, s):
+def _a_cone(loops, rim, m, s, cusp=False):
     """Whether a cut's rims are a cone's: closed loops of three or more, two on opposite sides of
-    s, or one or two where they run along the surface's border (the volume's boundary)."""
+    s, or one or two where they run along the surface's border (the volume's boundary); at a cusp
+    (an isolated point whose Hessian is degenerate, _cusps) one rim, its one sheet's, does too:
+    x^2 + y^2 = z^3 is a spike, not two nappes."""
     if not loops or any(len(loop) < 3 for loop in loops):
         return False
     if m.border[rim].any():
         return len(loops) <= 2
+    if cusp and len(loops) == 1:
+        return True
     return len(loops) == 2 and _opposite(m.q, s, *loops)
+
+
+def _cusps(mono, points, cell):
+    """Per point: whether it is an isolated cusp (or worse), not a node's cone: its Hessian
+    degenerate (least |eigenvalue| below DEGENERATE of its largest) and no other point found
+    along its null space (the eigenvectors of such eigenvalues) within CURVE_REACH seed boxes.
+    Points of a curve along which grad f vanishes (the Taubin heart's ellipse z = 0, where the
+    surface itself is smooth) have degenerate Hessians too, null along the curve, where the
+    search finds the curve's other points a box or two away."""
+    if not len(points):
+        return np.zeros(0, bool)
+    w, v = eigh(value_gradient_hessian(mono, points)[2])
+    w = np.abs(w)
+    cusp = w.min(axis=1) <= DEGENERATE * w.max(axis=1)
+    reach = CURVE_REACH * _seed_side(cell)
+    for n in np.nonzero(cusp)[0]:
+        null = v[n][:, w[n] <= DEGENERATE * w[n].max()]  # the null space: a line, or a plane
+        d = points - points[n]
+        far = np.linalg.norm(d, axis=1)
+        near = (far > 0) & (far < reach)
+        cusp[n] = not np.any(np.linalg.norm(d[near] @ null, axis=1) > CURVE_ALIGNED * far[near])
+    return cusp
 
 
 def _opposite(q, s, a, b):

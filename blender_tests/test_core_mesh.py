@@ -77,6 +77,24 @@ def assert_double_cone(mesh, vertex):
     assert np.dot(*sides) < 0, "both sheets lie on one side of the node"
 
 
+def assert_singular(surface, mesh):
+    """Every joined point is singular: grad f (central differences) vanishes there."""
+    typical = np.median(np.linalg.norm(gradient(surface, mesh.vertices[:5000]), axis=1))
+    at_nodes = np.linalg.norm(gradient(surface, mesh.vertices[mesh.nodes]), axis=1)
+    assert np.all(at_nodes <= 1e-6 * typical), "a joined point is not singular"
+
+
+def assert_closed(surface, mesh, solid):
+    """The solid: every edge has two faces; the open surface: closed up to the volume's boundary."""
+    keys, counts = edge_counts(mesh.triangles)
+    if solid:
+        assert np.all(counts == 2), "an edge without exactly two faces"
+    else:
+        assert set(np.unique(counts)) <= {1, 2}
+        rim = keys[counts == 1]
+        assert np.all(on_boundary(surface, mesh.vertices[np.concatenate([rim >> 32, rim & 0xFFFFFFFF])]))
+
+
 @pytest.mark.parametrize(
     "surface",
     [
@@ -166,20 +184,13 @@ def test_every_node_of_a_record_surface_is_a_double_cone_at_n_128(name, solid):
     inner = np.linalg.norm(nodes, axis=1) < surface.radius - 3 * cell  # cones the ball does not cut
     assert np.sum(inner) >= 0.85 * count
     mesh = bake(surface, 128, True) if solid else open_mesh
-    typical = np.median(np.linalg.norm(gradient(surface, mesh.vertices[:5000]), axis=1))
-    assert np.all(np.linalg.norm(gradient(surface, mesh.vertices[mesh.nodes]), axis=1) <= 1e-6 * typical)
+    assert_singular(surface, mesh)
     for node in nodes[inner]:  # the solid leaves only a node nearer its cap than its cut
         nearest = np.argmin(np.linalg.norm(mesh.vertices - node, axis=1))
         assert np.linalg.norm(mesh.vertices[nearest] - node) <= 1e-9 * surface.radius
         assert nearest in mesh.nodes
         assert_double_cone(mesh, nearest)
-    keys, counts = edge_counts(mesh.triangles)
-    if solid:
-        assert np.all(counts == 2), "an edge without exactly two faces"
-    else:
-        assert set(np.unique(counts)) <= {1, 2}
-        rim = keys[counts == 1]
-        assert np.all(on_boundary(surface, mesh.vertices[np.concatenate([rim >> 32, rim & 0xFFFFFFFF])]))
+    assert_closed(surface, mesh, solid)
 
 
 @pytest.mark.parametrize("solid", [False, True], ids=["open", "solid"])
@@ -195,21 +206,12 @@ def test_nodes_two_cells_apart_are_double_cones_at_n_64(name, least, solid):
     surface, count = preset_surface(name), presets.get(name).facts["singular_points"]
     mesh = bake(surface, 64, solid)
     assert least <= len(mesh.nodes) <= count
-    typical = np.median(np.linalg.norm(gradient(surface, mesh.vertices[:5000]), axis=1))
+    assert_singular(surface, mesh)
     apexes = mesh.vertices[mesh.nodes]
-    assert np.all(np.linalg.norm(gradient(surface, apexes), axis=1) <= 1e-6 * typical), (
-        "a joined point is not singular"
-    )
     assert np.min(np.linalg.norm(apexes[:, None] - apexes[None], axis=2) + np.eye(len(apexes)) * 9) > 1e-3
     for vertex in mesh.nodes:
         assert_double_cone(mesh, vertex)
-    keys, counts = edge_counts(mesh.triangles)
-    if solid:
-        assert np.all(counts == 2), "an edge without exactly two faces"
-    else:
-        assert set(np.unique(counts)) <= {1, 2}
-        rim = keys[counts == 1]
-        assert np.all(on_boundary(surface, mesh.vertices[np.concatenate([rim >> 32, rim & 0xFFFFFFFF])]))
+    assert_closed(surface, mesh, solid)
 
 
 @pytest.mark.parametrize("solid", [False, True], ids=["open", "solid"])
@@ -224,9 +226,8 @@ def test_every_cusp_is_a_vertex_where_its_one_sheet_comes_to_a_point(n, solid):
     )
     mesh = bake(surface, n, solid)
     assert len(mesh.nodes) == count
-    typical = np.median(np.linalg.norm(gradient(surface, mesh.vertices[:5000]), axis=1))
+    assert_singular(surface, mesh)
     apexes = mesh.vertices[mesh.nodes]
-    assert np.all(np.linalg.norm(gradient(surface, apexes), axis=1) <= 1e-6 * typical)
     h = 1e-4 * surface.radius  # the Hessian by central differences of the gradient: rank 2
     hessian = np.stack([(gradient(surface, apexes + h * e) - gradient(surface, apexes - h * e)) / (2 * h)
                         for e in np.eye(3)], axis=1)  # fmt: skip
@@ -234,8 +235,7 @@ def test_every_cusp_is_a_vertex_where_its_one_sheet_comes_to_a_point(n, solid):
     assert np.all(w[:, 0] <= 1e-3 * w[:, 2])
     for vertex in mesh.nodes:
         assert len(link_cycles(mesh.triangles, vertex)) == 1
-    keys, counts = edge_counts(mesh.triangles)
-    assert np.all(counts == 2) if solid else set(np.unique(counts)) <= {1, 2}
+    assert_closed(surface, mesh, solid)
 
 
 def test_a_smooth_sheet_where_grad_f_vanishes_along_a_curve_is_left_as_it_is():

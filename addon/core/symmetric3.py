@@ -42,7 +42,7 @@ def eigh(h):
         scale = np.where((scale > 0) & np.isfinite(scale), scale, 1.0)
     a = {(p, q): h[:, p, q] / scale for p, q in upper}
     v = {(i, j): np.full(len(h), float(i == j)) for i in range(3) for j in range(3)}
-    with np.errstate(invalid="ignore", divide="ignore"):  # a matrix that is not finite: NaN
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):  # not finite: NaN; a_pq ~ 0: inf
         for _ in range(MAX_SWEEPS):
             if not np.any(a[0, 1] ** 2 + a[0, 2] ** 2 + a[1, 2] ** 2 > CONVERGED):  # NaN: False
                 break

@@ -32,6 +32,23 @@ REAL split_bernstein(REAL c[DEGREE + 1], REAL s, out REAL left[DEGREE + 1], out 
   return w[0];
 }
 
+/* c (on [0, 1]) restricted to [a, b]: de Casteljau at b, then at a / b on the left part
+ * (convex combinations: no digits lost to the interval's size). */
+void interval_coefficients(REAL c[DEGREE + 1], REAL a, REAL b, out REAL part[DEGREE + 1])
+{
+  REAL left[DEGREE + 1];
+  REAL right[DEGREE + 1];
+  part = c;
+  if (b < 1.0) {
+    split_bernstein(part, b, left, right);
+    part = left;
+  }
+  if (a > 0.0) {
+    split_bernstein(part, a / b, left, right);
+    part = right;
+  }
+}
+
 REAL eval_bernstein(REAL c[DEGREE + 1], REAL s)
 {
   REAL w[DEGREE + 1] = c;

@@ -39,21 +39,6 @@ vec4 frustum_texel(int n)
   return texelFetch(frustum_coef, ivec2(n % FRUSTUM_TEXTURE_WIDTH, n / FRUSTUM_TEXTURE_WIDTH), 0);
 }
 
-/* c (on [0, 1]) restricted to [lo, hi] by two de Casteljau splits. */
-void restrict_bernstein(inout float c[DEGREE + 1], float lo, float hi)
-{
-  float left[DEGREE + 1];
-  float right[DEGREE + 1];
-  if (hi < 1.0) {
-    split_bernstein(c, hi, left, right);
-    c = left;
-  }
-  if (lo > 0.0) {
-    split_bernstein(c, lo / hi, left, right);
-    c = right;
-  }
-}
-
 float frustum_depth(int s)
 {
   return surf.frustum_depth[s / 4][s % 4];
@@ -139,5 +124,5 @@ void frustum_strip_coefficients(FrustumPixel px, int strip, float lo, float hi, 
   for (int k = 0; k <= DEGREE; k++) {
     c[k] = acc[k / 4][k % 4];
   }
-  restrict_bernstein(c, lo, hi);
+  interval_coefficients(c, lo, hi, c);
 }

@@ -62,10 +62,12 @@ REAL first_root(REAL c[DEGREE + 1])
   }
   return sum;
 #endif
-  REAL stack_c[DEGREE * (DEGREE + 1)];
+  /* Intervals still to search, right siblings pushed on the way down: their start and level
+   * only. A pop derives an interval's coefficients again from the ray's (interval_coefficients):
+   * a stack of d + 1 coefficients an entry, read and written at a run-time index, cost 11-17%
+   * of the frame at degrees 8-12 on llvmpipe, which runs both sides of every branch. */
   REAL stack_lo[DEGREE];
   int stack_level[DEGREE];
-  int stack_changes[DEGREE];
   int sp = 0;
   REAL cur[DEGREE + 1] = c;
   REAL lo = 0.0;
@@ -87,12 +89,10 @@ REAL first_root(REAL c[DEGREE + 1])
         return REAL(-1.0);
       }
       sp--;
-      for (int k = 0; k <= DEGREE; k++) {
-        cur[k] = stack_c[sp * (DEGREE + 1) + k];
-      }
       lo = stack_lo[sp];
       level = stack_level[sp];
-      changes = stack_changes[sp];
+      interval_coefficients(c, lo, lo + exp2(-float(level)), cur);
+      changes = sign_changes(cur);
       continue;
     }
     REAL left[DEGREE + 1];
@@ -104,12 +104,8 @@ REAL first_root(REAL c[DEGREE + 1])
     level++;
     if (changes_left > 0) {
       if (changes_right > 0 && sp < DEGREE) {
-        for (int k = 0; k <= DEGREE; k++) {
-          stack_c[sp * (DEGREE + 1) + k] = right[k];
-        }
         stack_lo[sp] = lo + half_width;
         stack_level[sp] = level;
-        stack_changes[sp] = changes_right;
         sp++;
       }
       cur = left;

@@ -84,6 +84,12 @@ def assert_singular(surface, mesh):
     assert np.all(at_nodes <= 1e-6 * typical), "a joined point is not singular"
 
 
+def assert_apart(mesh):
+    """No two joined points are one point counted twice."""
+    apexes = mesh.vertices[mesh.nodes]
+    assert np.min(np.linalg.norm(apexes[:, None] - apexes[None], axis=2) + np.eye(len(apexes)) * 9) > 1e-3
+
+
 def assert_closed(surface, mesh, solid):
     """The solid: every edge has two faces; the open surface: closed up to the volume's boundary."""
     keys, counts = edge_counts(mesh.triangles)
@@ -127,11 +133,7 @@ def test_every_vertex_lies_on_the_surface_or_on_the_volume_boundary(surface, sol
 def test_the_open_surface_is_closed_except_along_the_volume_boundary():
     surface = preset_surface("barth_sextic")
     mesh = bake(surface, 48)
-    keys, counts = edge_counts(mesh.triangles)
-    assert set(np.unique(counts)) <= {1, 2}
-    rim = keys[counts == 1]
-    ends = np.concatenate([rim >> 32, rim & 0xFFFFFFFF])
-    assert np.all(on_boundary(surface, mesh.vertices[ends]))
+    assert_closed(surface, mesh, solid=False)
 
 
 CAYLEY_NODES = np.array([[1, 1, -1], [1, -1, 1], [-1, 1, 1], [-1, -1, -1]], float)  # x^2+y^2+z^2+2xyz = 1
@@ -158,12 +160,8 @@ def test_record_surfaces_have_every_node_as_one_vertex_of_a_double_cone(name, co
     surface = preset_surface(name)
     mesh = bake(surface, 128)
     assert len(mesh.nodes) == count
-    apexes = mesh.vertices[mesh.nodes]
-    typical = np.median(np.linalg.norm(gradient(surface, mesh.vertices[:5000]), axis=1))
-    assert np.all(np.linalg.norm(gradient(surface, apexes), axis=1) <= 1e-6 * typical), (
-        "a joined point is not singular"
-    )
-    assert np.min(np.linalg.norm(apexes[:, None] - apexes[None], axis=2) + np.eye(count) * 9) > 1e-3
+    assert_singular(surface, mesh)
+    assert_apart(mesh)
     for vertex in mesh.nodes:
         assert_double_cone(mesh, vertex)
 
@@ -207,8 +205,7 @@ def test_nodes_two_cells_apart_are_double_cones_at_n_64(name, least, solid):
     mesh = bake(surface, 64, solid)
     assert least <= len(mesh.nodes) <= count
     assert_singular(surface, mesh)
-    apexes = mesh.vertices[mesh.nodes]
-    assert np.min(np.linalg.norm(apexes[:, None] - apexes[None], axis=2) + np.eye(len(apexes)) * 9) > 1e-3
+    assert_apart(mesh)
     for vertex in mesh.nodes:
         assert_double_cone(mesh, vertex)
     assert_closed(surface, mesh, solid)

@@ -84,9 +84,25 @@ def measure_ours(name, n, hull=True):
     keep[mesh.nodes] = False
     row = _summary(surface, mesh.vertices, mesh.triangles, keep)
     stats = mesh.stats
-    row.update(seconds=seconds, peak_mb=peak, nodes=len(mesh.nodes), found=stats["singular_points_found"],
+    written = _into_blender(mesh)
+    row.update(seconds=seconds + written, bake_seconds=seconds, write_seconds=written, peak_mb=peak,
+               nodes=len(mesh.nodes), found=stats["singular_points_found"],
                visited=stats["cells_visited"] / stats["cells_total"])  # fmt: skip
     return row
+
+
+def _into_blender(mesh):
+    """Seconds to write the mesh into a Blender mesh datablock as the add-on does (its vertices,
+    triangles, materials' indices and custom normals): Geometry Nodes' time ends with its mesh
+    made, so ours does too."""
+    import bpy
+
+    from addon.blender.mesh_bake import write_mesh
+
+    me = bpy.data.meshes.new("bench")
+    start = time.perf_counter()
+    write_mesh(me, mesh)
+    return time.perf_counter() - start
 
 
 def _math(tree, op, a, b):
@@ -222,10 +238,14 @@ def write(rows, hull_rows):
         "grad f = 0 from 20000-60000 starts), and how many the mesher's own search found (seeded from",
         "the mesh's vertices of least |grad f|). Geometry Nodes' vertices on its sphere cap are left out",
         "of its distances; its nodes are never vertices (a gap or a thin tube at every N). Folded: the",
-        "share of triangles whose face normal is against grad f (folded over), ours / GN.",
+        "share of triangles whose face normal is against grad f (folded over), ours / GN. Ours s: the",
+        "core's bake and then its writing into a Blender mesh (mesh_bake.write_mesh: vertices,",
+        "triangles, material indices, custom normals), the second part also on its own; GN s: until its",
+        "evaluated mesh is made.",
         "",
-        "| surface | N | ours s | GN s | ours vertices | GN vertices | ours median / max at vertices |"
-        " GN median / max at vertices | ours / GN max at centroids | folded | nodes | ours peak MB |",
+        "| surface | N | ours s (into Blender) | GN s | ours vertices | GN vertices |"
+        " ours median / max at vertices | GN median / max at vertices | ours / GN max at centroids |"
+        " folded | nodes | ours peak MB |",
         "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
@@ -233,7 +253,7 @@ def write(rows, hull_rows):
         cells = [
             r["name"],
             r["n"],
-            f"{o['seconds']:.2f}",
+            f"{o['seconds']:.2f} ({o['write_seconds']:.2f})",
             f"{g['seconds']:.2f}",
             o["vertices"],
             g["vertices"],
@@ -250,11 +270,11 @@ def write(rows, hull_rows):
         "sign hold no surface and are skipped whole; the rest are split down to blocks of 8 cells a",
         "side (16 from degree 8: polygonize.leaf_cells).",
         "",
-        "| surface | N | cells visited with / without | seconds with / without |",
+        "| surface | N | cells visited with / without | bake seconds with / without |",
         "|---|---|---|---|",
     ]
     for r in hull_rows:
-        seconds = f"{r['on']['seconds']:.2f} / {r['off']['seconds']:.2f}"
+        seconds = f"{r['on']['bake_seconds']:.2f} / {r['off']['bake_seconds']:.2f}"
         lines.append(f"| {r['name']} | {r['n']} | {r['on']['visited']:.1%} / 100% | {seconds} |")
     (OUT / "bake.md").write_text("\n".join(lines) + "\n")
 

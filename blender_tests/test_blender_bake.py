@@ -36,6 +36,8 @@ def test_to_mesh_makes_a_smooth_mesh_on_the_surface_linked_to_it(clean_scene):
     if normals is not None:  # custom normals: the exact gradient, not the faces'
         cosine = np.einsum("ij,ij->i", normals, core.normals.reshape(-1, 3))
         assert cosine.min() > 0.9999  # within 0.8 degrees (Blender packs custom normals; measured 0.12)
+        if hasattr(bpy.types, "GeometryNodeSetMeshNormal"):  # 4.5's free normals: stored as given
+            assert np.max(np.abs(normals - core.normals.reshape(-1, 3))) == 0.0
     surface_mat, cap_mat = me.materials
     mix = surface_mat.node_tree.nodes["Algebraic Front/Back"]
     assert tuple(mix.inputs["A"].default_value) == pytest.approx(

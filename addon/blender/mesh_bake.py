@@ -11,23 +11,53 @@ MESH_SUFFIX = " Mesh"
 
 def write_mesh(me, mesh):
     """Replace me's geometry by the core Mesh: triangles, smooth shading, per-corner normals from
-    the exact gradient, material 0 on the surface and 1 on the cap."""
+    the exact gradient, material 0 on the surface and 1 on the cap. Blender 4.0 and later get
+    every array through its attribute in one copy (RNA's per-element paths took 3.1 s of a
+    Kummer N = 256 mesh's 3.3, the custom normals alone 2.0: bpy 5.3, a scratch run)."""
     me.clear_geometry()
     n_vertices, n_faces = len(mesh.vertices), len(mesh.triangles)
     me.vertices.add(n_vertices)
-    me.vertices.foreach_set("co", mesh.vertices.astype(np.float32).ravel())
     me.loops.add(3 * n_faces)
-    me.loops.foreach_set("vertex_index", mesh.triangles.astype(np.int32).ravel())
     me.polygons.add(n_faces)
+    corners = mesh.triangles.astype(np.int32).ravel()
+    materials = mesh.cap.astype(np.int32)
+    if bpy.app.version >= (4, 0, 0):
+        _attribute(me, "position", "FLOAT_VECTOR", "POINT").data.foreach_set(
+            "vector", mesh.vertices.astype(np.float32).ravel()
+        )
+        _attribute(me, ".corner_vert", "INT", "CORNER").data.foreach_set("value", corners)
+        _attribute(me, "material_index", "INT", "FACE").data.foreach_set("value", materials)
+    else:
+        me.vertices.foreach_set("co", mesh.vertices.astype(np.float32).ravel())
+        me.loops.foreach_set("vertex_index", corners)
+        me.polygons.foreach_set("material_index", materials)
     me.polygons.foreach_set("loop_start", np.arange(0, 3 * n_faces, 3, dtype=np.int32))
     if bpy.app.version < (4, 0, 0):
         me.polygons.foreach_set("loop_total", np.full(n_faces, 3, np.int32))
-    me.polygons.foreach_set("material_index", mesh.cap.astype(np.int32))
-    me.polygons.foreach_set("use_smooth", np.ones(n_faces, bool))
+    if "sharp_face" in me.attributes:  # 4.1 and later: faces are smooth where it is absent
+        me.attributes.remove(me.attributes["sharp_face"])
+    if bpy.app.version < (4, 1, 0):
+        me.polygons.foreach_set("use_smooth", np.ones(n_faces, bool))
     me.update(calc_edges=True)
+    _set_normals(me, mesh.normals.reshape(-1, 3))
+
+
+def _attribute(me, name, kind, domain):
+    return me.attributes.get(name) or me.attributes.new(name, kind, domain)
+
+
+def _set_normals(me, normals):
+    """Per-corner custom normals (C, 3). Where Blender has free normals (4.5 and later, with the
+    Set Mesh Normal node) they are the float3 attribute custom_normal, stored as given; before,
+    normals_split_custom_set encodes them in each corner's fan space (and takes a list)."""
+    if hasattr(bpy.types, "GeometryNodeSetMeshNormal"):
+        _attribute(me, "custom_normal", "FLOAT_VECTOR", "CORNER").data.foreach_set(
+            "vector", normals.astype(np.float32).ravel()
+        )
+        return
     if hasattr(me, "use_auto_smooth"):  # before 4.1 custom normals need auto smooth
         me.use_auto_smooth = True
-    me.normals_split_custom_set(mesh.normals.reshape(-1, 3).tolist())
+    me.normals_split_custom_set(normals.tolist())
 
 
 def _material(name, base, back=None):

@@ -17,7 +17,7 @@ blocks, or by a block and the solid's cap, gets the same bits, hence the same si
 import numpy as np
 
 from .polynomial import value_and_gradient
-from .volume_map import kappa, to_volume
+from .volume_map import to_volume
 
 TABLE_BUDGET = 40_000_000  # doubles in the G tables (320 MB) before points are evaluated one by one
 
@@ -33,6 +33,8 @@ class LatticeValues:
         columns = [np.ones_like(coords)] + [coords] * d
         self.powers = np.cumprod(np.column_stack(columns), axis=1)  # (side, d + 1): x^e
         self.tables = None
+        y, z = (np.repeat(coords, lattice.side), np.tile(coords, lattice.side))  # over (b, c)
+        self.plane = (np.maximum(np.abs(y), np.abs(z)), y * y + z * z)
         if _slots(self.mono, lattice.clip) * lattice.side**2 <= TABLE_BUDGET:
             self.tables = _tables(self.mono, lattice.clip, self.powers)
 
@@ -65,7 +67,7 @@ class LatticeValues:
         indexes x, bc the flattened (b, c) plane (broadcast to shape from the left). Powers of x
         come from one table, x^gap and kappa^gap skipping the missing powers; the operations are
         in place, in the same order for every layout."""
-        p, side = self.powers, self.lattice.side
+        p = self.powers
         x_power = {}
 
         def xp(n):
@@ -81,8 +83,15 @@ class LatticeValues:
             return kappa_power[n]
 
         if self.lattice.clip != "box":
-            y, z = (np.broadcast_to(p[axis, 1], shape) for axis in (bc // side, bc % side))
-            kappa_power[1] = kappa(xp(1), y, z)
+            # kappa = max(|x|, max(|y|, |z|)) / sqrt(x^2 + (y^2 + z^2)), the (b, c) parts tabulated
+            peak, square = self.plane
+            x = xp(1)
+            top = np.maximum(np.abs(x), peak[bc])
+            norm = x * x
+            norm += square[bc]
+            np.sqrt(norm, out=norm)
+            top /= np.maximum(norm, 1e-300)  # at the centre (u = 0) kappa is 0, phi(0) = 0
+            kappa_power[1] = top
         total, last_e = None, 0
         for e, rows in self.tables:
             inner, last_i = None, 0

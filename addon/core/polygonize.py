@@ -245,25 +245,51 @@ def merge(parts):
     )  # fmt: skip
 
 
+def _crossed_cells(neg):
+    """Flat indices (into the blocks' points, (K, X, Y, Z)) of the lower corners of the cells
+    whose corners are not all of one sign: whether some and whether every corner is negative,
+    reduced one axis at a time (each pass halves nothing but is two operations, against fourteen
+    over the eight corners at once)."""
+    some, every = neg, neg
+    for axis in (1, 2, 3):
+        lo, hi = [slice(None)] * 4, [slice(None)] * 4
+        lo[axis], hi[axis] = slice(None, -1), slice(1, None)
+        some, every = some[tuple(lo)] | some[tuple(hi)], every[tuple(lo)] & every[tuple(hi)]
+    padded = np.zeros(neg.shape, bool)
+    padded[:, :-1, :-1, :-1] = some != every
+    return np.flatnonzero(padded)
+
+
+def _points_ijk(lower, shape, flat):
+    """Lattice indices (M, 3) of the blocks' points with these flat indices into (K, X, Y, Z)."""
+    b, i, j, k = np.unravel_index(flat, shape)
+    return lower[b] + np.stack([i, j, k], axis=1)
+
+
 def _block_crossings(lattice, lower, values, neg):
     """Every lattice edge of the blocks (lower corners (K, 3), f at their points (K, X, Y, Z))
-    whose ends differ in sign, once a block: per axis a dense table of the crossings' slots
-    (-1 where none), and the crossings' cube coordinates u and keys. f = 0 on the edge from p to
-    p + e_a is at t = f(p) / (f(p) - f(p + e_a)), linearly. neg: values < 0."""
+    whose ends differ in sign, once a block: per axis a table over the blocks' points (flat) of
+    the slot of the crossing on the edge from that point along the axis (-1 where none), and the
+    crossings' cube coordinates u and keys. f = 0 on the edge from p to p + e_a is at
+    t = f(p) / (f(p) - f(p + e_a)), linearly. neg: values < 0."""
+    flat_values, flat_neg = values.ravel(), neg.ravel()
+    strides = np.cumprod((1,) + values.shape[:0:-1])[::-1]  # points a step along x, y, z apart
     slots, u, keys, count = [], [], [], 0
     for axis in range(3):
-        ahead = [slice(None)] * 4
         behind = [slice(None)] * 4
-        ahead[axis + 1], behind[axis + 1] = slice(1, None), slice(None, -1)
-        crossed = neg[tuple(behind)] != neg[tuple(ahead)]
-        table = np.full(crossed.shape, -1, np.int64)
-        b, i, j, k = np.nonzero(crossed)
-        table[b, i, j, k] = count + np.arange(len(b))
-        count += len(b)
-        ijk = lower[b] + np.stack([i, j, k], axis=1)
+        behind[axis + 1] = slice(None, -1)
+        crossed = np.zeros(values.shape, bool)
+        ahead = [slice(None)] * 4
+        ahead[axis + 1] = slice(1, None)
+        crossed[tuple(behind)] = neg[tuple(behind)] != neg[tuple(ahead)]
+        at_point = np.flatnonzero(crossed)
+        table = np.full(flat_neg.shape, -1, np.int64)
+        table[at_point] = count + np.arange(len(at_point))
+        count += len(at_point)
+        ijk = _points_ijk(lower, values.shape, at_point)
         step = np.zeros(3, int)
         step[axis] = 1
-        fa, fb = values[tuple(behind)][b, i, j, k], values[tuple(ahead)][b, i, j, k]
+        fa, fb = flat_values.take(at_point), flat_values.take(at_point + strides[axis + 1])
         at = lattice.u(ijk)
         at[:, axis] += (fa / (fa - fb)) * (2.0 / lattice.n)
         slots.append(table)
@@ -277,26 +303,27 @@ def march_blocks(lattice, lower, values):
     (K, X, Y, Z)): each crossing computed once a block (_block_crossings), and each crossed
     cell's triangles from its corners' signs and its faces' decisions at once
     (marching_cubes.cell_rows); the mesh is None where no cell is crossed. A crossing on a face
-    two blocks share comes twice, with one key: merge makes it one vertex."""
-    sx, sy, sz = (n - 1 for n in values.shape[1:])
+    two blocks share comes twice, with one key: merge makes it one vertex. Points are addressed
+    by their flat index into (K, X, Y, Z): a cell's corners are its lower corner's plus fixed
+    offsets, so every gather is a 1-D take."""
+    values = np.ascontiguousarray(values)
     neg = values < 0
-    corners = [neg[:, cx : cx + sx, cy : cy + sy, cz : cz + sz] for cx, cy, cz in CORNERS]
-    some, every = np.logical_or.reduce(corners), np.logical_and.reduce(corners)
-    b, i, j, k = np.nonzero(some & ~every)
-    if not len(b):
+    base = _crossed_cells(neg)
+    if not len(base):
         return None, 0
-    f = np.stack([values[b, i + cx, j + cy, k + cz] for cx, cy, cz in CORNERS], axis=1)  # (M, 8)
+    strides = np.cumprod((1,) + values.shape[:0:-1])[::-1][1:]  # x, y, z
+    offsets = CORNERS @ strides  # (8,): each corner's flat offset from the cell's lower corner
+    f = values.ravel().take(base[:, None] + offsets)  # (M, 8)
     tables, u, keys = _block_crossings(lattice, lower, values, neg)
-    slot = np.full((len(b), CENTRE + 1), -1, np.int64)
+    slot = np.full((len(base), CENTRE + 1), -1, np.int64)
     for e, (c, _) in enumerate(CELL_EDGES):  # edge e runs from corner c along EDGE_AXES[e]
-        cx, cy, cz = CORNERS[c]
-        slot[:, e] = tables[EDGE_AXES[e]][b, i + cx, j + cy, k + cz]
+        slot[:, e] = tables[EDGE_AXES[e]].take(base + offsets[c])
     cell, edges = cell_triangles(cell_index(f))
     u, keys = _cell_vertices(
-        lattice, lattice.ids(lower[b] + np.stack([i, j, k], axis=1)), cell, edges, slot, u, keys
+        lattice, lattice.ids(_points_ijk(lower, values.shape, base)), cell, edges, slot, u, keys
     )
     triangles = slot[cell[:, None], edges]
-    return RawMesh(u, np.zeros(len(u), bool), triangles, np.zeros(len(triangles), bool), keys), len(b)
+    return RawMesh(u, np.zeros(len(u), bool), triangles, np.zeros(len(triangles), bool), keys), len(base)
 
 
 def _cell_vertices(lattice, base, cell, edges, slot, u, keys):

@@ -92,7 +92,7 @@ def bake_steps(surface, resolution, solid=False, hull=True):
         seconds=clock.total(), seconds_by_step=clock.seconds,
     )  # fmt: skip
     yield 1.0
-    return Mesh(q * surface.radius, triangles.astype(np.int32), normals.astype(np.float32), cap, nodes, stats)
+    return Mesh(q * surface.radius, triangles.astype(np.int32), normals, cap, nodes, stats)
 
 
 def _project_crossings(mono, raw, clip, cell):
@@ -188,17 +188,18 @@ def _compact(q, triangles, nodes, grad):
     used = np.zeros(len(q), bool)
     used[triangles.ravel()] = True
     index = np.cumsum(used) - 1
-    return q[used], index[triangles], index[nodes], grad[used]
+    kept = np.compress(used, q, axis=0), np.compress(used, grad, axis=0)
+    return kept[0], np.take(index, triangles), index[nodes], kept[1]
 
 
 def corner_normals(q, grad, triangles, cap, nodes, clip):
     """Per corner: grad f / |grad f| on the surface, the boundary's outward normal on the cap,
     the face's normal at a singular point (the cone's apex has no tangent plane)."""
-    length = np.linalg.norm(grad, axis=1, keepdims=True)
+    length = np.sqrt(np.einsum("ij,ij->i", grad, grad))[:, None]
     bad_vertex = (length[:, 0] == 0) | ~np.isfinite(length[:, 0])
     bad_vertex[nodes] = True
-    vertex = grad / np.where(bad_vertex[:, None], 1.0, length)
-    out = vertex[triangles]
+    vertex = (grad / np.where(bad_vertex[:, None], 1.0, length)).astype(np.float32)
+    out = np.take(vertex, triangles, axis=0)  # (T, 3, 3); a take of rows, several times a gather's speed
     if cap.any():
         corners = q[triangles[cap]]
         if clip == "box":
@@ -210,7 +211,7 @@ def corner_normals(q, grad, triangles, cap, nodes, clip):
             out[cap] = outward[:, None, :]
         else:
             out[cap] = corners / np.linalg.norm(corners, axis=2, keepdims=True)
-    special = np.nonzero(bad_vertex[triangles].any(axis=1) & ~cap)[0]
+    special = np.nonzero(np.take(bad_vertex, triangles).any(axis=1) & ~cap)[0]
     if len(special):
         p = q[triangles[special]]
         face = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])

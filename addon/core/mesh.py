@@ -22,7 +22,7 @@ from .nodes import find_singular, join
 from .parser import EquationError
 from .polygonize import polygonize_steps, run
 from .polynomial import value_and_gradient
-from .project import UNFOLD_ROUNDS, folded, onto_edges, project
+from .project import UNFOLD_ROUNDS, folded, hold, onto_edges, project_free
 from .threads import split_rows
 from .volume_map import to_volume
 
@@ -96,17 +96,23 @@ def bake_steps(surface, resolution, solid=False, hull=True):
 
 
 def _project_crossings(mono, raw, clip, cell):
-    """Generator: every crossing onto f = 0 (those on the boundary held there), in chunks shared
-    among the cores; returns (q, grad f at q, the crossings' indices). The cap's lattice points
-    are on the boundary already and stay."""
+    """Generator: every crossing onto f = 0, in chunks shared among the cores, then those held on
+    the boundary (project.hold: a few thousand, in one batch, as each pass over them costs the
+    same few hundred numpy calls however many they are); returns (q, grad f at q, the crossings'
+    indices). The cap's lattice points are on the boundary already and stay."""
     q = to_volume(raw.u, clip)
     moving = np.nonzero(~raw.lattice_point)[0]
-    boundary = np.any(np.abs(raw.u[moving]) == 1.0, axis=1)
+    on_boundary = np.any(np.abs(raw.u[moving]) == 1.0, axis=1)
+    free = moving[~on_boundary]
+    start = q[moving]
     grad = np.zeros_like(q)
-    for s in range(0, len(moving), PROJECT_CHUNK):
-        part, held = moving[s : s + PROJECT_CHUNK], boundary[s : s + PROJECT_CHUNK]
-        q[part], grad[part] = split_rows(lambda p, b: project(mono, p, b, clip, cell), q[part], held)
+    for s in range(0, len(free), PROJECT_CHUNK):
+        part = free[s : s + PROJECT_CHUNK]
+        q[part], grad[part] = split_rows(lambda p: project_free(mono, p, cell), q[part])
         yield min(1.0, (s + PROJECT_CHUNK) / len(moving))
+    held, q_held, grad_held = hold(mono, start, q[moving], on_boundary, clip, cell)
+    q[moving[held]], grad[moving[held]] = q_held, grad_held
+    yield 1.0
     return q, grad, moving
 
 

@@ -72,20 +72,27 @@ def project_free(mono, q, limit):
 
 
 def project_held(mono, q, clip, limit):
-    """Onto f = 0 on the boundary: q must lie on it (|q| = 1, or some |q_i| = 1)."""
+    """Onto f = 0 on the boundary: q must lie on it (|q| = 1, or some |q_i| = 1). Each point
+    stops once its step is below CONVERGED (only those still moving are evaluated)."""
     q = q.copy()
+    active = np.arange(len(q))
     for _ in range(ITERATIONS):
-        f, g = value_and_gradient(mono, q)
+        pts = q[active]
+        f, g = value_and_gradient(mono, pts)
         if clip == "box":
-            held = np.abs(q) >= 1.0  # the coordinates the vertex keeps at +-1 (the box's faces)
+            held = np.abs(pts) >= 1.0  # the coordinates the vertex keeps at +-1 (the box's faces)
             g = np.where(held, 0.0, g)
-            q -= _limited(_newton_step(f, g), limit)
-            q = np.where(held, np.sign(q), np.clip(q, -1.0, 1.0))
+            moved = pts - _limited(_newton_step(f, g), limit)
+            moved = np.where(held, np.sign(moved), np.clip(moved, -1.0, 1.0))
         else:
-            normal = q / np.linalg.norm(q, axis=1, keepdims=True)
+            normal = pts / np.linalg.norm(pts, axis=1, keepdims=True)
             g = g - np.sum(g * normal, axis=1, keepdims=True) * normal
-            q -= _limited(_newton_step(f, g), limit)
-            q /= np.linalg.norm(q, axis=1, keepdims=True)
+            moved = pts - _limited(_newton_step(f, g), limit)
+            moved /= np.linalg.norm(moved, axis=1, keepdims=True)
+        q[active] = moved
+        active = active[_row_norm(moved - pts) > CONVERGED]
+        if not len(active):
+            break
     return q
 
 
@@ -97,18 +104,15 @@ def onto_boundary(q, clip):
     return q / np.linalg.norm(q, axis=1, keepdims=True)
 
 
-def project(mono, q, on_boundary, clip, limit):
-    """All surface vertices onto f = 0; those on the boundary, or that a free step carried out of
-    the volume, held on it. Returns the points and grad f there."""
-    out, grad = q.copy(), np.zeros_like(q)
-    free = ~on_boundary
-    out[free], grad[free] = project_free(mono, q[free], limit)
-    escaped = free & ~inside(out, clip)
+def hold(mono, start, free_end, on_boundary, clip, limit):
+    """The vertices held on the boundary: those that start on it (on_boundary) and the free
+    ones whose Newton left the volume (from the boundary point nearest where it ended, free_end).
+    Returns which are held, their points on f = 0 there, and grad f at those."""
+    escaped = ~on_boundary & ~inside(free_end, clip)
     held = on_boundary | escaped
-    start = np.where(escaped[:, None], onto_boundary(out, clip), q)
-    out[held] = project_held(mono, start[held], clip, limit)
-    grad[held] = value_and_gradient(mono, out[held])[1]
-    return out, grad
+    begin = np.where(escaped[:, None], onto_boundary(free_end, clip), start)[held]
+    out = project_held(mono, begin, clip, limit)
+    return held, out, value_and_gradient(mono, out)[1]
 
 
 UNFOLD_ROUNDS = 3

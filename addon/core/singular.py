@@ -109,11 +109,18 @@ def _pseudo_solve(h, g, rcond=1e-12):
     return np.einsum("nij,nj->ni", v, inv * np.einsum("nkj,nk->nj", v, g))
 
 
+SAME_BASIN = 1e-6  # of the radius: points this near each other, stepping less than this, meet
+
+
 def _newton(c, radius, clip, starts, iterations, tolerance, reach=None):
     """The points Newton on grad f = 0 converges to where f vanishes too (with repeats); points
-    stop moving once their step is below 1e-15 radius."""
+    stop moving once their step is below 1e-15 radius, or below 1e-12 and no smaller than half
+    the one before (float64's noise about the point: it converges quadratically until then).
+    Starts that have come within SAME_BASIN of each other, stepping less than that, go on as
+    one (Sarti's dodecic at N = 256: 11000 starts converge to its 440 nodes)."""
     pts = starts.copy()
     active = np.arange(len(pts))
+    previous = np.full(len(pts), np.inf)
     for _ in range(iterations):
         _, g, h = value_gradient_hessian(c, pts[active])
         with np.errstate(all="ignore"):
@@ -128,10 +135,15 @@ def _newton(c, radius, clip, starts, iterations, tolerance, reach=None):
         if reach is not None:
             lost |= np.linalg.norm(moved - starts[active], axis=1) > reach
         pts[active[lost]] = np.nan
-        active = active[~lost & (size > 1e-15 * radius)]
+        noise = (size < 1e-12 * radius) & (size >= 0.5 * previous[active])
+        previous[active] = size
+        going = ~lost & (size > 1e-15 * radius) & ~noise
+        active = _one_per_basin(pts, active[going], size[going], SAME_BASIN * radius)
         if not len(active):
             break
     pts = pts[np.all(np.isfinite(pts), axis=1)]
+    cells = np.floor(pts / (SAME_BASIN * radius)).astype(np.int64)
+    pts = pts[np.sort(np.unique(cells, axis=0, return_index=True)[1])]  # in the starts' order
     f, g, _ = value_gradient_hessian(c, pts)
     size = value_gradient_hessian(np.abs(c), np.abs(pts))[0]  # sum of |terms|: the float64 scale
     tol = tolerance * np.maximum(size, 1e-300)
@@ -139,6 +151,20 @@ def _newton(c, radius, clip, starts, iterations, tolerance, reach=None):
         (np.abs(f) <= tol) & (np.linalg.norm(g, axis=1) <= tol * (1 + 1 / radius)) & inside(pts, clip, radius)
     )
     return pts[ok]
+
+
+def _one_per_basin(pts, active, size, near):
+    """Of the active points stepping less than `near`, one per grid cell of that side (the others
+    are set aside: NaN); the rest stay as they are."""
+    close = size < near
+    if close.sum() < 2:
+        return active
+    settled = active[close]
+    _, first = np.unique(np.floor(pts[settled] / near).astype(np.int64), axis=0, return_index=True)
+    keep = np.zeros(len(settled), bool)
+    keep[first] = True
+    pts[settled[~keep]] = np.nan
+    return np.sort(np.concatenate([active[~close], settled[keep]]))
 
 
 def distinct(points, tol):

@@ -39,6 +39,7 @@ AXIS_ITERATIONS = 12
 SAME_POINT_CELLS = 0.01  # an axis start's point this near a found one is that one
 DEGENERATE = 1e-3  # a Hessian's eigenvalue ratio below which a point may be a cusp (_cusps)
 CURVE_REACH, CURVE_ALIGNED = 4.0, 0.8  # seed boxes, and the cosine with the Hessian's null space
+NEIGHBOURS = np.stack(np.meshgrid([-1, 0, 1], [-1, 0, 1], [-1, 0, 1], indexing="ij"), -1).reshape(-1, 3)
 
 
 def find_singular(mono, q, grad, clip, cell):
@@ -122,7 +123,7 @@ def _near_any(q, points, r):
     hi = np.floor(points.max(axis=0) / r).astype(np.int64) + 1
     marked = np.zeros(tuple(hi - lo + 1), bool)
     base = np.floor(points / r).astype(np.int64) - lo
-    for offset in np.stack(np.meshgrid([-1, 0, 1], [-1, 0, 1], [-1, 0, 1], indexing="ij"), -1).reshape(-1, 3):
+    for offset in NEIGHBOURS:
         i = base + offset
         marked[i[:, 0], i[:, 1], i[:, 2]] = True
     box = np.floor(q / r).astype(np.int64) - lo
@@ -146,12 +147,15 @@ class _VertexGrid:
 
     def near(self, p, radius):
         """Indices of the vertices within radius (<= r) of p."""
-        base = np.floor(p / self.r).astype(np.int64)
-        offsets = np.stack(np.meshgrid([-1, 0, 1], [-1, 0, 1], [-1, 0, 1], indexing="ij"), -1).reshape(-1, 3)
-        keys = _cell_keys(base + offsets)
+        keys = _cell_keys(np.floor(p / self.r).astype(np.int64) + NEIGHBOURS)
         lo, hi = np.searchsorted(self.sorted, keys), np.searchsorted(self.sorted, keys, side="right")
-        idx = np.concatenate([self.order[a:b] for a, b in zip(lo, hi, strict=True)])
+        idx = self.order[_ranges(lo, hi - lo)]
         return idx[np.sum((self.q[idx] - p) ** 2, axis=1) <= radius**2]
+
+
+def _ranges(lo, count):
+    """The indices lo[0] .. lo[0] + count[0] - 1, lo[1] .., concatenated."""
+    return np.repeat(lo - np.cumsum(count) + count, count) + np.arange(count.sum())
 
 
 def _incidence(triangles, count):
@@ -169,17 +173,35 @@ def _edges(tris):
     return edges, undirected[:, 0] << 32 | undirected[:, 1]
 
 
+def _once(keys):
+    """(K,) bool: the keys that occur once (by a sort: for the few hundred of a cut, several
+    times np.unique's speed)."""
+    order = np.argsort(keys, kind="stable")
+    ordered = keys[order]
+    repeated = np.zeros(len(keys), bool)
+    same = ordered[1:] == ordered[:-1]
+    repeated[1:] |= same
+    repeated[:-1] |= same
+    once = np.empty(len(keys), bool)
+    once[order] = ~repeated
+    return once
+
+
+def _sorted_unique(values):
+    ordered = np.sort(values)
+    return ordered[np.concatenate([[True], ordered[1:] != ordered[:-1]])] if len(ordered) else ordered
+
+
 def _rims(removed):
     """Closed loops of the directed edges that the removed triangles share with kept ones (edges
     used once among the removed), or None where they do not chain into simple loops."""
     edges, keys = _edges(removed)
-    _, inverse, counts = np.unique(keys, return_inverse=True, return_counts=True)
-    rim = edges[counts[inverse] == 1]
+    rim = edges[_once(keys)]
     nxt = {}
-    for a, b in rim:
+    for a, b in rim.tolist():
         if a in nxt:
             return None, rim
-        nxt[int(a)] = int(b)
+        nxt[a] = b
     return closed_loops(nxt), rim
 
 
@@ -198,7 +220,9 @@ class _Around:
 
     def star(self, verts):
         """The triangles around the vertices."""
-        return np.unique(np.concatenate([self.tri_of[self.starts[v] : self.starts[v + 1]] for v in verts]))
+        verts = np.asarray(verts, int)
+        lo = self.starts[verts]
+        return _sorted_unique(self.tri_of[_ranges(lo, self.starts[verts + 1] - lo)])
 
 
 def _around(q, triangles, cap, points, reach, border):

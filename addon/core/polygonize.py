@@ -184,7 +184,7 @@ def _unique_vertices(keys, u, lattice_point, slots, cap):
     """One vertex per key (a crossing is met by every cell around its edge, and by the
     chunks on both sides of a block's face), the triangles' slots renumbered to them."""
     keys, first, inverse = np.unique(keys, return_index=True, return_inverse=True)
-    return RawMesh(u[first], lattice_point[first], inverse[slots], cap, keys)
+    return RawMesh(np.take(u, first, axis=0), lattice_point[first], np.take(inverse, slots), cap, keys)
 
 
 class _Builder:

@@ -42,30 +42,49 @@ def _newton_step(f, g):
     return np.where(np.isfinite(step), step, 0.0)
 
 
+CHORD_STEP = 1e-6  # a Newton step below this (in R) is followed by a chord step (project_free)
+
+
 def project_free(mono, q, limit):
     """Newton until the step is below CONVERGED, or until the next one is sure to be: while
     Newton converges quadratically, e_(k+1) ~ K e_k^2 with K ~ s_k / s_(k-1)^2 from the last two
     steps, so the step after s_k would be about s_k^3 / s_(k-1)^2 (Sarti's dodecic at N = 128:
     median steps 3e-4, 1e-6, 3e-11, then float64's noise; the rule spares that fourth pass, which
     only confirmed, on three vertices in four). Where it converges linearly (near a node,
-    s_k / s_(k-1) ~ 1/2) the rule waits for s_k below 4 CONVERGED. Only the vertices still moving
-    are evaluated (kept packed, written back as they stop). Returns the points and grad f from
-    the last evaluation, at most one step away."""
+    s_k / s_(k-1) ~ 1/2) the rule waits for s_k below 4 CONVERGED.
+
+    A Newton step s below CHORD_STEP is followed by a chord step: f at the new point, grad f
+    kept from the last (f alone costs about half of f and grad f). It leaves an error of about
+    e s K (the gradient's change over s), so the step after it is predicted as s_c^2 / s, and
+    it is one step: the next, if any, is Newton's again. Sarti's 3e-4, 1e-6, 3e-11 becomes two
+    Newton steps and a chord step, with the same result to 1e-16.
+
+    Only the vertices still moving are evaluated (kept packed, written back as they stop).
+    Returns the points and grad f from the last evaluation of it, at most two steps away (the
+    second below CHORD_STEP^2 K)."""
     q = q.copy()
     grad = np.zeros_like(q)
     active = np.arange(len(q))
     pts = q.copy()
+    g = np.zeros_like(q)
     previous = np.full(len(q), np.inf)
+    chord = np.zeros(len(q), bool)
     for _ in range(ITERATIONS):
-        f, g = value_and_gradient(mono, pts)
+        f = np.empty(len(pts))
+        full = np.nonzero(~chord)[0]
+        f[full], g[full] = value_and_gradient(mono, pts[full])
+        if len(full) < len(pts):
+            f[chord] = value_and_gradient(mono, pts[chord], False)[0]
         step = _limited(_newton_step(f, g), limit)
         pts -= step
         q[active], grad[active] = pts, g
         size = _row_norm(step)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            predicted = np.where(np.isfinite(previous), size * (size / previous) ** 2, np.inf)
+            rate = np.where(chord, size / previous, (size / previous) ** 2)
+            predicted = np.where(np.isfinite(previous), size * rate, np.inf)
         moving = (size > CONVERGED) & ~(predicted < CONVERGED)
-        active, pts, previous = active[moving], pts[moving], size[moving]
+        chord = (~chord & (size < CHORD_STEP))[moving]
+        active, pts, g, previous = active[moving], pts[moving], g[moving], size[moving]
         if not len(active):
             break
     return q, grad

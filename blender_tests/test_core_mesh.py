@@ -108,8 +108,9 @@ def assert_closed(surface, mesh, solid):
         preset_surface("barth_sextic"),
         preset_surface("kummer", clip="box", radius=1.6),
         Surface("x^4-y^3*z+2*x*y*z-z^2+0.3*y-0.1", {}, 1.3, "box"),
+        preset_surface("cone"),  # lattice points on the surface (y = z at x = 0)
     ],
-    ids=["kummer", "barth_sextic", "kummer_box", "asymmetric_box"],
+    ids=["kummer", "barth_sextic", "kummer_box", "asymmetric_box", "cone"],
 )
 @pytest.mark.parametrize("solid", [False, True], ids=["open", "solid"])
 def test_every_vertex_lies_on_the_surface_or_on_the_volume_boundary(surface, solid):
@@ -417,6 +418,20 @@ def test_the_singular_point_search_uses_the_derivatives_of_horner_s_f(name):
                 - evaluate(c, p - step * (eye[a] - eye[b])) + evaluate(c, p - step * (eye[a] + eye[b]))
             ) / (4 * step * step)  # fmt: skip
             assert np.allclose(h[:, a, b], fd2, rtol=0, atol=1e-5 * scale)
+
+
+def test_a_root_on_a_lattice_edge_is_at_the_end_where_f_vanishes_when_f_keeps_its_sign():
+    """Unfolding puts a crossing at f's root on its lattice edge; where an end is on the surface
+    (f = 0 to rounding, as at the cone's lattice points with y = z) f may keep one sign along the
+    edge in float64. The root is then that end, not the other (Illinois without a bracket walked
+    there: a vertex 0.02 R off the cone at N = 48)."""
+    from addon.core.project import onto_edges
+
+    mono = np.zeros((3, 3, 3))
+    mono[2, 0, 0] = 1.0  # x^2: a double root at x = 0, no sign change
+    ua, ub = np.array([[1e-9, 0.2, -0.3], [-0.5, 0.1, 0.1]]), np.array([[0.5, 0.2, -0.3], [-1e-9, 0.1, 0.1]])
+    q, _ = onto_edges(mono, ua, ub, "box")
+    assert np.allclose(q, [[1e-9, 0.2, -0.3], [-1e-9, 0.1, 0.1]], atol=1e-12)
 
 
 def test_beside_close_sheets_few_triangles_fold_over_and_the_solid_stays_closed():

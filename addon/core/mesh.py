@@ -150,14 +150,15 @@ def _unfold(mono, raw, lattice, q, grad):
 
 
 def _farthest(mono, q, grad, surface_triangles, nodes):
-    """Largest |f| / |grad f| (in R) over the vertices of the surface's triangles, nodes aside."""
+    """Largest |f| / |grad f| (in R) over the vertices of the surface's triangles, nodes and points
+    where grad f vanishes (on a singular line: the Whitney umbrella's axis) aside."""
     on_surface = np.zeros(len(q), bool)
     on_surface[surface_triangles.ravel()] = True
     on_surface[nodes] = False
     value = split_rows(lambda p: value_and_gradient(mono, p, False)[0], q[on_surface])
     with np.errstate(divide="ignore", invalid="ignore"):
         far = np.abs(value) / np.linalg.norm(grad[on_surface], axis=1)
-    return float(np.max(far, initial=0.0))
+    return float(np.max(far[np.isfinite(far)], initial=0.0))  # not where grad f = 0 (a singular line)
 
 
 class _Clock:

@@ -266,6 +266,39 @@ def _points_ijk(lower, shape, flat):
     return lower[b] + np.stack([i, j, k], axis=1)
 
 
+SMOOTH_SHARE = 0.5  # edge_root: the interpolant is trusted where its bend is below this share of its rise
+
+
+def edge_root(f_before, f0, f1, f_after, before, after, steps=3):
+    """The root in [0, 1] of f on the lattice edge from t = 0 to 1 (f0, f1 of opposite signs),
+    from the cubic through f at t = -1, 0, 1, 2 where the points beside the edge are in the block
+    (before, after), the quadratic through three where one is, the line where none: Newton on
+    that interpolant from the line's root, kept where it stays in [0, 1] and nearer zero. In
+    Newton's form on the nodes 0, 1, -1, 2,
+        p(t) = f0 + t (f1 - f0) + t (t - 1) c2 + t (t - 1) (t + 1) c3
+    (divided differences). The start of each crossing's projection onto f = 0 is then about h^4
+    from the surface instead of h^2 (project.project_free's first step: Sarti's dodecic at
+    N = 256, 3e-4 R at the median from the line's root)."""
+    line = f0 / (f0 - f1)
+    back = 0.5 * (f1 - 2.0 * f0 + f_before)  # [0, 1, -1]
+    ahead = 0.5 * (f_after - 2.0 * f1 + f0)  # [0, 1, 2] in the same form (t (t - 1) c2)
+    c2 = np.where(before, back, np.where(after, ahead, 0.0))
+    third = (f_after - f_before) / 3.0 - 0.5 * (f1 - f_before)  # [1, -1, 2]
+    c3 = np.where(before & after, 0.5 * (third - back), 0.0)
+    slope = f1 - f0
+    t = line.copy()
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        for _ in range(steps):
+            p = f0 + t * slope + t * (t - 1.0) * (c2 + (t + 1.0) * c3)
+            dp = slope + (2.0 * t - 1.0) * c2 + (3.0 * t * t - 1.0) * c3
+            t = t - p / dp
+        p_line = f0 + line * slope + line * (line - 1.0) * (c2 + (line + 1.0) * c3)
+        p_t = f0 + t * slope + t * (t - 1.0) * (c2 + (t + 1.0) * c3)
+        good = np.isfinite(t) & (t >= 0.0) & (t <= 1.0) & (np.abs(p_t) <= np.abs(p_line))
+        good &= np.abs(c2) + np.abs(c3) <= SMOOTH_SHARE * np.abs(slope)
+    return np.where(good, t, line)
+
+
 def _block_crossings(lattice, lower, values, neg):
     """Every lattice edge of the blocks (lower corners (K, 3), f at their points (K, X, Y, Z))
     whose ends differ in sign, once a block: per axis a table over the blocks' points (flat) of
@@ -289,9 +322,14 @@ def _block_crossings(lattice, lower, values, neg):
         ijk = _points_ijk(lower, values.shape, at_point)
         step = np.zeros(3, int)
         step[axis] = 1
-        fa, fb = flat_values.take(at_point), flat_values.take(at_point + strides[axis + 1])
+        stride, along = strides[axis + 1], values.shape[axis + 1]
+        fa, fb = flat_values.take(at_point), flat_values.take(at_point + stride)
+        rel = (at_point // stride) % along  # the edge's start along the axis within its block
+        before, after = rel > 0, rel < along - 2
+        f_before = flat_values.take(np.where(before, at_point - stride, at_point))
+        f_after = flat_values.take(np.where(after, at_point + 2 * stride, at_point))
         at = lattice.u(ijk)
-        at[:, axis] += (fa / (fa - fb)) * (2.0 / lattice.n)
+        at[:, axis] += edge_root(f_before, fa, fb, f_after, before, after) * (2.0 / lattice.n)
         slots.append(table)
         u.append(at)
         keys.append(lattice.edge_keys(lattice.ids(ijk), lattice.ids(ijk + step)))

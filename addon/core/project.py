@@ -129,8 +129,9 @@ def hold(mono, start, free_end, on_boundary, clip, limit):
     Returns which are held, their points on f = 0 there, and grad f at those."""
     escaped = ~on_boundary & ~inside(free_end, clip)
     held = on_boundary | escaped
-    begin = np.where(escaped[:, None], onto_boundary(free_end, clip), start)[held]
-    out = project_held(mono, begin, clip, limit)
+    begin = start.copy()
+    begin[escaped] = onto_boundary(free_end[escaped], clip)
+    out = project_held(mono, begin[held], clip, limit)
     return held, out, value_and_gradient(mono, out)[1]
 
 
@@ -176,7 +177,9 @@ def onto_edges(mono, ua, ub, clip):
     lo, hi = np.zeros(len(ua)), np.ones(len(ua))
     f_lo, f_hi = f_at(lo, every), f_at(hi, every)
     kept = np.zeros(len(ua))  # +1: lo was kept by the last step, -1: hi
-    t, active = np.full(len(ua), -1.0), every
+    # An end where f vanishes to rounding (a lattice point on the surface: the cone x^2 + y^2 = z^2
+    # at y = z) may have the other sign here than in the lattice's values: no bracket, that end.
+    t, active = np.full(len(ua), -1.0), every[np.sign(f_lo) * np.sign(f_hi) < 0]
     for _ in range(ILLINOIS_STEPS):
         a, b, fa, fb = lo[active], hi[active], f_lo[active], f_hi[active]
         with np.errstate(divide="ignore", invalid="ignore"):

@@ -51,8 +51,7 @@ class LatticeValues:
         k, nx = len(lower), shape[0]
         bc = (index[1][:, :, None] * self.lattice.side + index[2][:, None, :]).reshape(k, -1)
         full = (nx, k, bc.shape[1])
-        ia = np.broadcast_to(index[0].T[:, :, None], full)
-        values = self._sum(ia, bc, full)
+        values = self._sum(index[0].T[:, :, None], bc, full)
         return values.reshape(nx, k, shape[1], shape[2]).transpose(1, 0, 2, 3).copy()
 
     def points(self, ijk):
@@ -63,16 +62,18 @@ class LatticeValues:
         return self._sum(ijk[:, 0], ijk[:, 1] * self.lattice.side + ijk[:, 2], (len(ijk),))
 
     def _sum(self, ia, bc, shape):
-        """sum_e kappa^e sum_i x^i G_ei(b, c) by Horner in x (inner) and kappa (outer): ia (shape)
-        indexes x, bc the flattened (b, c) plane (broadcast to shape from the left). Powers of x
-        come from one table, x^gap and kappa^gap skipping the missing powers; the operations are
-        in place, in the same order for every layout."""
+        """sum_e kappa^e sum_i x^i G_ei(b, c) by Horner in x (inner) and kappa (outer): ia
+        (broadcast to shape: a block's is (nx, K, 1)) indexes x, bc the flattened (b, c) plane
+        (broadcast to shape from the left). Powers of x come from one table, looked up where ia
+        is and then spread (a copy, several times faster than looking up every point), x^gap and
+        kappa^gap skipping the missing powers; the operations are in place, in the same order
+        for every layout."""
         p = self.powers
         x_power = {}
 
         def xp(n):
             if n not in x_power:
-                x_power[n] = np.ascontiguousarray(p[ia, n])
+                x_power[n] = np.broadcast_to(p[ia, n], shape).copy()  # x^n where ia is, then spread
             return x_power[n]
 
         kappa_power = {}

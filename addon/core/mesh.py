@@ -119,7 +119,7 @@ def _project_crossings(mono, raw, clip, cell):
 def _unfold(mono, raw, lattice, q, grad):
     """Where moving crossings along the gradient folded triangles over (face against grad f:
     between close sheets, or where a crossing crossed its neighbour), their crossings are put
-    instead at f's root on their own lattice edge, where the marching put them (its triangles
+    instead at f's root on their own lattice edge, the edge the marching put them on (its triangles
     are oriented by the lattice's signs); repeated while a fold with a crossing not yet so
     placed is left, UNFOLD_ROUNDS times at most. Folds the lattice itself makes (sheets closer
     than a cell) stay. In place on q and grad; returns the surface triangles still folded (their

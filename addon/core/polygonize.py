@@ -303,8 +303,9 @@ def _block_crossings(lattice, lower, values, neg):
     """Every lattice edge of the blocks (lower corners (K, 3), f at their points (K, X, Y, Z))
     whose ends differ in sign, once a block: per axis a table over the blocks' points (flat) of
     the slot of the crossing on the edge from that point along the axis (-1 where none), and the
-    crossings' cube coordinates u and keys. f = 0 on the edge from p to p + e_a is at
-    t = f(p) / (f(p) - f(p + e_a)), linearly. neg: values < 0."""
+    crossings' cube coordinates u and keys. f = 0 on the edge from p to p + e_a is at the root
+    of the interpolant through f at p - e_a, p, p + e_a, p + 2 e_a where those are in the block
+    (edge_root). neg: values < 0."""
     flat_values, flat_neg = values.ravel(), neg.ravel()
     strides = np.cumprod((1,) + values.shape[:0:-1])[::-1]  # points a step along x, y, z apart
     slots, u, keys, count = [], [], [], 0

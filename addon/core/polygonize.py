@@ -317,7 +317,7 @@ def _block_crossings(lattice, lower, values, neg):
         ahead[axis + 1] = slice(1, None)
         crossed[tuple(behind)] = neg[tuple(behind)] != neg[tuple(ahead)]
         at_point = np.flatnonzero(crossed)
-        table = np.full(flat_neg.shape, -1, np.int64)
+        table = np.full(flat_neg.shape, -1, np.int32)
         table[at_point] = count + np.arange(len(at_point))
         count += len(at_point)
         ijk = _points_ijk(lower, values.shape, at_point)

@@ -101,14 +101,15 @@ def _project_crossings(mono, raw, clip, cell):
     same few hundred numpy calls however many they are); returns (q, grad f at q, the crossings'
     indices). The cap's lattice points are on the boundary already and stay."""
     q = to_volume(raw.u, clip)
-    moving = np.nonzero(~raw.lattice_point)[0]
-    on_boundary = np.any(np.abs(raw.u[moving]) == 1.0, axis=1)
+    moving = np.flatnonzero(~raw.lattice_point)
+    u = np.abs(np.take(raw.u, moving, axis=0))
+    on_boundary = (u[:, 0] == 1.0) | (u[:, 1] == 1.0) | (u[:, 2] == 1.0)
     free = moving[~on_boundary]
-    start = q[moving]
+    start = np.take(q, moving, axis=0)
     grad = np.zeros_like(q)
     for s in range(0, len(free), PROJECT_CHUNK):
         part = free[s : s + PROJECT_CHUNK]
-        q[part], grad[part] = split_rows(lambda p: project_free(mono, p, cell), q[part])
+        q[part], grad[part] = split_rows(lambda p: project_free(mono, p, cell), np.take(q, part, axis=0))
         yield min(1.0, (s + PROJECT_CHUNK) / len(moving))
     held, q_held, grad_held = hold(mono, start, q[moving], on_boundary, clip, cell)
     q[moving[held]], grad[moving[held]] = q_held, grad_held

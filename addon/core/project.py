@@ -70,23 +70,28 @@ def project_free(mono, q, limit):
     previous = np.full(len(q), np.inf)
     chord = np.zeros(len(q), bool)
     for _ in range(ITERATIONS):
-        f = np.empty(len(pts))
-        full = np.nonzero(~chord)[0]
-        f[full], g[full] = value_and_gradient(mono, pts[full])
-        if len(full) < len(pts):
-            f[chord] = value_and_gradient(mono, pts[chord], False)[0]
+        if not chord.any():
+            f, g = value_and_gradient(mono, pts)
+        else:
+            f = np.empty(len(pts))
+            full = np.flatnonzero(~chord)
+            f[full], g[full] = value_and_gradient(mono, np.take(pts, full, axis=0))
+            f[chord] = value_and_gradient(mono, np.compress(chord, pts, axis=0), False)[0]
         step = _limited(_newton_step(f, g), limit)
         pts -= step
-        q[active], grad[active] = pts, g
         size = _row_norm(step)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             rate = np.where(chord, size / previous, (size / previous) ** 2)
             predicted = np.where(np.isfinite(previous), size * rate, np.inf)
         moving = (size > CONVERGED) & ~(predicted < CONVERGED)
+        stopped = np.flatnonzero(~moving)  # written back as they stop
+        q[active[stopped]], grad[active[stopped]] = np.take(pts, stopped, axis=0), np.take(g, stopped, axis=0)
         chord = (~chord & (size < CHORD_STEP))[moving]
-        active, pts, g, previous = active[moving], pts[moving], g[moving], size[moving]
+        active, previous = active[moving], size[moving]
+        pts, g = np.compress(moving, pts, axis=0), np.compress(moving, g, axis=0)
         if not len(active):
             break
+    q[active], grad[active] = pts, g  # those still moving after ITERATIONS
     return q, grad
 
 

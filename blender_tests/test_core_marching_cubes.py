@@ -97,3 +97,27 @@ def test_on_random_signs_the_cells_and_the_cap_close_into_an_oriented_manifold(s
     p = mesh.u[t]
     volume = np.sum(np.einsum("ij,ij->i", p[:, 0], np.cross(p[:, 1], p[:, 2]))) / 6.0
     assert volume > 0, "triangles turn inward"
+
+
+def test_a_crossing_starts_at_the_root_of_the_cubic_through_the_four_lattice_values_along_its_edge():
+    """edge_root against closed forms: on f(t) = (t - 0.3)(t + 2)(t - 5), sampled at t = -1, 0, 1,
+    2, the cubic through the four is f itself and its root in [0, 1] is 0.3 (to 1e-9 of the edge
+    after three Newton steps on it); with one neighbour the quadratic through three is exact for a
+    quadratic; where the interpolant bends more than half its rise (beside a node) the line's
+    root is kept, f0 / (f0 - f1)."""
+    from addon.core.polygonize import edge_root
+
+    cubic = lambda t: (t - 0.3) * (t + 2.0) * (t - 5.0)  # noqa: E731
+    quadratic = lambda t: (t - 0.3) * (t + 2.0)  # noqa: E731
+
+    def root(f, before, after):
+        values = [np.array([f(t)]) for t in (-1.0, 0.0, 1.0, 2.0)]
+        return float(edge_root(*values, np.array([before]), np.array([after]))[0])
+
+    assert root(cubic, True, True) == pytest.approx(0.3, abs=1e-9)
+    assert root(quadratic, True, False) == pytest.approx(0.3, abs=1e-9)
+    assert root(quadratic, False, True) == pytest.approx(0.3, abs=1e-9)
+    line = quadratic(0.0) / (quadratic(0.0) - quadratic(1.0))
+    assert root(quadratic, False, False) == line
+    bent = lambda t: 3.0 * t * t - 0.1  # noqa: E731  (a bend 3, a rise 3: the line is kept)
+    assert root(bent, True, True) == bent(0.0) / (bent(0.0) - bent(1.0))

@@ -248,8 +248,7 @@ def merge(parts):
 def _crossed_cells(neg):
     """Flat indices (into the blocks' points, (K, X, Y, Z)) of the lower corners of the cells
     whose corners are not all of one sign: whether some and whether every corner is negative,
-    reduced one axis at a time (each pass halves nothing but is two operations, against fourteen
-    over the eight corners at once)."""
+    reduced one axis at a time (six operations, where the eight corners at once took fourteen)."""
     some, every = neg, neg
     for axis in (1, 2, 3):
         lo, hi = [slice(None)] * 4, [slice(None)] * 4

@@ -125,7 +125,7 @@ def test_every_vertex_lies_on_the_surface_or_on_the_volume_boundary(surface, sol
     surface_vertices[mesh.nodes] = False
     f = evaluate(surface.monomials, p[surface_vertices])
     distance = np.abs(f) / np.linalg.norm(gradient(surface, p[surface_vertices]), axis=1)
-    assert np.max(distance) <= 1e-6 * r
+    assert np.max(distance) <= 1e-12 * r  # the issue asks 1e-6 R; Newton goes to float64's rounding (4e-15)
     assert np.all(on_boundary(surface, p[cap_only])), "a cap vertex off the volume's boundary"
     if not solid:
         assert not mesh.cap.any()

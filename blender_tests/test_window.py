@@ -240,6 +240,28 @@ def test_converting_to_a_mesh_runs_modal_cancels_with_esc_and_undoes(window):
     assert bake["meshes_after_undo"] == 0
 
 
+def _green_share(path):
+    """The share of an image's pixels in the surface's hue (SURFACE_COLOR is green, the mesh blue,
+    the background grey; the overlays, with the green y axis, are off)."""
+    from PIL import Image
+
+    rgb = np.asarray(Image.open(path).convert("RGB")).astype(int)
+    r, g, b = rgb[..., 0], rgb[..., 1], rgb[..., 2]
+    return float(np.mean((g > r + 40) & (g > b + 40)))
+
+
+def test_viewport_render_with_surfaces_draws_the_surface_that_blenders_own_leaves_out(window):
+    """Blender's Viewport Render Image draws no Python draw handler, so the ray-cast surface is
+    not in its image; View ▸ Viewport Render Image with Surfaces draws it from a mesh baked for
+    the image (the surface has no live mesh here) and removes that mesh after."""
+    log = window["viewport_render"]
+    assert log["ours"] == ["FINISHED"] and log["blender"] == ["FINISHED"]
+    ours, blenders = (_green_share(ARTIFACTS / log[k + "_file"]) for k in ("ours", "blender"))
+    assert blenders < 0.001, f"Blender's own image shows the surface's hue on {blenders:.2%}"
+    assert ours > 0.02, f"the surface covers {ours:.2%} of the image"
+    assert not log["left_behind"]
+
+
 def _clicked_class(window, shot):
     """What the float64 truth puts under a click: "surface", "mesh" or None (background); "edge"
     where the click lies within BORDER pixels of a boundary between them (not judged)."""

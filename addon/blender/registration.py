@@ -3,14 +3,33 @@
 import bpy
 from bpy.app.handlers import persistent
 
-from . import drawing, jsurf_io, live, operators, picking, properties, registry, surface_cache, ui
+from . import (
+    drawing,
+    jsurf_io,
+    live,
+    operators,
+    picking,
+    properties,
+    registry,
+    surface_cache,
+    ui,
+    viewport_render,
+)
 
-CLASSES = properties.CLASSES + operators.CLASSES + picking.CLASSES + jsurf_io.CLASSES + ui.CLASSES
+CLASSES = (
+    properties.CLASSES
+    + operators.CLASSES
+    + picking.CLASSES
+    + jsurf_io.CLASSES
+    + ui.CLASSES
+    + viewport_render.CLASSES
+)
 MENUS = (
     ("VIEW3D_MT_add", ui.add_menu),
     ("TOPBAR_MT_file_import", jsurf_io.menu_import),
     ("TOPBAR_MT_file_export", jsurf_io.menu_export),
     ("VIEW3D_MT_object_convert", operators.menu_convert),
+    ("VIEW3D_MT_view", viewport_render.menu_view),
 )
 
 _draw_handle = None

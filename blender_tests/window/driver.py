@@ -347,6 +347,38 @@ def bake_steps(driver):
     driver.shot("bake_undo", undo, "bake", ready=after_undo)
 
 
+def viewport_render_steps(driver):
+    """View ▸ Viewport Render Image with Surfaces as a user runs it from the viewport, then
+    Blender's own Viewport Render Image of the same view: each image saved, and whether the
+    first left anything behind (it bakes a mesh for the image and removes it), in the
+    manifest's "viewport_render"."""
+    log = driver.manifest.setdefault("viewport_render", {})
+
+    def data():
+        return sorted(o.name for o in bpy.data.objects), len(bpy.data.meshes), len(bpy.data.materials)
+
+    def render():
+        set_view("PERSP", OBLIQUE)
+        set_shading("SOLID")
+        _, area = view3d()
+        area.spaces.active.shading.color_type = "MATERIAL"  # the surface's colour, on its mesh too
+        r = bpy.context.scene.render
+        size = r.resolution_x, r.resolution_y, r.resolution_percentage
+        r.resolution_x, r.resolution_y, r.resolution_percentage = 320, 240, 100
+        before = data()
+        for name, operator in (("ours", bpy.ops.render.algebraic_viewport_render),
+                               ("blender", bpy.ops.render.opengl)):  # fmt: skip
+            with override():
+                log[name] = sorted(operator(resolution=48) if name == "ours" else operator())
+            path = os.path.join(OUT, f"viewport_render_{name}.png")
+            bpy.data.images["Render Result"].save_render(path)
+            log[name + "_file"] = os.path.basename(path)
+        log["left_behind"] = data() != before
+        r.resolution_x, r.resolution_y, r.resolution_percentage = size
+
+    driver.shot("viewport_render", render, "viewport_render")
+
+
 # Where clicks land, as fractions of the region: on the surface, on the mesh, on the background
 # (each at least 40 pixels from any boundary in this view; the test checks that against truth).
 CLICKS = {"surface": (0.344, 0.358), "mesh": (0.5, 0.5), "background": (0.15, 0.85)}
@@ -455,6 +487,7 @@ def main():
         bpy.context.active_object.algebraic_surface.equation = "(x^2+y^2+z^2-mu^2)^2-lambda*(x+"
 
     bake_steps(driver)
+    viewport_render_steps(driver)
     driver.shot("panel_top", panel, "panel", ready=PanelTab())
     driver.shot("panel_bottom", scroll(40), "panel")
     driver.shot("panel_error", bad_equation, "panel")

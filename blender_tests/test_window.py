@@ -262,6 +262,15 @@ def test_viewport_render_with_surfaces_draws_the_surface_that_blenders_own_leave
     assert not log["left_behind"]
 
 
+def test_viewport_render_with_surfaces_from_the_menu_shows_its_image_with_the_surface(window):
+    """Invoked, as from the menu: Blender's own render.opengl invoked renders later, from a timer
+    (after the meshes would be put back), so the operator renders first and then shows the image
+    in Blender's render view."""
+    log = window["viewport_render"]
+    assert log["invoked"] == ["FINISHED"] and log["shown"]
+    assert _green_share(ARTIFACTS / log["invoked_file"]) > 0.02
+
+
 def _clicked_class(window, shot):
     """What the float64 truth puts under a click: "surface", "mesh" or None (background); "edge"
     where the click lies within BORDER pixels of a boundary between them (not judged)."""

@@ -27,6 +27,17 @@ def _meshes(source):
     return live_mesh, any(o.visible_get() for o in baked if not o.algebraic_bake.live)
 
 
+def _render_result_shown(context):
+    """Whether an image editor in some window shows the render result (render.view_show would
+    close it: it toggles)."""
+    for window in context.window_manager.windows:
+        for area in window.screen.areas:
+            image = getattr(area.spaces.active, "image", None) if area.type == "IMAGE_EDITOR" else None
+            if image is not None and image.type == "RENDER_RESULT":
+                return True
+    return False
+
+
 class RENDER_OT_algebraic_viewport_render(bpy.types.Operator):
     """Viewport Render Image with the algebraic surfaces in it: each drawn from its live mesh, or
     from a mesh baked for this image and removed after (Viewport Render Image itself cannot draw
@@ -47,12 +58,18 @@ class RENDER_OT_algebraic_viewport_render(bpy.types.Operator):
         return context.area is not None and context.area.type == "VIEW_3D"
 
     def execute(self, context):
-        return self._render(context, "EXEC_DEFAULT")
+        return self._render(context)
 
     def invoke(self, context, event):
-        return self._render(context, "INVOKE_DEFAULT")  # shows the image, as the menu's own does
+        """As the menu's own: the image is shown when it is done. (render.opengl invoked renders
+        from a timer, after this operator would have put the meshes back: it is run here, then its
+        image shown in Blender's render view unless one shows it already.)"""
+        result = self._render(context)
+        if "FINISHED" in result and not _render_result_shown(context):
+            bpy.ops.render.view_show("INVOKE_DEFAULT")
+        return result
 
-    def _render(self, context, how):
+    def _render(self, context):
         depsgraph = context.evaluated_depsgraph_get()
         shown, made, materials = [], [], set(bpy.data.materials)
         try:
@@ -61,7 +78,7 @@ class RENDER_OT_algebraic_viewport_render(bpy.types.Operator):
                 if obj is not None:
                     shown.append((obj, obj.hide_viewport))
                     obj.hide_viewport = False
-            return bpy.ops.render.opengl(how)
+            return bpy.ops.render.opengl("EXEC_DEFAULT")
         finally:
             for obj, hidden in shown:
                 if obj.name in bpy.data.objects:

@@ -376,7 +376,30 @@ def viewport_render_steps(driver):
         log["left_behind"] = data() != before
         r.resolution_x, r.resolution_y, r.resolution_percentage = size
 
+    def invoked():
+        """From the menu (invoked): the image rendered with the surface, then shown in a render
+        view, which is closed again for the shots that follow."""
+        r = bpy.context.scene.render
+        size = r.resolution_x, r.resolution_y, r.resolution_percentage
+        r.resolution_x, r.resolution_y, r.resolution_percentage = 320, 240, 100
+        windows = list(bpy.context.window_manager.windows)
+        with override():
+            log["invoked"] = sorted(bpy.ops.render.algebraic_viewport_render("INVOKE_DEFAULT", resolution=48))
+        path = os.path.join(OUT, "viewport_render_invoked.png")
+        bpy.data.images["Render Result"].save_render(path)
+        log["invoked_file"] = os.path.basename(path)
+        log["shown"] = any(
+            area.type == "IMAGE_EDITOR" and getattr(area.spaces.active.image, "type", None) == "RENDER_RESULT"
+            for window in bpy.context.window_manager.windows
+            for area in window.screen.areas
+        )
+        for window in [w for w in bpy.context.window_manager.windows if w not in windows]:
+            with bpy.context.temp_override(window=window):
+                bpy.ops.wm.window_close()
+        r.resolution_x, r.resolution_y, r.resolution_percentage = size
+
     driver.shot("viewport_render", render, "viewport_render")
+    driver.shot("viewport_render_invoked", invoked, "viewport_render")
 
 
 # Where clicks land, as fractions of the region: on the surface, on the mesh, on the background

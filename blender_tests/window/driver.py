@@ -385,7 +385,7 @@ def viewport_render_steps(driver):
         windows = list(bpy.context.window_manager.windows)
         with override():
             log["invoked"] = sorted(bpy.ops.render.algebraic_viewport_render("INVOKE_DEFAULT", resolution=48))
-        path = os.path.join(OUT, "viewport_render_invoked.png")
+        path = os.path.join(OUT, "viewport_render_invoked_image.png")  # not the shot's own name
         bpy.data.images["Render Result"].save_render(path)
         log["invoked_file"] = os.path.basename(path)
         log["shown"] = any(

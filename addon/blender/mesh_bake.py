@@ -19,16 +19,15 @@ def write_mesh(me, mesh):
     me.vertices.add(n_vertices)
     me.loops.add(3 * n_faces)
     me.polygons.add(n_faces)
+    positions = mesh.vertices.astype(np.float32).ravel()
     corners = mesh.triangles.astype(np.int32).ravel()
     materials = mesh.cap.astype(np.int32)
     if bpy.app.version >= (4, 0, 0):
-        _attribute(me, "position", "FLOAT_VECTOR", "POINT").data.foreach_set(
-            "vector", mesh.vertices.astype(np.float32).ravel()
-        )
+        _attribute(me, "position", "FLOAT_VECTOR", "POINT").data.foreach_set("vector", positions)
         _attribute(me, ".corner_vert", "INT", "CORNER").data.foreach_set("value", corners)
         _attribute(me, "material_index", "INT", "FACE").data.foreach_set("value", materials)
     else:
-        me.vertices.foreach_set("co", mesh.vertices.astype(np.float32).ravel())
+        me.vertices.foreach_set("co", positions)
         me.loops.foreach_set("vertex_index", corners)
         me.polygons.foreach_set("material_index", materials)
     me.polygons.foreach_set("loop_start", np.arange(0, 3 * n_faces, 3, dtype=np.int32))

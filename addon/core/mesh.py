@@ -22,7 +22,7 @@ from .nodes import find_singular, join
 from .parser import EquationError
 from .polygonize import polygonize_steps, run
 from .polynomial import value_and_gradient
-from .project import UNFOLD_ROUNDS, folded, hold, onto_edges, project_free
+from .project import UNFOLD_ROUNDS, folded, hold, onto_edges, project_free, row_norm
 from .threads import split_rows
 from .volume_map import to_volume
 
@@ -105,13 +105,12 @@ def _project_crossings(mono, raw, clip, cell):
     u = np.abs(np.take(raw.u, moving, axis=0))
     on_boundary = (u[:, 0] == 1.0) | (u[:, 1] == 1.0) | (u[:, 2] == 1.0)
     free = moving[~on_boundary]
-    start = np.take(q, moving, axis=0)
     grad = np.zeros_like(q)
     for s in range(0, len(free), PROJECT_CHUNK):
         part = free[s : s + PROJECT_CHUNK]
         q[part], grad[part] = split_rows(lambda p: project_free(mono, p, cell), np.take(q, part, axis=0))
         yield min(1.0, (s + PROJECT_CHUNK) / len(moving))
-    held, q_held, grad_held = hold(mono, start, q[moving], on_boundary, clip, cell)
+    held, q_held, grad_held = hold(mono, q[moving], on_boundary, clip, cell)
     q[moving[held]], grad[moving[held]] = q_held, grad_held
     yield 1.0
     return q, grad, moving
@@ -196,14 +195,14 @@ def _compact(q, triangles, nodes, grad):
     used = np.zeros(len(q), bool)
     used[triangles.ravel()] = True
     index = np.cumsum(used) - 1
-    kept = np.compress(used, q, axis=0), np.compress(used, grad, axis=0)
-    return kept[0], np.take(index, triangles), index[nodes], kept[1]
+    q_kept, grad_kept = (np.compress(used, a, axis=0) for a in (q, grad))
+    return q_kept, np.take(index, triangles), index[nodes], grad_kept
 
 
 def corner_normals(q, grad, triangles, cap, nodes, clip):
     """Per corner: grad f / |grad f| on the surface, the boundary's outward normal on the cap,
     the face's normal at a singular point (the cone's apex has no tangent plane)."""
-    length = np.sqrt(np.einsum("ij,ij->i", grad, grad))[:, None]
+    length = row_norm(grad)[:, None]
     bad_vertex = (length[:, 0] == 0) | ~np.isfinite(length[:, 0])
     bad_vertex[nodes] = True
     vertex = (grad / np.where(bad_vertex[:, None], 1.0, length)).astype(np.float32)

@@ -259,6 +259,11 @@ def _crossed_cells(neg):
     return np.flatnonzero(padded)
 
 
+def _strides(shape):
+    """Flat distance between neighbouring points of blocks (K, X, Y, Z) along x, y and z."""
+    return np.cumprod((1,) + tuple(shape[:0:-1]))[::-1][1:]
+
+
 def _points_ijk(lower, shape, flat):
     """Lattice indices (M, 3) of the blocks' points with these flat indices into (K, X, Y, Z)."""
     b, i, j, k = np.unravel_index(flat, shape)
@@ -306,7 +311,7 @@ def _block_crossings(lattice, lower, values, neg):
     of the interpolant through f at p - e_a, p, p + e_a, p + 2 e_a where those are in the block
     (edge_root). neg: values < 0."""
     flat_values, flat_neg = values.ravel(), neg.ravel()
-    strides = np.cumprod((1,) + values.shape[:0:-1])[::-1]  # points a step along x, y, z apart
+    strides = _strides(values.shape)
     slots, u, keys, count = [], [], [], 0
     for axis in range(3):
         behind = [slice(None)] * 4
@@ -322,7 +327,7 @@ def _block_crossings(lattice, lower, values, neg):
         ijk = _points_ijk(lower, values.shape, at_point)
         step = np.zeros(3, int)
         step[axis] = 1
-        stride, along = strides[axis + 1], values.shape[axis + 1]
+        stride, along = strides[axis], values.shape[axis + 1]
         fa, fb = flat_values.take(at_point), flat_values.take(at_point + stride)
         rel = (at_point // stride) % along  # the edge's start along the axis within its block
         before, after = rel > 0, rel < along - 2
@@ -349,8 +354,7 @@ def march_blocks(lattice, lower, values):
     base = _crossed_cells(neg)
     if not len(base):
         return None, 0
-    strides = np.cumprod((1,) + values.shape[:0:-1])[::-1][1:]  # x, y, z
-    offsets = CORNERS @ strides  # (8,): each corner's flat offset from the cell's lower corner
+    offsets = CORNERS @ _strides(values.shape)  # (8,): each corner's flat offset from the cell's lower corner
     f = values.ravel().take(base[:, None] + offsets)  # (M, 8)
     tables, u, keys = _block_crossings(lattice, lower, values, neg)
     slot = np.full((len(base), CENTRE + 1), -1, np.int64)

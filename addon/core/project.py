@@ -24,13 +24,13 @@ def distance(mono, q):
         return np.abs(f) / np.linalg.norm(g, axis=1)
 
 
-def _row_norm(v):
+def row_norm(v):
     """|v| per row of (n, 3): einsum, several times faster than a reduction over an axis of 3."""
     return np.sqrt(np.einsum("ij,ij->i", v, v))
 
 
 def _limited(step, limit):
-    size = _row_norm(step)[:, None]
+    size = row_norm(step)[:, None]
     with np.errstate(divide="ignore", invalid="ignore"):
         scale = np.where(size > limit, limit / size, 1.0)
     return np.where(np.isfinite(step), step * scale, 0.0)
@@ -66,9 +66,8 @@ def project_free(mono, q, limit):
     grad = np.zeros_like(q)
     active = np.arange(len(q))
     pts = q.copy()
-    g = np.zeros_like(q)
     previous = np.full(len(q), np.inf)
-    chord = np.zeros(len(q), bool)
+    chord = np.zeros(len(q), bool)  # none in the first pass, which sets g
     for _ in range(ITERATIONS):
         if not chord.any():
             f, g = value_and_gradient(mono, pts)
@@ -79,7 +78,7 @@ def project_free(mono, q, limit):
             f[chord] = value_and_gradient(mono, np.compress(chord, pts, axis=0), False)[0]
         step = _limited(_newton_step(f, g), limit)
         pts -= step
-        size = _row_norm(step)
+        size = row_norm(step)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             rate = np.where(chord, size / previous, (size / previous) ** 2)
             predicted = np.where(np.isfinite(previous), size * rate, np.inf)
@@ -114,7 +113,7 @@ def project_held(mono, q, clip, limit):
             moved = pts - _limited(_newton_step(f, g), limit)
             moved /= np.linalg.norm(moved, axis=1, keepdims=True)
         q[active] = moved
-        active = active[_row_norm(moved - pts) > CONVERGED]
+        active = active[row_norm(moved - pts) > CONVERGED]
         if not len(active):
             break
     return q
@@ -128,15 +127,15 @@ def onto_boundary(q, clip):
     return q / np.linalg.norm(q, axis=1, keepdims=True)
 
 
-def hold(mono, start, free_end, on_boundary, clip, limit):
-    """The vertices held on the boundary: those that start on it (on_boundary) and the free
-    ones whose Newton left the volume (from the boundary point nearest where it ended, free_end).
-    Returns which are held, their points on f = 0 there, and grad f at those."""
-    escaped = ~on_boundary & ~inside(free_end, clip)
+def hold(mono, q, on_boundary, clip, limit):
+    """The vertices held on the boundary: those on it (on_boundary: q is where they start) and
+    the free ones whose Newton left the volume (q is where it ended; held from the boundary point
+    nearest it). Returns which are held, their points on f = 0 there, and grad f at those."""
+    escaped = ~on_boundary & ~inside(q, clip)
     held = on_boundary | escaped
-    begin = start.copy()
-    begin[escaped] = onto_boundary(free_end[escaped], clip)
-    out = project_held(mono, begin[held], clip, limit)
+    begin = q[held]
+    begin[escaped[held]] = onto_boundary(q[escaped], clip)
+    out = project_held(mono, begin, clip, limit)
     return held, out, value_and_gradient(mono, out)[1]
 
 

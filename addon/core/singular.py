@@ -142,8 +142,7 @@ def _newton(c, radius, clip, starts, iterations, tolerance, reach=None):
         if not len(active):
             break
     pts = pts[np.all(np.isfinite(pts), axis=1)]
-    cells = np.floor(pts / (SAME_BASIN * radius)).astype(np.int64)
-    pts = pts[np.sort(np.unique(cells, axis=0, return_index=True)[1])]  # in the starts' order
+    pts = pts[first_per_cell(pts, SAME_BASIN * radius)]
     f, g, _ = value_gradient_hessian(c, pts)
     size = value_gradient_hessian(np.abs(c), np.abs(pts))[0]  # sum of |terms|: the float64 scale
     tol = tolerance * np.maximum(size, 1e-300)
@@ -160,11 +159,16 @@ def _one_per_basin(pts, active, size, near):
     if close.sum() < 2:
         return active
     settled = active[close]
-    _, first = np.unique(np.floor(pts[settled] / near).astype(np.int64), axis=0, return_index=True)
     keep = np.zeros(len(settled), bool)
-    keep[first] = True
+    keep[first_per_cell(pts[settled], near)] = True
     pts[settled[~keep]] = np.nan
     return np.sort(np.concatenate([active[~close], settled[keep]]))
+
+
+def first_per_cell(points, side):
+    """Indices, ascending, of the first of the points (N, 3) in each grid cell of that side."""
+    _, first = np.unique(np.floor(points / side).astype(np.int64), axis=0, return_index=True)
+    return np.sort(first)
 
 
 def distinct(points, tol):
@@ -173,8 +177,7 @@ def distinct(points, tol):
     cell are within sqrt(3) tol), then the greedy pass merges across neighbouring cells."""
     points = np.asarray(points, float).reshape(-1, 3)
     if len(points):
-        _, first = np.unique(np.floor(points / tol).astype(np.int64), axis=0, return_index=True)
-        points = points[np.sort(first)]
+        points = points[first_per_cell(points, tol)]
     cells = {}
     found = []
     offsets = [(a, b, c) for a in (-1, 0, 1) for b in (-1, 0, 1) for c in (-1, 0, 1)]

@@ -12,6 +12,7 @@ Loading: Blender 4.2 and newer install the extension from the zip, as users do; 
 and call its register(), which is all a legacy add-on's loader does.
 """
 
+import contextlib
 import json
 import math
 import os
@@ -357,36 +358,43 @@ def viewport_render_steps(driver):
     def data():
         return sorted(o.name for o in bpy.data.objects), len(bpy.data.meshes), len(bpy.data.materials)
 
+    @contextlib.contextmanager
+    def image_size():
+        r = bpy.context.scene.render
+        size = r.resolution_x, r.resolution_y, r.resolution_percentage
+        r.resolution_x, r.resolution_y, r.resolution_percentage = 320, 240, 100
+        try:
+            yield
+        finally:
+            r.resolution_x, r.resolution_y, r.resolution_percentage = size
+
     def render():
         set_view("PERSP", OBLIQUE)
         set_shading("SOLID")
         _, area = view3d()
         area.spaces.active.shading.color_type = "MATERIAL"  # the surface's colour, on its mesh too
-        r = bpy.context.scene.render
-        size = r.resolution_x, r.resolution_y, r.resolution_percentage
-        r.resolution_x, r.resolution_y, r.resolution_percentage = 320, 240, 100
         before = data()
-        for name, operator in (("ours", bpy.ops.render.algebraic_viewport_render),
-                               ("blender", bpy.ops.render.opengl)):  # fmt: skip
-            with override():
-                log[name] = sorted(operator(resolution=48) if name == "ours" else operator())
-            path = os.path.join(OUT, f"viewport_render_{name}.png")
-            bpy.data.images["Render Result"].save_render(path)
-            log[name + "_file"] = os.path.basename(path)
+        with image_size():
+            for name, operator in (("ours", bpy.ops.render.algebraic_viewport_render),
+                                   ("blender", bpy.ops.render.opengl)):  # fmt: skip
+                with override():
+                    log[name] = sorted(operator(resolution=48) if name == "ours" else operator())
+                path = os.path.join(OUT, f"viewport_render_{name}.png")
+                bpy.data.images["Render Result"].save_render(path)
+                log[name + "_file"] = os.path.basename(path)
         log["left_behind"] = data() != before
-        r.resolution_x, r.resolution_y, r.resolution_percentage = size
 
     def invoked():
         """From the menu (invoked): the image rendered with the surface, then shown in a render
         view, which is closed again for the shots that follow."""
-        r = bpy.context.scene.render
-        size = r.resolution_x, r.resolution_y, r.resolution_percentage
-        r.resolution_x, r.resolution_y, r.resolution_percentage = 320, 240, 100
         windows = list(bpy.context.window_manager.windows)
-        with override():
-            log["invoked"] = sorted(bpy.ops.render.algebraic_viewport_render("INVOKE_DEFAULT", resolution=48))
-        path = os.path.join(OUT, "viewport_render_invoked_image.png")  # not the shot's own name
-        bpy.data.images["Render Result"].save_render(path)
+        with image_size():
+            with override():
+                log["invoked"] = sorted(
+                    bpy.ops.render.algebraic_viewport_render("INVOKE_DEFAULT", resolution=48)
+                )
+            path = os.path.join(OUT, "viewport_render_invoked_image.png")  # not the shot's own name
+            bpy.data.images["Render Result"].save_render(path)
         log["invoked_file"] = os.path.basename(path)
         log["shown"] = any(
             area.type == "IMAGE_EDITOR" and getattr(area.spaces.active.image, "type", None) == "RENDER_RESULT"
@@ -396,7 +404,6 @@ def viewport_render_steps(driver):
         for window in [w for w in bpy.context.window_manager.windows if w not in windows]:
             with bpy.context.temp_override(window=window):
                 bpy.ops.wm.window_close()
-        r.resolution_x, r.resolution_y, r.resolution_percentage = size
 
     driver.shot("viewport_render", render, "viewport_render")
     driver.shot("viewport_render_invoked", invoked, "viewport_render")

@@ -2,6 +2,8 @@
 the exported files: judged against the core's exact mesh, the ray caster's pixels from the same
 camera, and Blender's own importers."""
 
+import gc
+
 import numpy as np
 import pytest
 from blender_helpers import add_surface, camera_of
@@ -49,6 +51,7 @@ def test_to_mesh_makes_a_smooth_mesh_on_the_surface_linked_to_it(clean_scene):
     assert mix.inputs["Factor"].links[0].from_socket.name == "Backfacing"
     caps = np.array([p.material_index for p in me.polygons])
     assert np.array_equal(caps, core.cap.astype(int))
+    assert gc.isenabled()  # paused while the normals' lists were made (before 4.5), not left off
 
 
 def test_baking_again_replaces_the_mesh_of_the_same_object(clean_scene):

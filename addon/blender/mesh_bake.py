@@ -1,7 +1,9 @@
 """A baked surface in Blender: the core's exact mesh written into a mesh datablock, its material,
 its link to the surface it came from."""
 
+import gc
 import hashlib
+from contextlib import contextmanager
 
 import bpy
 import numpy as np
@@ -48,7 +50,9 @@ def _attribute(me, name, kind, domain):
 def _set_normals(me, normals):
     """Per-corner custom normals (C, 3). Where Blender has free normals (4.5 and later, with the
     Set Mesh Normal node) they are the float3 attribute custom_normal, stored as given; before,
-    normals_split_custom_set encodes them in each corner's fan space (and takes a list)."""
+    normals_split_custom_set encodes them in each corner's fan space (and takes nested lists: made
+    with the cyclic garbage collector paused, which otherwise walks the young lists again and again
+    while millions are made; Kummer N = 256 on 4.2: 1.17 s to 0.34 s, a scratch run)."""
     if hasattr(bpy.types, "GeometryNodeSetMeshNormal"):
         _attribute(me, "custom_normal", "FLOAT_VECTOR", "CORNER").data.foreach_set(
             "vector", normals.astype(np.float32).ravel()
@@ -56,7 +60,20 @@ def _set_normals(me, normals):
         return
     if hasattr(me, "use_auto_smooth"):  # before 4.1 custom normals need auto smooth
         me.use_auto_smooth = True
-    me.normals_split_custom_set(normals.tolist())
+    with _collector_paused():
+        me.normals_split_custom_set(normals.tolist())
+
+
+@contextmanager
+def _collector_paused():
+    """The cyclic garbage collector off for a block that makes many objects and no cycles."""
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was:
+            gc.enable()
 
 
 def _material(name, base, back=None):

@@ -37,6 +37,9 @@ AXIS_SEED_CELLS = 0.4  # _axis_starts: seeds whose |grad f| / |H| is below this 
 AXIS_STEP_CELLS = 2.0  # and their starts this many cells along the axis, either way
 AXIS_ITERATIONS = 12
 SAME_POINT_CELLS = 0.01  # an axis start's point this near a found one is that one
+# Newton's starts this near each other (in cells), stepping less, go on as one: points nearer
+# each other than a few tenths of a cell cannot be joined apart (CLOSE_RIM_CELLS) anyway.
+BASIN_CELLS = 0.05
 DEGENERATE = 1e-3  # a Hessian's eigenvalue ratio below which a point may be a cusp (_cusps)
 CURVE_REACH, CURVE_ALIGNED = 4.0, 0.8  # seed boxes, and the cosine with the Hessian's null space
 NEIGHBOURS = np.stack(np.meshgrid([-1, 0, 1], [-1, 0, 1], [-1, 0, 1], indexing="ij"), -1).reshape(-1, 3)
@@ -52,12 +55,14 @@ def find_singular(mono, q, grad, clip, cell):
     order = np.argsort(np.einsum("ij,ij->i", grad, grad))  # least |grad f| first
     _, first = np.unique(_box_keys(q[order], side), return_index=True)  # each box's first
     seeds = q[order[first]]
+    _, g, h = value_gradient_hessian(mono, seeds)  # Newton's first step's, and _axis_starts'
+    basin = BASIN_CELLS * cell
     # A node's seeds lie in its box or the next: one that leaves for farther is given up.
-    found = refine(mono, 1.0, clip, seeds, iterations=30, tolerance=NEAR_SINGULAR, reach=3 * side)
-    starts = _axis_starts(mono, seeds, found, side, cell)
+    found = refine(mono, 1.0, clip, seeds, 30, NEAR_SINGULAR, reach=3 * side, basin=basin, first=(g, h))
+    starts = _axis_starts(seeds, g, h, found, side, cell)
     if not len(starts):
         return found
-    more = refine(mono, 1.0, clip, starts, iterations=AXIS_ITERATIONS, tolerance=NEAR_SINGULAR, reach=side)
+    more = refine(mono, 1.0, clip, starts, AXIS_ITERATIONS, NEAR_SINGULAR, reach=side, basin=basin)
     if len(found) and len(more):  # a degenerate point (a cusp) converges linearly: the same, less near
         more = more[_nearest_distance(more, found) > SAME_POINT_CELLS * cell]
     return distinct(np.concatenate([found, more]), 1e-6)
@@ -67,7 +72,7 @@ def _seed_side(cell):
     return max(2 * cell, SEED_CELL)
 
 
-def _axis_starts(mono, seeds, found, side, cell):
+def _axis_starts(seeds, g, h, found, side, cell):
     """Starts AXIS_STEP_CELLS either way along the axis of a cone that a seed may lie on, for the
     seeds no found point explains. Where a node's cone is flat (Endrass's octic has nodes whose
     Hessian has eigenvalues -8686, -511 and 248: the nappes 0.17 by 0.7 of their distance from
@@ -76,8 +81,8 @@ def _axis_starts(mono, seeds, found, side, cell):
     near its axis, the eigenvector of the Hessian's eigenvalue of the odd sign, and two cells
     along it is about a cell from the node, where Newton reaches it (three starts in four from
     two cells off, one in four from three). A seed is taken when |grad f| is within
-    AXIS_SEED_CELLS cells of the Hessian's largest eigenvalue (near a node grad f ~ H (p - s))."""
-    _, g, h = value_gradient_hessian(mono, seeds)
+    AXIS_SEED_CELLS cells of the Hessian's largest eigenvalue (near a node grad f ~ H (p - s));
+    g and h: grad f and the Hessian at the seeds."""
     w, v = eigh(h)
     minority = np.where(np.sum(np.sign(w), axis=1, keepdims=True) > 0, w < 0, w > 0)
     pick = (np.sum(minority, axis=1) == 1) & (

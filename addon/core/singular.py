@@ -87,15 +87,25 @@ def singular_points(c, radius, clip="sphere", starts=20000, iterations=60, seed=
     return refine(c, radius, clip, _random_points(starts, radius, clip, rng), iterations)
 
 
-def refine(c, radius, clip, starts, iterations=60, tolerance=1e-9, reach=None):
+def refine(c, radius, clip, starts, iterations=60, tolerance=1e-9, reach=None, basin=None, first=None):
     """Singular points (M, 3) that Newton on grad f = 0 reaches from the starts (N, 3), the
     starts shared among the CPU's cores; f and grad f must vanish to tolerance times the size
     of their terms there. reach: a start that moves farther than this is given up (a caller
-    whose starts lie beside the points it wants)."""
+    whose starts lie beside the points it wants). basin: starts this near each other and stepping
+    less go on as one (default SAME_BASIN of the radius: a caller that cannot tell points apart
+    below a length of its own may merge them sooner). first: grad f and the Hessian at the
+    starts, where the caller has them already."""
     starts = np.asarray(starts, float).reshape(-1, 3)
-    reached = split_rows(
-        lambda s: _newton(c, radius, clip, s, iterations, tolerance, reach), starts, minimum=2000
-    )
+    basin = SAME_BASIN * radius if basin is None else basin
+    if first is None:
+        reached = split_rows(
+            lambda s: _newton(c, radius, clip, s, iterations, tolerance, reach, basin), starts, minimum=2000
+        )
+    else:
+        reached = split_rows(
+            lambda s, g, h: _newton(c, radius, clip, s, iterations, tolerance, reach, basin, (g, h)),
+            starts, *first, minimum=2000,
+        )  # fmt: skip
     return distinct(reached, 1e-6 * radius)
 
 
@@ -112,17 +122,18 @@ def _pseudo_solve(h, g, rcond=1e-12):
 SAME_BASIN = 1e-6  # of the radius: points this near each other, stepping less than this, meet
 
 
-def _newton(c, radius, clip, starts, iterations, tolerance, reach=None):
+def _newton(c, radius, clip, starts, iterations, tolerance, reach, basin, first=None):
     """The points Newton on grad f = 0 converges to where f vanishes too (with repeats); points
     stop moving once their step is below 1e-15 radius, or below 1e-12 and no smaller than half
     the one before (float64's noise about the point: it converges quadratically until then).
-    Starts that have come within SAME_BASIN of each other, stepping less than that, go on as
-    one (Sarti's dodecic at N = 256: 11000 starts converge to its 440 nodes)."""
+    Starts that have come within `basin` of each other, stepping less than that, go on as one
+    (Sarti's dodecic at N = 256: 11000 starts converge to its 440 nodes). first: (grad f,
+    Hessian) at the starts, or None."""
     pts = starts.copy()
     active = np.arange(len(pts))
     previous = np.full(len(pts), np.inf)
-    for _ in range(iterations):
-        _, g, h = value_gradient_hessian(c, pts[active])
+    for n in range(iterations):
+        g, h = first if n == 0 and first is not None else value_gradient_hessian(c, pts[active])[1:]
         with np.errstate(all="ignore"):
             step = _pseudo_solve(h, g)
         step = np.where(np.isfinite(step), step, 0.0)
@@ -138,7 +149,7 @@ def _newton(c, radius, clip, starts, iterations, tolerance, reach=None):
         noise = (size < 1e-12 * radius) & (size >= 0.5 * previous[active])
         previous[active] = size
         going = ~lost & (size > 1e-15 * radius) & ~noise
-        active = _one_per_basin(pts, active[going], size[going], SAME_BASIN * radius)
+        active = _one_per_basin(pts, active[going], size[going], basin)
         if not len(active):
             break
     pts = pts[np.all(np.isfinite(pts), axis=1)]

@@ -305,6 +305,27 @@ def test_normals_are_the_gradient_s_direction_and_the_cap_s_outward_normal():
     assert np.allclose(mesh.normals[mesh.cap], radial, atol=1e-9)
 
 
+@pytest.mark.parametrize("n", [48, 96])
+def test_corners_on_a_double_line_shade_with_their_own_sheet_s_faces(n):
+    """The seed paper's quartic crosses itself along x = +-y, z = 0 (there f = (x^2 - y^2)^2 - ...
+    and grad f = 0): no gradient gives a normal on those lines, and what float64 leaves of it
+    there points anywhere (a third of their corners were more than 60 degrees from their faces,
+    some right round, and the stat read such vertices as 0.5 R off the surface)."""
+    surface = preset_surface("seed_quartic")
+    mesh = bake(surface, n)
+    q = mesh.vertices / surface.radius
+    to_line = np.hypot(q[:, 2], (np.abs(q[:, 0]) - np.abs(q[:, 1])) / np.sqrt(2))
+    p = mesh.vertices[mesh.triangles]
+    face = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+    area = np.linalg.norm(face, axis=1)
+    on_line = (to_line[mesh.triangles] < 1e-6) & (area[:, None] > 0) & ~mesh.cap[:, None]
+    assert on_line.sum() > 100
+    cosine = np.einsum("tcj,tj->tc", mesh.normals, face / np.maximum(area, 1e-300)[:, None])
+    assert np.all(cosine[on_line] > 0.5)
+    assert np.allclose(np.linalg.norm(mesh.normals, axis=2), 1.0, atol=1e-6)
+    assert mesh.stats["max_distance"] < 1e-5 * surface.radius
+
+
 def test_the_hull_test_skips_cells_but_no_crossing():
     surface = preset_surface("barth_sextic")
     exhaustive, pruned = bake(surface, 64, hull=False), bake(surface, 64, hull=True)

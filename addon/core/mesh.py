@@ -9,7 +9,8 @@ Steps (``bake_steps`` yields its progress, so a host can show it and cancel betw
    over (close sheets), their crossings put at f's root on their own lattice edge instead, and
    where a fold is left, its diagonal with a neighbour swapped if that unfolds both (flips.py);
 3. each isolated singular point made a vertex where its sheets meet (nodes.py);
-4. normals from the exact gradient (surface) and the boundary's normal (cap), per corner.
+4. normals from the exact gradient (surface) and the boundary's normal (cap), per corner; where
+   grad f gives none (nodes, singular curves) from the faces of the corner's own sheet (normals.py).
 """
 
 import time
@@ -19,10 +20,11 @@ import numpy as np
 
 from .flips import unfold_by_flips
 from .nodes import find_singular, join
+from .normals import corner_normals, no_tangent_plane
 from .parser import EquationError
 from .polygonize import polygonize_steps, run
 from .polynomial import value_and_gradient
-from .project import UNFOLD_ROUNDS, folded, hold, onto_edges, project_free, row_norm
+from .project import UNFOLD_ROUNDS, folded, hold, onto_edges, project_free
 from .threads import split_rows
 from .volume_map import to_volume
 
@@ -151,14 +153,14 @@ def _unfold(mono, raw, lattice, q, grad):
 
 def _farthest(mono, q, grad, surface_triangles, nodes):
     """Largest |f| / |grad f| (in R) over the vertices of the surface's triangles, nodes and points
-    where grad f vanishes (on a singular line: the Whitney umbrella's axis) aside."""
+    where grad f vanishes (normals.no_tangent_plane: on a singular curve, as the Whitney
+    umbrella's axis, where float64's |f| ~ 1e-16 over |grad f| ~ 1e-13 would read as 0.5 R) aside."""
     on_surface = np.zeros(len(q), bool)
     on_surface[surface_triangles.ravel()] = True
-    on_surface[nodes] = False
+    on_surface &= ~no_tangent_plane(grad, nodes)
     value = split_rows(lambda p: value_and_gradient(mono, p, False)[0], q[on_surface])
-    with np.errstate(divide="ignore", invalid="ignore"):
-        far = np.abs(value) / np.linalg.norm(grad[on_surface], axis=1)
-    return float(np.max(far[np.isfinite(far)], initial=0.0))  # not where grad f = 0 (a singular line)
+    far = np.abs(value) / np.linalg.norm(grad[on_surface], axis=1)
+    return float(np.max(far, initial=0.0))
 
 
 class _Clock:
@@ -197,35 +199,3 @@ def _compact(q, triangles, nodes, grad):
     index = np.cumsum(used) - 1
     q_kept, grad_kept = (np.compress(used, a, axis=0) for a in (q, grad))
     return q_kept, np.take(index, triangles), index[nodes], grad_kept
-
-
-def corner_normals(q, grad, triangles, cap, nodes, clip):
-    """Per corner: grad f / |grad f| on the surface, the boundary's outward normal on the cap,
-    the face's normal at a singular point (the cone's apex has no tangent plane)."""
-    length = row_norm(grad)[:, None]
-    bad_vertex = (length[:, 0] == 0) | ~np.isfinite(length[:, 0])
-    bad_vertex[nodes] = True
-    vertex = (grad / np.where(bad_vertex[:, None], 1.0, length)).astype(np.float32)
-    out = np.take(vertex, triangles, axis=0)  # (T, 3, 3); a take of rows, several times a gather's speed
-    if cap.any():
-        corners = q[triangles[cap]]
-        if clip == "box":
-            # the face's outward axis: the coordinate all three corners hold at +-1
-            held = np.all(np.abs(corners) == 1.0, axis=1)
-            axis = np.argmax(held, axis=1)
-            outward = np.zeros((len(corners), 3))
-            outward[np.arange(len(axis)), axis] = np.sign(corners[np.arange(len(axis)), 0, axis])
-            out[cap] = outward[:, None, :]
-        else:
-            out[cap] = corners / np.linalg.norm(corners, axis=2, keepdims=True)
-    special = np.nonzero(np.take(bad_vertex, triangles).any(axis=1) & ~cap)[0]
-    if len(special):
-        p = q[triangles[special]]
-        face = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
-        with np.errstate(invalid="ignore", divide="ignore"):
-            face = np.nan_to_num(face / np.linalg.norm(face, axis=1, keepdims=True))
-        corner_bad = bad_vertex[triangles[special]]
-        block = out[special]
-        block[corner_bad] = np.repeat(face[:, None, :], 3, axis=1)[corner_bad]
-        out[special] = block
-    return out

@@ -1,0 +1,94 @@
+"""Per-corner normals of the baked mesh: the exact gradient's direction where it has one.
+
+On the surface a corner's normal is grad f / |grad f| at its vertex; on the cap, the volume's
+outward normal. At a singular point (a node's apex) and on a singular curve (a double line, as
+on the cross cap, the Whitney umbrella or the seed paper's quartic) grad f vanishes, and what
+float64 leaves of it there (|grad f| ~ 1e-13 of its size elsewhere) points anywhere: a third of
+those corners were turned more than 60 degrees from their own faces, some right round. There a
+corner takes the faces around its vertex that are within 60 degrees of its own (each sheet
+through the curve, each nappe of a cone, apart), weighted by area: smooth along each sheet,
+creased between them, as Blender's Auto Smooth does.
+"""
+
+import numpy as np
+
+from .project import row_norm
+
+# |grad f| under this share of its median over the surface's vertices: no tangent plane. Such a
+# vertex is within about that share of R of a singular curve, where float64 reads f = 0 over a
+# tube about the curve (f ~ |H| r^2 there), not on either sheet, and grad f ~ H r points across
+# the tube: the seed paper's quartic has vertices 5e-9 R off its double line x = -y, z = 0 whose
+# gradient is along z, between its sheets' normals. A vertex farther off is on one sheet, and
+# its gradient is that sheet's normal.
+NO_TANGENT = 1e-6
+SAME_SHEET = 0.5  # the cosine between a corner's face and a face around its vertex, to share it
+
+
+def no_tangent_plane(grad, nodes):
+    """(V,) bool: the vertices whose gradient gives no normal: the singular points joined
+    (nodes), and where |grad f| is 0 or at float64's noise (on a singular curve). The cap's
+    lattice points are among them (grad f is not computed there) but take the cap's normal."""
+    length = row_norm(grad)
+    computed = length > 0
+    scale = np.median(length[computed]) if computed.any() else 0.0
+    out = (length < NO_TANGENT * scale) | (length == 0) | ~np.isfinite(length)
+    out[nodes] = True
+    return out
+
+
+def corner_normals(q, grad, triangles, cap, nodes, clip):
+    """(T, 3, 3) unit normals per corner (float32): grad f / |grad f| on the surface, the
+    boundary's outward normal on the cap, the faces around the vertex where grad f gives none."""
+    bad_vertex = no_tangent_plane(grad, nodes)
+    length = row_norm(grad)[:, None]
+    vertex = (grad / np.where(bad_vertex[:, None], 1.0, length)).astype(np.float32)
+    out = np.take(vertex, triangles, axis=0)  # (T, 3, 3); a take of rows, several times a gather's speed
+    if cap.any():
+        out[cap] = _cap_normals(q[triangles[cap]], clip)
+    at_bad = np.take(bad_vertex, triangles) & ~cap[:, None]  # (T, 3): corners needing the faces'
+    if at_bad.any():
+        out[at_bad] = _sheet_normals(q, triangles, np.nonzero(at_bad))
+    return out
+
+
+def _cap_normals(corners, clip):
+    """The outward normal at each corner (K, 3, 3) of the cap's triangles (K, 3 corners, 3)."""
+    if clip == "box":  # the face's outward axis: the coordinate all three corners hold at +-1
+        held = np.all(np.abs(corners) == 1.0, axis=1)
+        axis = np.argmax(held, axis=1)
+        outward = np.zeros((len(corners), 3))
+        outward[np.arange(len(axis)), axis] = np.sign(corners[np.arange(len(axis)), 0, axis])
+        return outward[:, None, :]
+    return corners / np.linalg.norm(corners, axis=2, keepdims=True)
+
+
+def _sheet_normals(q, triangles, where):
+    """Unit normals (K, 3) for the corners where = (triangle indices, corner slots): each the
+    area-weighted sum of the faces around its vertex within SAME_SHEET of its own face (all of
+    them where its own has no area, and +z where they add up to nothing: faces with no area)."""
+    t, c = where
+    v = triangles[t, c]
+    order = np.argsort(v, kind="stable")
+    t, v = t[order], v[order]
+    first = np.flatnonzero(np.concatenate([[True], v[1:] != v[:-1]]))
+    count = np.diff(np.append(first, len(v)))
+    group = np.repeat(np.arange(len(first)), count)
+    # every (corner, face around the same vertex) pair: each corner's row repeated once per face
+    # of its group, beside the group's rows in turn
+    size = count[group]
+    rep = np.repeat(np.arange(len(v)), size)
+    partner = first[group[rep]] + np.arange(len(rep)) - np.repeat(np.cumsum(size) - size, size)
+    p = q[triangles[t]]
+    face = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])  # 2 area along the face's normal
+    unit = face / np.maximum(row_norm(face), 1e-300)[:, None]
+    agree = np.einsum("ij,ij->i", unit[rep], unit[partner]) > SAME_SHEET
+    total = np.zeros((len(v), 3))
+    np.add.at(total, rep[agree], face[partner[agree]])
+    alone = row_norm(total) == 0
+    if alone.any():
+        keep = alone[rep]
+        np.add.at(total, rep[keep], face[partner[keep]])
+    total[row_norm(total) == 0] = (0.0, 0.0, 1.0)
+    out = np.empty_like(total)
+    out[order] = total / row_norm(total)[:, None]
+    return out

@@ -310,7 +310,9 @@ def test_corners_on_a_double_line_shade_with_their_own_sheet_s_faces(n):
     """The seed paper's quartic crosses itself along x = +-y, z = 0 (there f = (x^2 - y^2)^2 - ...
     and grad f = 0): no gradient gives a normal on those lines, and what float64 leaves of it
     there points anywhere (a third of their corners were more than 60 degrees from their faces,
-    some right round, and the stat read such vertices as 0.5 R off the surface)."""
+    some right round, and the stat read such vertices as 0.5 R off the surface); within 1e-4 R
+    of them the lattice's faces bridge the sheets, and exact normals turned from them drew dark
+    stars along the lines."""
     surface = preset_surface("seed_quartic")
     mesh = bake(surface, n)
     q = mesh.vertices / surface.radius
@@ -318,7 +320,7 @@ def test_corners_on_a_double_line_shade_with_their_own_sheet_s_faces(n):
     p = mesh.vertices[mesh.triangles]
     face = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
     area = np.linalg.norm(face, axis=1)
-    on_line = (to_line[mesh.triangles] < 1e-6) & (area[:, None] > 0) & ~mesh.cap[:, None]
+    on_line = (to_line[mesh.triangles] < 1e-4) & (area[:, None] > 0) & ~mesh.cap[:, None]
     assert on_line.sum() > 100
     cosine = np.einsum("tcj,tj->tc", mesh.normals, face / np.maximum(area, 1e-300)[:, None])
     assert np.all(cosine[on_line] > 0.5)

@@ -7,7 +7,10 @@ float64 leaves of it there (|grad f| ~ 1e-13 of its size elsewhere) points anywh
 those corners were turned more than 60 degrees from their own faces, some right round. There a
 corner takes the faces around its vertex that are within 60 degrees of its own (each sheet
 through the curve, each nappe of a cone, apart), weighted by area: smooth along each sheet,
-creased between them, as Blender's Auto Smooth does.
+creased between them, as Blender's Auto Smooth does. Near such a point or curve (|grad f|
+under NEAR_SINGULAR of its median) the gradient turns within a triangle's width, and the
+lattice's triangles bridge the sheets: a corner whose exact normal is more than 60 degrees from
+its own face takes its sheet's faces too (the quartic's double lines drew dark stars without).
 """
 
 import numpy as np
@@ -22,6 +25,7 @@ from .project import row_norm
 # its gradient is that sheet's normal.
 NO_TANGENT = 1e-6
 SAME_SHEET = 0.5  # the cosine between a corner's face and a face around its vertex, to share it
+NEAR_SINGULAR = 1e-3  # |grad f| under this share of its median: grad f turns within a triangle
 
 
 def no_tangent_plane(grad, nodes):
@@ -38,17 +42,41 @@ def no_tangent_plane(grad, nodes):
 
 def corner_normals(q, grad, triangles, cap, nodes, clip):
     """(T, 3, 3) unit normals per corner (float32): grad f / |grad f| on the surface, the
-    boundary's outward normal on the cap, the faces around the vertex where grad f gives none."""
+    boundary's outward normal on the cap, the faces around the vertex where grad f gives none
+    or, near a singular point or curve, turns away from the corner's own face (_turned)."""
     bad_vertex = no_tangent_plane(grad, nodes)
     length = row_norm(grad)[:, None]
     vertex = (grad / np.where(bad_vertex[:, None], 1.0, length)).astype(np.float32)
     out = np.take(vertex, triangles, axis=0)  # (T, 3, 3); a take of rows, several times a gather's speed
     if cap.any():
         out[cap] = _cap_normals(q[triangles[cap]], clip)
-    at_bad = np.take(bad_vertex, triangles) & ~cap[:, None]  # (T, 3): corners needing the faces'
-    if at_bad.any():
-        out[at_bad] = _sheet_normals(q, triangles, np.nonzero(at_bad))
+    redo = np.take(bad_vertex, triangles) & ~cap[:, None]  # (T, 3): corners taking the faces'
+    redo |= _turned(q, grad, triangles, cap, out)
+    if redo.any():
+        out[redo] = _sheet_normals(q, triangles, cap, np.nonzero(redo))
     return out
+
+
+def _turned(q, grad, triangles, cap, out):
+    """(T, 3) bool: surface corners whose vertex is near a singular point or curve (|grad f| under
+    NEAR_SINGULAR of its median: grad f turns within a triangle's width there) and whose normal is
+    more than 60 degrees from their own face: the lattice's triangles bridge the sheets there,
+    and shading such a face with its corners' exact normals draws dark stars along the curve."""
+    length = row_norm(grad)
+    scale = np.median(length[length > 0]) if (length > 0).any() else 0.0
+    near = np.take(length < NEAR_SINGULAR * scale, triangles) & ~cap[:, None]
+    turned = np.zeros(triangles.shape, bool)
+    rows = np.nonzero(near.any(axis=1))[0]
+    if len(rows):
+        unit = _unit_faces(q, triangles[rows])
+        turned[rows] = near[rows] & (np.einsum("tcj,tj->tc", out[rows], unit) <= SAME_SHEET)
+    return turned
+
+
+def _unit_faces(q, triangles):
+    p = q[triangles]
+    face = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+    return face / np.maximum(row_norm(face), 1e-300)[:, None]
 
 
 def _cap_normals(corners, clip):
@@ -62,33 +90,36 @@ def _cap_normals(corners, clip):
     return corners / np.linalg.norm(corners, axis=2, keepdims=True)
 
 
-def _sheet_normals(q, triangles, where):
+def _sheet_normals(q, triangles, cap, where):
     """Unit normals (K, 3) for the corners where = (triangle indices, corner slots): each the
-    area-weighted sum of the faces around its vertex within SAME_SHEET of its own face (all of
-    them where its own has no area, and +z where they add up to nothing: faces with no area)."""
+    area-weighted sum of the surface's faces around its vertex within SAME_SHEET of its own face
+    (all of them where its own has no area, and +z where they add up to nothing: faces with no
+    area)."""
     t, c = where
     v = triangles[t, c]
-    order = np.argsort(v, kind="stable")
-    t, v = t[order], v[order]
-    first = np.flatnonzero(np.concatenate([[True], v[1:] != v[:-1]]))
-    count = np.diff(np.append(first, len(v)))
-    group = np.repeat(np.arange(len(first)), count)
-    # every (corner, face around the same vertex) pair: each corner's row repeated once per face
-    # of its group, beside the group's rows in turn
+    listed = np.zeros(len(q), bool)
+    listed[v] = True
+    around_t, around_c = np.nonzero(listed[triangles] & ~cap[:, None])  # every face at those vertices
+    around_v = triangles[around_t, around_c]
+    order = np.argsort(around_v, kind="stable")
+    around_t, around_v = around_t[order], around_v[order]
+    first = np.flatnonzero(np.concatenate([[True], around_v[1:] != around_v[:-1]]))
+    count = np.diff(np.append(first, len(around_v)))
+    group = np.searchsorted(around_v[first], v)  # each corner's vertex among them
+    # every (corner, face around its vertex) pair: each corner once per face of its group
     size = count[group]
     rep = np.repeat(np.arange(len(v)), size)
-    partner = first[group[rep]] + np.arange(len(rep)) - np.repeat(np.cumsum(size) - size, size)
-    p = q[triangles[t]]
-    face = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])  # 2 area along the face's normal
+    partner = np.repeat(first[group], size) + np.arange(len(rep)) - np.repeat(np.cumsum(size) - size, size)
+    p = q[triangles]
+    face = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])  # twice the area, along the normal
     unit = face / np.maximum(row_norm(face), 1e-300)[:, None]
-    agree = np.einsum("ij,ij->i", unit[rep], unit[partner]) > SAME_SHEET
+    mine, theirs = t[rep], around_t[partner]
+    agree = np.einsum("ij,ij->i", unit[mine], unit[theirs]) > SAME_SHEET
     total = np.zeros((len(v), 3))
-    np.add.at(total, rep[agree], face[partner[agree]])
+    np.add.at(total, rep[agree], face[theirs[agree]])
     alone = row_norm(total) == 0
     if alone.any():
         keep = alone[rep]
-        np.add.at(total, rep[keep], face[partner[keep]])
+        np.add.at(total, rep[keep], face[theirs[keep]])
     total[row_norm(total) == 0] = (0.0, 0.0, 1.0)
-    out = np.empty_like(total)
-    out[order] = total / row_norm(total)[:, None]
-    return out
+    return total / row_norm(total)[:, None]

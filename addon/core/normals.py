@@ -1,13 +1,13 @@
 """Per-corner normals of the baked mesh: the exact gradient's direction where it has one.
 
 On the surface a corner's normal is grad f / |grad f| at its vertex; on the cap, the volume's
-outward normal. At a singular point (a node's apex) and on a singular curve (a double line, as
-on the cross cap, the Whitney umbrella or the seed paper's quartic) grad f vanishes, and what
-float64 leaves of it there (|grad f| ~ 1e-13 of its size elsewhere) points anywhere: a third of
-those corners were turned more than 60 degrees from their own faces, some right round. There a
-corner takes the faces around its vertex that are within 60 degrees of its own (each sheet
-through the curve, each nappe of a cone, apart), weighted by area: smooth along each sheet,
-creased between them, as Blender's Auto Smooth does. Near such a point or curve (|grad f|
+outward normal; at a node's apex (a fan of a hundred faces or so), its own face's. On a singular
+curve (a double line, as on the cross cap, the Whitney umbrella or the seed paper's quartic)
+grad f vanishes, and what float64 leaves of it there (|grad f| ~ 1e-13 of its size elsewhere)
+points anywhere: a third of those corners were turned more than 60 degrees from their own
+faces, some right round. There a corner takes the faces around its vertex that are within 60
+degrees of its own (each sheet through the curve apart), weighted by area: smooth along each
+sheet, creased between them, as Blender's Auto Smooth does. Near such a point or curve (|grad f|
 under NEAR_SINGULAR of its median) the gradient turns within a triangle's width, and the
 lattice's triangles bridge the sheets: a corner whose exact normal is more than 60 degrees from
 its own face takes its sheet's faces too (the quartic's double lines drew dark stars without).
@@ -32,9 +32,17 @@ def no_tangent_plane(grad, nodes):
     """(V,) bool: the vertices whose gradient gives no normal: the singular points joined
     (nodes), and where |grad f| is 0 or at float64's noise (on a singular curve). The cap's
     lattice points are among them (grad f is not computed there) but take the cap's normal."""
+    return _no_tangent(*_lengths(grad), nodes)
+
+
+def _lengths(grad):
+    """|grad f| per vertex, and its median over the vertices where it was computed (not 0)."""
     length = row_norm(grad)
     computed = length > 0
-    scale = np.median(length[computed]) if computed.any() else 0.0
+    return length, (np.median(length[computed]) if computed.any() else 0.0)
+
+
+def _no_tangent(length, scale, nodes):
     out = (length < NO_TANGENT * scale) | (length == 0) | ~np.isfinite(length)
     out[nodes] = True
     return out
@@ -44,36 +52,43 @@ def corner_normals(q, grad, triangles, cap, nodes, clip):
     """(T, 3, 3) unit normals per corner (float32): grad f / |grad f| on the surface, the
     boundary's outward normal on the cap, the faces around the vertex where grad f gives none
     or, near a singular point or curve, turns away from the corner's own face (_turned)."""
-    bad_vertex = no_tangent_plane(grad, nodes)
-    length = row_norm(grad)[:, None]
-    vertex = (grad / np.where(bad_vertex[:, None], 1.0, length)).astype(np.float32)
+    length, scale = _lengths(grad)
+    bad_vertex = _no_tangent(length, scale, nodes)
+    vertex = (grad / np.where(bad_vertex, 1.0, length)[:, None]).astype(np.float32)
     out = np.take(vertex, triangles, axis=0)  # (T, 3, 3); a take of rows, several times a gather's speed
     if cap.any():
         out[cap] = _cap_normals(q[triangles[cap]], clip)
-    redo = np.take(bad_vertex, triangles) & ~cap[:, None]  # (T, 3): corners taking the faces'
-    redo |= _turned(q, grad, triangles, cap, out)
+    near_vertex = length < NEAR_SINGULAR * scale  # the bad vertices among them
+    # the surface's triangles at those vertices: every face around each, so the rest is theirs
+    rows = np.nonzero(np.take(near_vertex | bad_vertex, triangles).any(axis=1) & ~cap)[0]
+    if not len(rows):
+        return out
+    sub = triangles[rows]
+    unit = _unit_faces(q, sub)
+    block = out[rows]
+    apex = np.zeros(len(q), bool)
+    apex[nodes] = True
+    # a node's corners: their own face's (a fan of a hundred faces or so), where it has an area
+    apex = np.take(apex, sub) & np.any(unit != 0, axis=1)[:, None]
+    redo = (np.take(bad_vertex, sub) | _turned(block, unit, np.take(near_vertex, sub))) & ~apex
+    block[apex] = np.broadcast_to(unit[:, None, :], block.shape)[apex]
     if redo.any():
-        out[redo] = _sheet_normals(q, triangles, cap, np.nonzero(redo))
+        block[redo] = _sheet_normals(q, sub, unit, np.nonzero(redo))
+    out[rows] = block
     return out
 
 
-def _turned(q, grad, triangles, cap, out):
-    """(T, 3) bool: surface corners whose vertex is near a singular point or curve (|grad f| under
-    NEAR_SINGULAR of its median: grad f turns within a triangle's width there) and whose normal is
-    more than 60 degrees from their own face: the lattice's triangles bridge the sheets there,
-    and shading such a face with its corners' exact normals draws dark stars along the curve."""
-    length = row_norm(grad)
-    scale = np.median(length[length > 0]) if (length > 0).any() else 0.0
-    near = np.take(length < NEAR_SINGULAR * scale, triangles) & ~cap[:, None]
-    turned = np.zeros(triangles.shape, bool)
-    rows = np.nonzero(near.any(axis=1))[0]
-    if len(rows):
-        unit = _unit_faces(q, triangles[rows])
-        turned[rows] = near[rows] & (np.einsum("tcj,tj->tc", out[rows], unit) <= SAME_SHEET)
-    return turned
+def _turned(normals, unit, near):
+    """(K, 3) bool: corners (their normals (K, 3, 3), their faces' unit normals (K, 3)) whose
+    vertex is near a singular point or curve (near: |grad f| under NEAR_SINGULAR of its median,
+    where grad f turns within a triangle's width) and whose normal is more than 60 degrees from
+    their own face: the lattice's triangles bridge the sheets there, and shading such a face
+    with its corners' exact normals draws dark stars."""
+    return near & (np.einsum("tcj,tj->tc", normals, unit) <= SAME_SHEET)
 
 
 def _unit_faces(q, triangles):
+    """The triangles' unit normals (zero where they have no area)."""
     p = q[triangles]
     face = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
     return face / np.maximum(row_norm(face), 1e-300)[:, None]
@@ -90,16 +105,17 @@ def _cap_normals(corners, clip):
     return corners / np.linalg.norm(corners, axis=2, keepdims=True)
 
 
-def _sheet_normals(q, triangles, cap, where):
-    """Unit normals (K, 3) for the corners where = (triangle indices, corner slots): each the
-    area-weighted sum of the surface's faces around its vertex within SAME_SHEET of its own face
+def _sheet_normals(q, triangles, unit, where):
+    """Unit normals (K, 3) for the corners where = (triangle indices, corner slots) of the
+    triangles (which hold every face around those corners' vertices; unit: their unit normals):
+    each the area-weighted sum of the faces around its vertex within SAME_SHEET of its own face
     (all of them where its own has no area, and +z where they add up to nothing: faces with no
     area)."""
     t, c = where
     v = triangles[t, c]
     listed = np.zeros(len(q), bool)
     listed[v] = True
-    around_t, around_c = np.nonzero(listed[triangles] & ~cap[:, None])  # every face at those vertices
+    around_t, around_c = np.nonzero(np.take(listed, triangles))
     around_v = triangles[around_t, around_c]
     order = np.argsort(around_v, kind="stable")
     around_t, around_v = around_t[order], around_v[order]
@@ -110,16 +126,15 @@ def _sheet_normals(q, triangles, cap, where):
     size = count[group]
     rep = np.repeat(np.arange(len(v)), size)
     partner = np.repeat(first[group], size) + np.arange(len(rep)) - np.repeat(np.cumsum(size) - size, size)
-    p = q[triangles]
-    face = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])  # twice the area, along the normal
-    unit = face / np.maximum(row_norm(face), 1e-300)[:, None]
     mine, theirs = t[rep], around_t[partner]
+    p = q[triangles[theirs]]
+    face = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])  # twice the area, along the normal
     agree = np.einsum("ij,ij->i", unit[mine], unit[theirs]) > SAME_SHEET
     total = np.zeros((len(v), 3))
-    np.add.at(total, rep[agree], face[theirs[agree]])
+    np.add.at(total, rep[agree], face[agree])
     alone = row_norm(total) == 0
     if alone.any():
         keep = alone[rep]
-        np.add.at(total, rep[keep], face[theirs[keep]])
+        np.add.at(total, rep[keep], face[keep])
     total[row_norm(total) == 0] = (0.0, 0.0, 1.0)
     return total / row_norm(total)[:, None]

@@ -358,7 +358,8 @@ def cmd_bake(args):
     except OSError as exc:
         raise BadInput(f"--out {args.out}: {exc}") from None
     if args.stats:
-        Path(args.stats).write_text(json.dumps(mesh.stats, indent=2) + "\n")
+        stats = mesh.stats | {"max_distance": core_mesh.max_distance(surface, mesh)}
+        Path(args.stats).write_text(json.dumps(stats, indent=2) + "\n")
     return 0
 
 

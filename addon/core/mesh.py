@@ -85,12 +85,11 @@ def bake_steps(surface, resolution, solid=False, hull=True):
     triangles, cap = _drop_degenerate(triangles, cap)
     q, triangles, nodes, grad = _compact(q, triangles, nodes, grad)
     normals = corner_normals(q, grad, triangles, cap, nodes, clip)
-    farthest = _farthest(mono, q, grad, triangles[~cap], nodes)
     clock("normals")
     stats.update(
         resolution=n, solid=bool(solid), hull=bool(hull), vertices=int(len(q)), faces=int(len(triangles)),
         singular_points_found=int(len(points)), singular_points_joined=int(len(nodes)),
-        singular_points_left=int(skipped), flips=int(flips), max_distance=farthest * surface.radius,
+        singular_points_left=int(skipped), flips=int(flips),
         seconds=clock.total(), seconds_by_step=clock.seconds,
     )  # fmt: skip
     yield 1.0
@@ -151,16 +150,20 @@ def _unfold(mono, raw, lattice, q, grad):
     return np.nonzero(bad)[0]
 
 
-def _farthest(mono, q, grad, surface_triangles, nodes):
-    """Largest |f| / |grad f| (in R) over the vertices of the surface's triangles, nodes and points
-    where grad f vanishes (normals.no_tangent_plane: on a singular curve, as the Whitney
-    umbrella's axis, where float64's |f| ~ 1e-16 over |grad f| ~ 1e-13 would read as 0.5 R) aside."""
-    on_surface = np.zeros(len(q), bool)
-    on_surface[surface_triangles.ravel()] = True
-    on_surface &= ~no_tangent_plane(grad, nodes)
-    value = split_rows(lambda p: value_and_gradient(mono, p, False)[0], q[on_surface])
-    far = np.abs(value) / np.linalg.norm(grad[on_surface], axis=1)
-    return float(np.max(far, initial=0.0))
+def max_distance(surface, mesh):
+    """Largest |f| / |grad f| (world units) over the vertices of the surface's triangles, nodes
+    and points where grad f vanishes (normals.no_tangent_plane: on a singular curve, as the
+    Whitney umbrella's axis, where float64's |f| ~ 1e-16 over |grad f| ~ 1e-13 would read as
+    0.5 R) aside. Not part of the bake (it evaluates f and grad f at every vertex again): the
+    command line's --stats asks for it."""
+    mono, r = surface.normalized_monomials(), surface.radius
+    on_surface = np.zeros(len(mesh.vertices), bool)
+    on_surface[mesh.triangles[~mesh.cap].ravel()] = True
+    rows = np.nonzero(on_surface)[0]
+    value, grad = split_rows(lambda p: value_and_gradient(mono, p), mesh.vertices[rows] / r)
+    nodes = np.searchsorted(rows, mesh.nodes[np.isin(mesh.nodes, rows)])
+    keep = ~no_tangent_plane(grad, nodes)
+    return float(np.max(np.abs(value[keep]) / np.linalg.norm(grad[keep], axis=1), initial=0.0)) * r
 
 
 class _Clock:

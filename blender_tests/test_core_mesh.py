@@ -325,9 +325,10 @@ def test_corners_on_a_double_line_shade_with_their_own_sheet_s_faces(n):
     cosine = np.einsum("tcj,tj->tc", mesh.normals, face / np.maximum(area, 1e-300)[:, None])
     assert np.all(cosine[on_line] > 0.5)
     assert np.allclose(np.linalg.norm(mesh.normals, axis=2), 1.0, atol=1e-6)
-    # beside the lines Newton along grad f converges only linearly (f ~ (x^2 - y^2)^2 in the plane
-    # z = 0): a few vertices stop ~1e-5 R off; the lines' own read 0.5 R when they were counted
-    assert max_distance(surface, mesh) < 1e-4 * surface.radius
+    # beside the lines f has a double root along grad f (f = (x^2 - y^2)^2 in the plane z = 0),
+    # where Newton only halves the distance: twelve passes left vertices 1e-5 R off; the lines'
+    # own read 0.5 R when they were counted
+    assert max_distance(surface, mesh) < 1e-12 * surface.radius
 
 
 def test_the_hull_test_skips_cells_but_no_crossing():

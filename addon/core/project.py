@@ -43,6 +43,7 @@ def _newton_step(f, g):
 
 
 CHORD_STEP = 1e-6  # a Newton step below this (in R) is followed by a chord step (project_free)
+HALVING = 0.1  # steps within this of half the one before, twice running: a double root
 
 
 def project_free(mono, q, limit):
@@ -59,6 +60,12 @@ def project_free(mono, q, limit):
     it is one step: the next, if any, is Newton's again. Sarti's 3e-4, 1e-6, 3e-11 becomes two
     Newton steps and a chord step, with the same result to 1e-16.
 
+    Two steps running each about half the one before (within HALVING) say f has a double root
+    along grad f, f ~ c t^2 (beside a double line, as the seed paper's quartic's x = y, z = 0,
+    where f = (x^2 - y^2)^2 in the plane z = 0): Newton only halves t there, and twelve passes
+    left such vertices 1e-5 R off, so that step is taken twice (Schroeder's step for a root of
+    multiplicity 2), and the prediction starts again.
+
     Only the vertices still moving are evaluated (kept packed, written back as they stop).
     Returns the points and grad f from the last evaluation of it, at most two steps away (the
     second below CHORD_STEP^2 K)."""
@@ -67,6 +74,7 @@ def project_free(mono, q, limit):
     active = np.arange(len(q))
     pts = q.copy()
     previous = np.full(len(q), np.inf)
+    halved = np.zeros(len(q), bool)  # the last step was about half the one before
     chord = np.zeros(len(q), bool)  # none in the first pass, which sets g
     for _ in range(ITERATIONS):
         if not chord.any():
@@ -77,16 +85,20 @@ def project_free(mono, q, limit):
             f[full], g[full] = value_and_gradient(mono, np.take(pts, full, axis=0))
             f[chord] = value_and_gradient(mono, np.compress(chord, pts, axis=0), False)[0]
         step = _limited(_newton_step(f, g), limit)
-        pts -= step
         size = row_norm(step)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            rate = np.where(chord, size / previous, (size / previous) ** 2)
-            predicted = np.where(np.isfinite(previous), size * rate, np.inf)
+            ratio = size / previous
+            half = ~chord & (np.abs(ratio - 0.5) < HALVING)
+            double = half & halved  # a double root along grad f: Newton's step times 2 reaches it
+            rate = np.where(chord, ratio, ratio**2)
+            predicted = np.where(np.isfinite(previous) & ~double, size * rate, np.inf)
+        pts -= np.where(double[:, None], 2.0 * step, step)
         moving = (size > CONVERGED) & ~(predicted < CONVERGED)
         stopped = np.flatnonzero(~moving)  # written back as they stop
         q[active[stopped]], grad[active[stopped]] = np.take(pts, stopped, axis=0), np.take(g, stopped, axis=0)
-        chord = (~chord & (size < CHORD_STEP))[moving]
-        active, previous = active[moving], size[moving]
+        chord = (~chord & (size < CHORD_STEP) & ~double)[moving]
+        halved = (half & ~double)[moving]
+        active, previous = active[moving], np.where(double, np.inf, size)[moving]
         pts, g = np.compress(moving, pts, axis=0), np.compress(moving, g, axis=0)
         if not len(active):
             break

@@ -20,9 +20,9 @@ from .project import row_norm
 # |grad f| under this share of its median over the surface's vertices: no tangent plane. Such a
 # vertex is within about that share of R of a singular curve, where float64 reads f = 0 over a
 # tube about the curve (f ~ |H| r^2 there), not on either sheet, and grad f ~ H r points across
-# the tube: the seed paper's quartic has vertices 5e-9 R off its double line x = -y, z = 0 whose
-# gradient is along z, between its sheets' normals. A vertex farther off is on one sheet, and
-# its gradient is that sheet's normal.
+# the tube: the seed paper's quartic had vertices 5e-9 R off its double line x = -y, z = 0 whose
+# gradient was along z, between its sheets' normals (before the projection's double-root
+# step). A vertex farther off is on one sheet, and its gradient is that sheet's normal.
 NO_TANGENT = 1e-6
 SAME_SHEET = 0.5  # the cosine between a corner's face and a face around its vertex, to share it
 NEAR_SINGULAR = 1e-3  # |grad f| under this share of its median: grad f turns within a triangle

@@ -164,9 +164,11 @@ def _ranges(lo, count):
 
 
 def _incidence(triangles, count):
+    """Each vertex's triangles, tri_of[starts[v]:starts[v + 1]] (in the triangles' order), of
+    count vertices."""
     corners = triangles.ravel()
     order = np.argsort(corners, kind="stable")
-    starts = np.searchsorted(corners[order], np.arange(count + 1))
+    starts = np.concatenate([[0], np.cumsum(np.bincount(corners, minlength=count))])
     return order // 3, starts
 
 
@@ -232,9 +234,10 @@ class _Around:
 
 def _around(q, triangles, cap, points, reach, border):
     """The _Around of the triangles within reach of the points (the cuts' candidates)."""
-    nearby = np.nonzero(_near_any(q, points, reach)[triangles].any(axis=1))[0]
-    tri_of, starts = _incidence(triangles[nearby], len(q))
-    grid = _VertexGrid(q, reach, np.unique(triangles[nearby]))
+    nearby = np.flatnonzero(np.take(_near_any(q, points, reach), triangles).any(axis=1))
+    corners = triangles[nearby]
+    tri_of, starts = _incidence(corners, len(q))
+    grid = _VertexGrid(q, reach, np.flatnonzero(np.diff(starts)))  # the vertices of those triangles
     return _Around(q, triangles, cap, grid, nearby[tri_of], starts, border)
 
 

@@ -20,6 +20,7 @@ from .loops import closed_loops
 from .project import distance
 from .singular import distinct, refine, value_gradient_hessian
 from .symmetric3 import eigh
+from .threads import split_rows
 
 SEED_CELL = 1 / 48  # one seed per box of this side (in R), whatever the resolution
 # f and grad f below this share of their terms' sizes: a node, also where a parameter is a
@@ -55,7 +56,8 @@ def find_singular(mono, q, grad, clip, cell):
     order = np.argsort(np.einsum("ij,ij->i", grad, grad))  # least |grad f| first
     _, first = np.unique(_box_keys(q[order], side), return_index=True)  # each box's first
     seeds = q[order[first]]
-    _, g, h = value_gradient_hessian(mono, seeds)  # Newton's first step's, and _axis_starts'
+    # grad f and the Hessian at the seeds: Newton's first step's, and _axis_starts'
+    g, h = split_rows(lambda p: value_gradient_hessian(mono, p)[1:], seeds, minimum=2000)
     basin = BASIN_CELLS * cell
     # A node's seeds lie in its box or the next: one that leaves for farther is given up.
     found = refine(mono, 1.0, clip, seeds, 30, NEAR_SINGULAR, reach=3 * side, basin=basin, first=(g, h))

@@ -360,6 +360,12 @@ def cmd_bake(args):
     if args.stats:
         stats = mesh.stats | {"max_distance": core_mesh.max_distance(surface, mesh)}
         Path(args.stats).write_text(json.dumps(stats, indent=2) + "\n")
+    s = mesh.stats
+    print(
+        f"wrote {args.out} ({s['vertices']} vertices, {s['faces']} triangles, "
+        f"{'solid' if s['solid'] else 'open'}, N = {s['resolution']}; {s['singular_points_joined']} of "
+        f"{s['singular_points_found']} singular points made vertices); baked in {s['seconds']:.2f} s"
+    )
     return 0
 
 

@@ -183,6 +183,11 @@ def test_bake_writes_a_binary_stl_with_the_stats_it_reports(tmp_path):
     assert run.returncode == 0, run.stderr
     data = json.loads(stats.read_text())
     assert {"vertices", "faces", "seconds"} <= set(data) and data["solid"] is True
+    # one line of its own, Blender's exporter's "Info:" and timers kept out
+    assert run.stdout.splitlines() == [
+        f"wrote {out} ({data['vertices']} vertices, {data['faces']} triangles, solid, N = 40; "
+        f"16 of 16 singular points made vertices); baked in {data['seconds']:.2f} s"
+    ]
     raw = out.read_bytes()
     faces = int.from_bytes(raw[80:84], "little")  # binary STL: 80-byte header, count, 50 bytes a face
     assert faces == data["faces"] and len(raw) == 84 + 50 * faces

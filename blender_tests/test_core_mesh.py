@@ -331,6 +331,20 @@ def test_corners_on_a_double_line_shade_with_their_own_sheet_s_faces(n):
     assert max_distance(surface, mesh) < 1e-12 * surface.radius
 
 
+def test_ten_concentric_spheres_have_no_singular_point_and_each_stays_a_closed_sphere():
+    """Degree 20, f = prod(r^2 - r_k^2): smooth, its sheets 0.05 R apart, and its terms up to a
+    million times f, so a tolerance on f relative to them took critical points between the
+    sheets for nodes (2400 found at N = 48, one joined, pinching a sphere)."""
+    radii = 0.3 + 0.05 * np.arange(10)
+    surface = Surface("*".join(f"(x^2+y^2+z^2-{r * r:.4f})" for r in radii), {}, 1.0, "sphere")
+    mesh = bake(surface, 48)
+    assert mesh.stats["singular_points_found"] == 0 and len(mesh.nodes) == 0
+    r = np.linalg.norm(mesh.vertices, axis=1)
+    assert np.max(np.min(np.abs(r[:, None] - np.sqrt(np.round(radii**2, 4))[None]), axis=1)) < 1e-9
+    assert np.all(edge_counts(mesh.triangles)[1] == 2)  # every sphere closed, none pinched
+    assert len(np.unique(np.round(r, 6))) == len(radii)
+
+
 def test_the_hull_test_skips_cells_but_no_crossing():
     surface = preset_surface("barth_sextic")
     exhaustive, pruned = bake(surface, 64, hull=False), bake(surface, 64, hull=True)

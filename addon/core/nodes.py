@@ -18,7 +18,7 @@ import numpy as np
 
 from .loops import closed_loops
 from .project import distance
-from .singular import distinct, refine, value_gradient_hessian
+from .singular import distinct, pseudo_solve, refine, value_gradient_hessian
 from .symmetric3 import eigh
 from .threads import split_rows
 
@@ -27,6 +27,7 @@ SEED_CELL = 1 / 48  # one seed per box of this side (in R), whatever the resolut
 # float32 (Blender's properties) away from the record value and the node has opened into a neck
 # of width ~sqrt(1e-8) R, far below any lattice cell.
 NEAR_SINGULAR = 1e-6
+CRITICAL_CELLS, NECK_CELLS, ROUNDING = 0.01, 0.25, 1e-12  # _on_the_surface
 RIM_CELLS = 3.0  # r in lattice cells
 APART_SHARE = 0.4  # of the distance to the nearest other point (_rim_radius)
 WIDE_RIM_CELLS, WIDE_SHARE = 4.0, 0.6  # the last try's radius
@@ -61,13 +62,35 @@ def find_singular(mono, q, grad, clip, cell):
     basin = BASIN_CELLS * cell
     # A node's seeds lie in its box or the next: one that leaves for farther is given up.
     found = refine(mono, 1.0, clip, seeds, 30, NEAR_SINGULAR, reach=3 * side, basin=basin, first=(g, h))
+    found = found[_on_the_surface(mono, found, cell)]
     starts = _axis_starts(seeds, g, h, found, side, cell)
     if not len(starts):
         return found
     more = refine(mono, 1.0, clip, starts, AXIS_ITERATIONS, NEAR_SINGULAR, reach=side, basin=basin)
+    more = more[_on_the_surface(mono, more, cell)]
     if len(found) and len(more):  # a degenerate point (a cusp) converges linearly: the same, less near
         more = more[_nearest_distance(more, found) > SAME_POINT_CELLS * cell]
     return distinct(np.concatenate([found, more]), 1e-6)
+
+
+def _on_the_surface(mono, points, cell):
+    """(M,) bool: the points Newton reached that are critical points of f (its next step under
+    CRITICAL_CELLS) on f = 0 as far as the lattice can tell. NEAR_SINGULAR compares f and grad f
+    with the size of f's terms, and where those cancel (twelve concentric spheres 0.05 R apart:
+    f = prod(r^2 - r_k^2), its terms a million times f) it took points between the sheets too:
+    3000 at N = 48, each cut and judged (10 s), one joined, pinching a sphere. Near a critical
+    point f ~ f(c) + (p - c)^T H (p - c) / 2, so f = 0 is no nearer than sqrt(2 |f(c)| / |H|): a
+    node, or one opened by a rounded parameter into a neck ~1e-4 R wide, has that far below a
+    cell; those between the spheres half their spacing. A point where f vanishes to float64's
+    rounding passes whatever its Hessian (the Steiner surface's triple point, where H = 0)."""
+    if not len(points):
+        return np.zeros(0, bool)
+    f, g, h = value_gradient_hessian(mono, points)
+    size = value_gradient_hessian(np.abs(mono), np.abs(points))[0]  # sum of |terms|
+    with np.errstate(divide="ignore", invalid="ignore"):
+        critical = np.linalg.norm(pseudo_solve(h, g), axis=1) <= CRITICAL_CELLS * cell
+        neck = np.sqrt(2.0 * np.abs(f) / np.linalg.norm(h, axis=(1, 2)))
+    return critical & ((neck <= NECK_CELLS * cell) | (np.abs(f) <= ROUNDING * size))
 
 
 def _seed_side(cell):

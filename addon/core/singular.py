@@ -109,7 +109,7 @@ def refine(c, radius, clip, starts, iterations=60, tolerance=1e-9, reach=None, b
     return distinct(reached, 1e-6 * radius)
 
 
-def _pseudo_solve(h, g, rcond=1e-12):
+def pseudo_solve(h, g, rcond=1e-12):
     """pinv(h) g for symmetric h (n, 3, 3), by its eigen-decomposition (a rank-deficient h, along
     a line of singular points, steps within its range)."""
     w, v = eigh(h)
@@ -135,7 +135,7 @@ def _newton(c, radius, clip, starts, iterations, tolerance, reach, basin, first=
     for n in range(iterations):
         g, h = first if n == 0 and first is not None else value_gradient_hessian(c, pts[active])[1:]
         with np.errstate(all="ignore"):
-            step = _pseudo_solve(h, g)
+            step = pseudo_solve(h, g)
         step = np.where(np.isfinite(step), step, 0.0)
         limit = 0.25 * radius
         size = np.linalg.norm(step, axis=1)

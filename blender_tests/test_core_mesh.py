@@ -345,6 +345,17 @@ def test_ten_concentric_spheres_have_no_singular_point_and_each_stays_a_closed_s
     assert len(np.unique(np.round(r, 6))) == len(radii)
 
 
+def test_two_spheres_closer_than_a_cell_are_not_pinched_together():
+    """r = 0.5 and 0.5001: between them a whole sphere of critical points where f = -2.5e-9,
+    within a neck of 0, which the lattice (cells of 0.03 R) cannot tell from nodes: 840 were
+    found and 138 joined, each a vertex pinching the pair."""
+    surface = Surface("(x^2+y^2+z^2-0.25)*(x^2+y^2+z^2-0.2501)", {}, 1.0, "sphere")
+    mesh = bake(surface, 64)
+    assert mesh.stats["singular_points_found"] == 0 and len(mesh.nodes) == 0
+    r = np.linalg.norm(mesh.vertices, axis=1)
+    assert np.all((np.abs(r - 0.5) < 1e-9) | (np.abs(r - np.sqrt(0.2501)) < 1e-9))
+
+
 def test_the_hull_test_skips_cells_but_no_crossing():
     surface = preset_surface("barth_sextic")
     exhaustive, pruned = bake(surface, 64, hull=False), bake(surface, 64, hull=True)

@@ -64,13 +64,14 @@ def find_singular(mono, q, grad, clip, cell):
     found = refine(mono, 1.0, clip, seeds, 30, NEAR_SINGULAR, reach=3 * side, basin=basin, first=(g, h))
     found = found[_on_the_surface(mono, found, cell)]
     starts = _axis_starts(seeds, g, h, found, side, cell)
-    if not len(starts):
-        return found
-    more = refine(mono, 1.0, clip, starts, AXIS_ITERATIONS, NEAR_SINGULAR, reach=side, basin=basin)
-    more = more[_on_the_surface(mono, more, cell)]
-    if len(found) and len(more):  # a degenerate point (a cusp) converges linearly: the same, less near
-        more = more[_nearest_distance(more, found) > SAME_POINT_CELLS * cell]
-    return distinct(np.concatenate([found, more]), 1e-6)
+    points = found
+    if len(starts):
+        more = refine(mono, 1.0, clip, starts, AXIS_ITERATIONS, NEAR_SINGULAR, reach=side, basin=basin)
+        more = more[_on_the_surface(mono, more, cell)]
+        if len(found) and len(more):  # a degenerate point (a cusp) converges linearly: the same, less near
+            more = more[_nearest_distance(more, found) > SAME_POINT_CELLS * cell]
+        points = distinct(np.concatenate([found, more]), 1e-6)
+    return points
 
 
 def _on_the_surface(mono, points, cell):
@@ -81,16 +82,21 @@ def _on_the_surface(mono, points, cell):
     3000 at N = 48, each cut and judged (10 s), one joined, pinching a sphere. Near a critical
     point f ~ f(c) + (p - c)^T H (p - c) / 2, so f = 0 is no nearer than sqrt(2 |f(c)| / |H|): a
     node, or one opened by a rounded parameter into a neck ~1e-4 R wide, has that far below a
-    cell; those between the spheres half their spacing. A point where f vanishes to float64's
-    rounding passes whatever its Hessian (the Steiner surface's triple point, where H = 0)."""
+    cell; those between the spheres half their spacing. Where the Hessian is null on a plane the
+    neck says nothing: two spheres 1e-4 R apart have a sphere of such critical points between
+    them (840 found at N = 64, 138 joined, each pinching the pair), so there f itself must
+    vanish to float64's rounding, as it does at any point of the surface where grad f vanishes
+    (a pinch point; two double lines crossing; the Steiner surface's triple point, H = 0)."""
     if not len(points):
         return np.zeros(0, bool)
     f, g, h = value_gradient_hessian(mono, points)
     size = value_gradient_hessian(np.abs(mono), np.abs(points))[0]  # sum of |terms|
+    w = np.abs(eigh(h)[0])
+    flat = np.sum(w <= DEGENERATE * w.max(axis=1, keepdims=True), axis=1) >= 2
     with np.errstate(divide="ignore", invalid="ignore"):
         critical = np.linalg.norm(pseudo_solve(h, g), axis=1) <= CRITICAL_CELLS * cell
         neck = np.sqrt(2.0 * np.abs(f) / np.linalg.norm(h, axis=(1, 2)))
-    return critical & ((neck <= NECK_CELLS * cell) | (np.abs(f) <= ROUNDING * size))
+    return critical & (((neck <= NECK_CELLS * cell) & ~flat) | (np.abs(f) <= ROUNDING * size))
 
 
 def _seed_side(cell):

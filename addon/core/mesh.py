@@ -71,7 +71,11 @@ def bake_steps(surface, resolution, solid=False, hull=True):
     raw, lattice, stats = yield from _scaled(polygonize_steps(mono, n, clip, solid, hull), 0.0, 0.6)
     clock("polygonize")
     if not len(raw.triangles):
-        raise EquationError("the surface does not meet the view volume: there is nothing to mesh")
+        raise EquationError(
+            "the surface does not meet the view volume, or is thinner there than the lattice's cells "
+            f"(2R/N = {2 * surface.radius / n:.3g}: a curve, a point, or sheets closer than that): f has "
+            "one sign at every lattice point, and there is nothing to mesh"
+        )
     q, grad, moving = yield from _scaled(_project_crossings(mono, raw, clip, cell), 0.6, 0.85)
     still_folded = _unfold(mono, raw, lattice, q, grad)
     triangles, flips = unfold_by_flips(q, grad, raw.triangles, raw.cap, still_folded)

@@ -16,9 +16,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .incidence import incidence, ranges
 from .loops import closed_loops
 from .project import distance
-from .singular import distinct, pseudo_solve, refine, value_gradient_hessian
+from .singular import distinct, pseudo_solve, refine, term_size, value_gradient_hessian
 from .symmetric3 import eigh
 from .threads import split_rows
 
@@ -90,7 +91,7 @@ def _on_the_surface(mono, points, cell):
     if not len(points):
         return np.zeros(0, bool)
     f, g, h = value_gradient_hessian(mono, points)
-    size = value_gradient_hessian(np.abs(mono), np.abs(points))[0]  # sum of |terms|
+    size = term_size(mono, points)
     w = np.abs(eigh(h)[0])
     flat = np.sum(w <= DEGENERATE * w.max(axis=1, keepdims=True), axis=1) >= 2
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -185,22 +186,8 @@ class _VertexGrid:
         """Indices of the vertices within radius (<= r) of p."""
         keys = _cell_keys(np.floor(p / self.r).astype(np.int64) + NEIGHBOURS)
         lo, hi = np.searchsorted(self.sorted, keys), np.searchsorted(self.sorted, keys, side="right")
-        idx = self.order[_ranges(lo, hi - lo)]
+        idx = self.order[ranges(lo, hi - lo)]
         return idx[np.sum((self.q[idx] - p) ** 2, axis=1) <= radius**2]
-
-
-def _ranges(lo, count):
-    """The indices lo[0] .. lo[0] + count[0] - 1, lo[1] .., concatenated."""
-    return np.repeat(lo - np.cumsum(count) + count, count) + np.arange(count.sum())
-
-
-def _incidence(triangles, count):
-    """Each vertex's triangles, tri_of[starts[v]:starts[v + 1]] (in the triangles' order), of
-    count vertices."""
-    corners = triangles.ravel()
-    order = np.argsort(corners, kind="stable")
-    starts = np.concatenate([[0], np.cumsum(np.bincount(corners, minlength=count))])
-    return order // 3, starts
 
 
 def _edges(tris):
@@ -260,14 +247,14 @@ class _Around:
         """The triangles around the vertices."""
         verts = np.asarray(verts, int)
         lo = self.starts[verts]
-        return _sorted_unique(self.tri_of[_ranges(lo, self.starts[verts + 1] - lo)])
+        return _sorted_unique(self.tri_of[ranges(lo, self.starts[verts + 1] - lo)])
 
 
 def _around(q, triangles, cap, points, reach, border):
     """The _Around of the triangles within reach of the points (the cuts' candidates)."""
     nearby = np.flatnonzero(np.take(_near_any(q, points, reach), triangles).any(axis=1))
     corners = triangles[nearby]
-    tri_of, starts = _incidence(corners, len(q))
+    tri_of, starts = incidence(corners, len(q))
     grid = _VertexGrid(q, reach, np.flatnonzero(np.diff(starts)))  # the vertices of those triangles
     return _Around(q, triangles, cap, grid, nearby[tri_of], starts, border)
 

@@ -15,6 +15,7 @@ its own face takes its sheet's faces too (the quartic's double lines drew dark s
 
 import numpy as np
 
+from .incidence import incidence, ranges
 from .project import row_norm
 
 # |grad f| under this share of its median over the surface's vertices: no tangent plane. Such a
@@ -64,7 +65,7 @@ def corner_normals(q, grad, triangles, cap, nodes, clip):
     if not len(rows):
         return out
     sub = triangles[rows]
-    unit = _unit_faces(q, sub)
+    face, unit = _faces(q, sub)
     block = out[rows]
     apex = np.zeros(len(q), bool)
     apex[nodes] = True
@@ -73,7 +74,7 @@ def corner_normals(q, grad, triangles, cap, nodes, clip):
     redo = (np.take(bad_vertex, sub) | _turned(block, unit, np.take(near_vertex, sub))) & ~apex
     block[apex] = np.broadcast_to(unit[:, None, :], block.shape)[apex]
     if redo.any():
-        block[redo] = _sheet_normals(q, sub, unit, np.nonzero(redo))
+        block[redo] = _sheet_normals(len(q), sub, face, unit, np.nonzero(redo))
     out[rows] = block
     return out
 
@@ -87,11 +88,12 @@ def _turned(normals, unit, near):
     return near & (np.einsum("tcj,tj->tc", normals, unit) <= SAME_SHEET)
 
 
-def _unit_faces(q, triangles):
-    """The triangles' unit normals (zero where they have no area)."""
+def _faces(q, triangles):
+    """The triangles' normals scaled by twice their areas, and their unit normals (zero where they
+    have no area)."""
     p = q[triangles]
     face = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
-    return face / np.maximum(row_norm(face), 1e-300)[:, None]
+    return face, face / np.maximum(row_norm(face), 1e-300)[:, None]
 
 
 def _cap_normals(corners, clip):
@@ -105,36 +107,24 @@ def _cap_normals(corners, clip):
     return corners / np.linalg.norm(corners, axis=2, keepdims=True)
 
 
-def _sheet_normals(q, triangles, unit, where):
+def _sheet_normals(count, triangles, face, unit, where):
     """Unit normals (K, 3) for the corners where = (triangle indices, corner slots) of the
-    triangles (which hold every face around those corners' vertices; unit: their unit normals):
-    each the area-weighted sum of the faces around its vertex within SAME_SHEET of its own face
-    (all of them where its own has no area, and +z where they add up to nothing: faces with no
-    area)."""
+    triangles (which hold every face around those corners' vertices, of count vertices; face and
+    unit: their normals by twice their areas, and unit): each the area-weighted sum of the faces
+    around its vertex within SAME_SHEET of its own face (all of them where its own has no area,
+    and +z where they add up to nothing: faces with no area)."""
     t, c = where
+    tri_of, starts = incidence(triangles, count)
     v = triangles[t, c]
-    listed = np.zeros(len(q), bool)
-    listed[v] = True
-    around_t, around_c = np.nonzero(np.take(listed, triangles))
-    around_v = triangles[around_t, around_c]
-    order = np.argsort(around_v, kind="stable")
-    around_t, around_v = around_t[order], around_v[order]
-    first = np.flatnonzero(np.concatenate([[True], around_v[1:] != around_v[:-1]]))
-    count = np.diff(np.append(first, len(around_v)))
-    group = np.searchsorted(around_v[first], v)  # each corner's vertex among them
-    # every (corner, face around its vertex) pair: each corner once per face of its group
-    size = count[group]
-    rep = np.repeat(np.arange(len(v)), size)
-    partner = np.repeat(first[group], size) + np.arange(len(rep)) - np.repeat(np.cumsum(size) - size, size)
-    mine, theirs = t[rep], around_t[partner]
-    p = q[triangles[theirs]]
-    face = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])  # twice the area, along the normal
+    size = starts[v + 1] - starts[v]
+    rep = np.repeat(np.arange(len(v)), size)  # every (corner, face around its vertex) pair
+    mine, theirs = t[rep], tri_of[ranges(starts[v], size)]
     agree = np.einsum("ij,ij->i", unit[mine], unit[theirs]) > SAME_SHEET
     total = np.zeros((len(v), 3))
-    np.add.at(total, rep[agree], face[agree])
+    np.add.at(total, rep[agree], face[theirs[agree]])
     alone = row_norm(total) == 0
     if alone.any():
         keep = alone[rep]
-        np.add.at(total, rep[keep], face[keep])
+        np.add.at(total, rep[keep], face[theirs[keep]])
     total[row_norm(total) == 0] = (0.0, 0.0, 1.0)
     return total / row_norm(total)[:, None]

@@ -56,6 +56,12 @@ def value_gradient_hessian(c, points):
     return f[0, 0, 0], g, h
 
 
+def term_size(c, points):
+    """Per point, the sum of the absolute values of f's terms there: the scale float64's rounding
+    of f is relative to."""
+    return value_gradient_hessian(np.abs(c), np.abs(points))[0]
+
+
 def _raise(out, inner, power, e, axis):
     """out += t^e inner with t the coordinate `axis`, derivatives in t included up to order 2:
     d/dt (t^e v) = e t^(e-1) v, d2/dt2 = e (e-1) t^(e-2) v (inner: derivatives in the other
@@ -97,15 +103,10 @@ def refine(c, radius, clip, starts, iterations=60, tolerance=1e-9, reach=None, b
     starts, where the caller has them already."""
     starts = np.asarray(starts, float).reshape(-1, 3)
     basin = SAME_BASIN * radius if basin is None else basin
-    if first is None:
-        reached = split_rows(
-            lambda s: _newton(c, radius, clip, s, iterations, tolerance, reach, basin), starts, minimum=2000
-        )
-    else:
-        reached = split_rows(
-            lambda s, g, h: _newton(c, radius, clip, s, iterations, tolerance, reach, basin, (g, h)),
-            starts, *first, minimum=2000,
-        )  # fmt: skip
+    reached = split_rows(
+        lambda s, *gh: _newton(c, radius, clip, s, iterations, tolerance, reach, basin, gh or None),
+        starts, *(first or ()), minimum=2000,
+    )  # fmt: skip
     return distinct(reached, 1e-6 * radius)
 
 
@@ -155,7 +156,7 @@ def _newton(c, radius, clip, starts, iterations, tolerance, reach, basin, first=
     pts = pts[np.all(np.isfinite(pts), axis=1)]
     pts = pts[first_per_cell(pts, SAME_BASIN * radius)]
     f, g, _ = value_gradient_hessian(c, pts)
-    size = value_gradient_hessian(np.abs(c), np.abs(pts))[0]  # sum of |terms|: the float64 scale
+    size = term_size(c, pts)
     tol = tolerance * np.maximum(size, 1e-300)
     ok = (
         (np.abs(f) <= tol) & (np.linalg.norm(g, axis=1) <= tol * (1 + 1 / radius)) & inside(pts, clip, radius)
@@ -229,8 +230,7 @@ def points_at_infinity(c, starts=4000, iterations=80, seed=2):
         u /= np.maximum(np.linalg.norm(u, axis=1, keepdims=True), 1e-300)
     _, g_top, _ = value_gradient_hessian(top, u)
     f_below = value_gradient_hessian(below, u)[0]
-    scale_top = value_gradient_hessian(np.abs(top), np.abs(u))[0]
-    scale_below = value_gradient_hessian(np.abs(below), np.abs(u))[0]
+    scale_top, scale_below = term_size(top, u), term_size(below, u)
     ok = (np.linalg.norm(g_top, axis=1) <= 1e-9 * d * np.maximum(scale_top, 1e-300)) & (
         np.abs(f_below) <= 1e-9 * np.maximum(scale_below, 1e-300)
     )

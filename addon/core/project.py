@@ -43,11 +43,11 @@ def _newton_step(f, g):
 
 
 CHORD_STEP = 1e-6  # a Newton step below this (in R) is followed by a chord step (project_free)
-# Two steps running each about 1 - 1/m of the one before (within MULTIPLE_RATIO): a root of
-# multiplicity m along grad f. Only m = 2: with m = 3 too, the Taubin heart's vertices beside its
-# curve z = 0, x^2 + 9/4 y^2 = 1, where f ~ (u - k z)(u^2 + k u z + k^2 z^2) has a simple root
-# that looks triple from afar, were sent across and folded (0.007 R off after unfolding).
-MULTIPLE_RATIO, MULTIPLICITIES = 0.03, (2,)
+# Two steps running each within this of half the one before: a double root along grad f. Only
+# double: taking m steps where they run at 1 - 1/m for m = 3 too sent the Taubin heart's vertices
+# beside its curve z = 0, x^2 + 9/4 y^2 = 1, where f ~ (u - k z)(u^2 + k u z + k^2 z^2) has a
+# simple root that looks triple from afar, across (folded, 0.007 R off after unfolding).
+HALVING = 0.03
 
 
 def project_free(mono, q, limit):
@@ -64,11 +64,11 @@ def project_free(mono, q, limit):
     it is one step: the next, if any, is Newton's again. Sarti's 3e-4, 1e-6, 3e-11 becomes two
     Newton steps and a chord step, with the same result to 1e-16.
 
-    Two steps running each about 1 - 1/m of the one before say f has a root of multiplicity m along
-    grad f, f ~ c t^m: beside a double line (the seed paper's quartic's x = y, z = 0, where
-    f = (x^2 - y^2)^2 in the plane z = 0) m = 2, and Newton only halves t. Twelve passes left
-    such vertices 1e-5 R off, so that step is taken m times (Schroeder's step for a root of
-    multiplicity m) where that leaves |f| below one step's, and the prediction starts again.
+    Two steps running each about half the one before say f has a double root along grad f,
+    f ~ c t^2: beside a double line (the seed paper's quartic's x = y, z = 0, where
+    f = (x^2 - y^2)^2 in the plane z = 0) Newton only halves t, and twelve passes left such
+    vertices 1e-5 R off. So the next step is taken twice (Schroeder's step for a root of
+    multiplicity 2) where that leaves |f| below one step's, and the prediction starts again.
 
     Only the vertices still moving are evaluated (kept packed, written back as they stop).
     Returns the points and grad f from the last evaluation of it, at most two steps away (the
@@ -78,7 +78,7 @@ def project_free(mono, q, limit):
     active = np.arange(len(q))
     pts = q.copy()
     previous = np.full(len(q), np.inf)
-    multiple = np.zeros(len(q))  # m where the last step was about 1 - 1/m of the one before, else 0
+    halved = np.zeros(len(q), bool)  # the last step was about half the one before
     chord = np.zeros(len(q), bool)  # none in the first pass, which sets g
     for _ in range(ITERATIONS):
         if not chord.any():
@@ -92,19 +92,19 @@ def project_free(mono, q, limit):
         size = row_norm(step)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             ratio = size / previous
-            now = _multiplicity(ratio) * ~chord
-            again = (now > 0) & (now == multiple)  # a multiple root: m Newton steps in one reach it
+            half = ~chord & (np.abs(ratio - 0.5) < HALVING)
+            again = half & halved  # a double root: two Newton steps in one reach it
         if again.any():
-            again = _multiple_step_kept(mono, pts, step, now, again, limit)
+            again = _double_step_kept(mono, pts, step, again, limit)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             rate = np.where(chord, ratio, ratio**2)
             predicted = np.where(np.isfinite(previous) & ~again, size * rate, np.inf)
-        pts -= _limited(np.where(again, now, 1.0)[:, None] * step, limit)
+        pts -= _limited(np.where(again, 2.0, 1.0)[:, None] * step, limit)
         moving = (size > CONVERGED) & ~(predicted < CONVERGED)
         stopped = np.flatnonzero(~moving)  # written back as they stop
         q[active[stopped]], grad[active[stopped]] = np.take(pts, stopped, axis=0), np.take(g, stopped, axis=0)
         chord = (~chord & (size < CHORD_STEP) & ~again)[moving]
-        multiple = np.where(again, 0.0, now)[moving]
+        halved = (half & ~again)[moving]
         active, previous = active[moving], np.where(again, np.inf, size)[moving]
         pts, g = np.compress(moving, pts, axis=0), np.compress(moving, g, axis=0)
         if not len(active):
@@ -113,25 +113,16 @@ def project_free(mono, q, limit):
     return q, grad
 
 
-def _multiple_step_kept(mono, pts, step, m, again, limit):
-    """Of the rows `again`, those where m Newton steps in one leave |f| below one step's: near a
-    curve where grad f vanishes, a simple root can look multiple from afar (the Taubin heart's
-    sheet through its curve, f ~ (u - k z)(u^2 + k u z + k^2 z^2)), and m steps would overshoot."""
+def _double_step_kept(mono, pts, step, again, limit):
+    """Of the rows `again`, those where two Newton steps in one leave |f| below one step's: near
+    a curve where grad f vanishes, a simple root can look multiple from afar (the Taubin heart's
+    sheet through its curve, f ~ (u - k z)(u^2 + k u z + k^2 z^2)), and two would overshoot."""
     rows = np.flatnonzero(again)
     p, s = np.take(pts, rows, axis=0), np.take(step, rows, axis=0)
     one = value_and_gradient(mono, p - s, False)[0]
-    many = value_and_gradient(mono, p - _limited(m[rows, None] * s, limit), False)[0]
+    two = value_and_gradient(mono, p - _limited(2.0 * s, limit), False)[0]
     out = np.zeros(len(again), bool)
-    out[rows[np.abs(many) < np.abs(one)]] = True
-    return out
-
-
-def _multiplicity(ratio):
-    """m where a step ratio is within MULTIPLE_RATIO of Newton's 1 - 1/m at a root of multiplicity
-    m (m in MULTIPLICITIES), else 0."""
-    out = np.zeros(len(ratio))
-    for m in MULTIPLICITIES:
-        out[np.abs(ratio - (1.0 - 1.0 / m)) < MULTIPLE_RATIO] = m
+    out[rows[np.abs(two) < np.abs(one)]] = True
     return out
 
 

@@ -143,7 +143,7 @@ def _unfold(mono, raw, lattice, q, grad):
             break
         ua, ub = lattice.edge_ends(raw.keys[corners])
         q[corners], grad[corners] = split_rows(
-            lambda a, b: onto_edges(mono, a, b, lattice.clip), ua, ub, minimum=2000
+            lambda a, b: onto_edges(mono, a, b, lattice.clip), ua, ub
         )
         q_rows[:, corners], grad_rows[:, corners] = q[corners].T, grad[corners].T
         placed[corners] = True

@@ -59,7 +59,7 @@ def find_singular(mono, q, grad, clip, cell):
     _, first = np.unique(_box_keys(q[order], side), return_index=True)  # each box's first
     seeds = q[order[first]]
     # grad f and the Hessian at the seeds: Newton's first step's, and _axis_starts'
-    g, h = split_rows(lambda p: value_gradient_hessian(mono, p)[1:], seeds, minimum=2000)
+    g, h = split_rows(lambda p: value_gradient_hessian(mono, p)[1:], seeds)
     basin = BASIN_CELLS * cell
     # A node's seeds lie in its box or the next: one that leaves for farther is given up.
     found = refine(mono, 1.0, clip, seeds, 30, NEAR_SINGULAR, reach=3 * side, basin=basin, first=(g, h))

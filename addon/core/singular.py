@@ -105,7 +105,7 @@ def refine(c, radius, clip, starts, iterations=60, tolerance=1e-9, reach=None, b
     basin = SAME_BASIN * radius if basin is None else basin
     reached = split_rows(
         lambda s, *gh: _newton(c, radius, clip, s, iterations, tolerance, reach, basin, gh or None),
-        starts, *(first or ()), minimum=2000,
+        starts, *(first or ()),
     )  # fmt: skip
     return distinct(reached, 1e-6 * radius)
 

@@ -210,7 +210,8 @@ class OBJECT_OT_algebraic_surface_to_mesh(bpy.types.Operator):
         self.report(
             {"INFO"},
             f"{obj.name}: {s['vertices']} vertices, {s['faces']} faces, "
-            f"{s['singular_points_joined']} singular points joined, in {s['seconds']:.1f} s",
+            f"{s['singular_points_joined']} of {s['singular_points_found']} singular points made vertices, "
+            f"in {s['seconds']:.1f} s",
         )
         return {"FINISHED"}
 

@@ -142,9 +142,7 @@ def _unfold(mono, raw, lattice, q, grad):
         if not len(corners) or done == UNFOLD_ROUNDS:
             break
         ua, ub = lattice.edge_ends(raw.keys[corners])
-        q[corners], grad[corners] = split_rows(
-            lambda a, b: onto_edges(mono, a, b, lattice.clip), ua, ub
-        )
+        q[corners], grad[corners] = split_rows(lambda a, b: onto_edges(mono, a, b, lattice.clip), ua, ub)
         q_rows[:, corners], grad_rows[:, corners] = q[corners].T, grad[corners].T
         placed[corners] = True
         moved = np.zeros(len(q), bool)

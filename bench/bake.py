@@ -87,7 +87,8 @@ def measure_ours(name, n, hull=True):
     written = _into_blender(mesh)
     row.update(seconds=seconds + written, bake_seconds=seconds, write_seconds=written, peak_mb=peak,
                nodes=len(mesh.nodes), found=stats["singular_points_found"],
-               visited=stats["cells_visited"] / stats["cells_total"])  # fmt: skip
+               visited=stats["cells_visited"] / stats["cells_total"],
+               steps=stats["seconds_by_step"])  # fmt: skip
     return row
 
 
@@ -225,6 +226,31 @@ def _nodes(name, row):
     return f"{row['nodes']} of {inside} ({row['found']} found)"
 
 
+STEPS = ["polygonize", "project", "singular points", "join", "normals"]
+
+
+def _steps_table(rows):
+    """Where the median run's time went: the bake's own steps (mesh.bake_steps' clock), the write
+    into Blender, and Geometry Nodes' whole time beside them."""
+    lines = [
+        "",
+        "## Where our time goes",
+        "",
+        "The median run's steps (core/mesh.py's clock, seconds): marching is f at the lattice points",
+        "and the triangles (polygonize.py), projection the crossings moved onto f = 0 and unfolded,",
+        "then the singular-point search, the joins, the corner normals, and the write into Blender.",
+        "",
+        "| surface | N | marching | projection | singular points | joins | normals | into Blender | GN s |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        o = r["ours"]
+        steps = [f"{o['steps'][k]:.3f}" for k in STEPS]
+        steps += [f"{o['write_seconds']:.3f}", f"{r['gn']['seconds']:.3f}"]
+        lines.append(f"| {r['name']} | {r['n']} | " + " | ".join(steps) + " |")
+    return lines
+
+
 def write(rows, hull_rows):
     lines = [
         "# Exact mesh vs Geometry Nodes (Volume Cube → Volume to Mesh)",
@@ -262,6 +288,7 @@ def write(rows, hull_rows):
         cells += [f"{_fmt(o['max_centroid'])} / {_fmt(g['max_centroid'])}"]
         cells += [f"{o['folded']:.2%} / {g['folded']:.2%}", _nodes(r["name"], o)]
         lines.append("| " + " | ".join(str(c) for c in cells + [f"{o['peak_mb']:.0f}"]) + " |")
+    lines += _steps_table(rows)
     lines += [
         "",
         "## The hull test",

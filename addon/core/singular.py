@@ -95,12 +95,14 @@ def singular_points(c, radius, clip="sphere", starts=20000, iterations=60, seed=
 
 def refine(c, radius, clip, starts, iterations=60, tolerance=1e-9, reach=None, basin=None, first=None):
     """Singular points (M, 3) that Newton on grad f = 0 reaches from the starts (N, 3), the
-    starts shared among the CPU's cores; f and grad f must vanish to tolerance times the size
-    of their terms there. reach: a start that moves farther than this is given up (a caller
-    whose starts lie beside the points it wants). basin: starts this near each other and stepping
-    less go on as one (default SAME_BASIN of the radius: a caller that cannot tell points apart
-    below a length of its own may merge them sooner). first: grad f and the Hessian at the
-    starts, where the caller has them already."""
+    starts shared among the CPU's cores where there are many (split_rows' default: Newton's loop
+    is many small numpy calls, and with fewer starts two threads waiting for Python's lock ran it
+    slower than one: the mesher's search for Sarti at N = 128 took 0.38 s, against 0.29); f and
+    grad f must vanish to tolerance times the size of their terms there. reach: a start that
+    moves farther than this is given up (a caller whose starts lie beside the points it wants).
+    basin: starts this near each other and stepping less go on as one (default SAME_BASIN of the
+    radius: a caller that cannot tell points apart below a length of its own may merge them
+    sooner). first: grad f and the Hessian at the starts, where the caller has them already."""
     starts = np.asarray(starts, float).reshape(-1, 3)
     basin = SAME_BASIN * radius if basin is None else basin
     reached = split_rows(

@@ -80,11 +80,13 @@ def bake_steps(surface, resolution, solid=False, hull=True):
     still_folded = _unfold(mono, raw, lattice, q, grad)
     triangles, flips = unfold_by_flips(q, grad, raw.triangles, raw.cap, still_folded)
     clock("project")
+    yield 0.87  # each yield a point where a host may cancel: the steps between run a second or two at N = 512
     points = find_singular(mono, q[moving], grad[moving], clip, cell)
     clock("singular points")
     yield 0.9
     q, triangles, cap, nodes, skipped = join(mono, q, triangles, raw.cap, points, cell, clip)
     clock("join")
+    yield 0.95
     grad = np.concatenate([grad, np.zeros((len(q) - len(grad), 3))])
     triangles, cap = _drop_degenerate(triangles, cap)
     q, triangles, nodes, grad = _compact(q, triangles, nodes, grad)

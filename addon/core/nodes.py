@@ -70,7 +70,7 @@ def find_singular(mono, q, grad, clip, cell):
         more = refine(mono, 1.0, clip, starts, AXIS_ITERATIONS, NEAR_SINGULAR, reach=side, basin=basin)
         more = more[_on_the_surface(mono, more, cell)]
         if len(found) and len(more):  # a degenerate point (a cusp) converges linearly: the same, less near
-            more = more[_nearest_distance(more, found) > SAME_POINT_CELLS * cell]
+            more = more[~_any_within(more, found, SAME_POINT_CELLS * cell)]
         points = distinct(np.concatenate([found, more]), 1e-6)
     return points
 
@@ -122,7 +122,7 @@ def _axis_starts(seeds, g, h, found, side, cell):
     )
     pick = np.nonzero(pick)[0]
     if len(found) and len(pick):  # explained: a found point within a box's side
-        pick = pick[_nearest_distance(seeds[pick], found) > side]
+        pick = pick[~_any_within(seeds[pick], found, side)]
     axis = v[pick, :, np.argmax(minority[pick], axis=1)]
     step = AXIS_STEP_CELLS * cell * axis
     return np.concatenate([seeds[pick] + step, seeds[pick] - step])
@@ -137,6 +137,31 @@ def _nearest_distance(q, points, same=False, chunk=2048):
         if same:
             d[np.arange(len(d)), a + np.arange(len(d))] = np.inf
         out[a : a + chunk] = np.min(d, axis=1, initial=np.inf)
+    return out
+
+
+def _any_within(q, points, r):
+    """(N,) bool: whether one of the points lies within r of each of q, from the points bucketed in
+    boxes of side r (such a point is in one of the 27 boxes around q's): the search's tests of
+    its seeds against the points found, where measuring every pair took 1.0 s of the Chmutov
+    octodecic's 1.4 at N = 128 (18 000 seeds against 1344 points)."""
+    out = np.zeros(len(q), bool)
+    if not len(q) or not len(points):
+        return out
+    keys = _box_keys(points, r)
+    order = np.argsort(keys)
+    ordered = keys[order]
+    cells = np.floor(q / r).astype(np.int64)
+    for offset in NEIGHBOURS:
+        key = _cell_keys(cells + offset)
+        lo = np.searchsorted(ordered, key)
+        count = np.searchsorted(ordered, key, side="right") - lo
+        rows = np.flatnonzero(count)
+        if not len(rows):
+            continue
+        pairs = np.repeat(rows, count[rows])
+        near = np.linalg.norm(q[pairs] - points[order[ranges(lo[rows], count[rows])]], axis=1) <= r
+        out[pairs[near]] = True
     return out
 
 

@@ -128,24 +128,13 @@ def _axis_starts(seeds, g, h, found, side, cell):
     return np.concatenate([seeds[pick] + step, seeds[pick] - step])
 
 
-def _nearest_distance(q, points, same=False, chunk=2048):
-    """The distance from each of q (N, 3) to the nearest of points (M, 3), chunk rows at a time
-    (inf where there is none); same: q is points, and each point's distance to itself is left out."""
+def _nearest_within(q, points, r, same=False):
+    """The distance from each of q (N, 3) to the nearest of points (M, 3) where that is at most r,
+    inf where none is that near, from the points bucketed in boxes of side r (such a point is in
+    one of the 27 boxes around q's): measuring every pair took 1.0 s of the Chmutov octodecic's
+    1.4 s search at N = 128 (18 000 seeds against 1344 points). same: q is points, and each
+    point's distance to itself is left out."""
     out = np.full(len(q), np.inf)
-    for a in range(0, len(q), chunk):
-        d = np.linalg.norm(q[a : a + chunk, None] - points[None], axis=-1)
-        if same:
-            d[np.arange(len(d)), a + np.arange(len(d))] = np.inf
-        out[a : a + chunk] = np.min(d, axis=1, initial=np.inf)
-    return out
-
-
-def _any_within(q, points, r):
-    """(N,) bool: whether one of the points lies within r of each of q, from the points bucketed in
-    boxes of side r (such a point is in one of the 27 boxes around q's): the search's tests of
-    its seeds against the points found, where measuring every pair took 1.0 s of the Chmutov
-    octodecic's 1.4 at N = 128 (18 000 seeds against 1344 points)."""
-    out = np.zeros(len(q), bool)
     if not len(q) or not len(points):
         return out
     keys = _box_keys(points, r)
@@ -160,9 +149,18 @@ def _any_within(q, points, r):
         if not len(rows):
             continue
         pairs = np.repeat(rows, count[rows])
-        near = np.linalg.norm(q[pairs] - points[order[ranges(lo[rows], count[rows])]], axis=1) <= r
-        out[pairs[near]] = True
+        other = order[ranges(lo[rows], count[rows])]
+        if same:
+            pairs, other = pairs[pairs != other], other[pairs != other]
+        d = np.linalg.norm(q[pairs] - points[other], axis=1)
+        d = np.where(d <= r, d, np.inf)
+        np.minimum.at(out, pairs, d)
     return out
+
+
+def _any_within(q, points, r):
+    """(N,) bool: whether one of the points lies within r of each of q."""
+    return _nearest_within(q, points, r) <= r
 
 
 def _cell_keys(cells):
@@ -294,7 +292,8 @@ def join(mono, q, triangles, cap, points, cell, clip):
     drop, added, node_ids, node_points = [], [], [], []
     taken = np.zeros(len(triangles), bool)  # cut out for a node already: balls' triangles may touch
     solid = bool(cap.any())
-    apart = _nearest_distance(points, points, same=True)
+    reach = max(RIM_CELLS / APART_SHARE, WIDE_RIM_CELLS / WIDE_SHARE) * cell  # a farther one bounds no radius
+    apart = _nearest_within(points, points, reach, same=True)  # each point's nearest other (_rim_radius)
     limits = _rim_radius(points, apart, clip, cell, solid)
     wide = _rim_radius(points, apart, clip, cell, solid, wide=True)
     cusps = _cusps(mono, points, cell)

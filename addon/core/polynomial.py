@@ -338,12 +338,19 @@ def evaluate(poly_array, points):
 
 
 VALUE_CHUNK = 32768  # points per pass: the pass's arrays stay in the CPU's cache
+# At most this many points, f and grad f come from dense contractions (_few_points): a handful of
+# numpy calls, where the sums over the terms make several per term. Measured (a scratch run): at
+# 5 points Sarti's dodecic (84 terms) 0.10 ms against 0.66, at 100 0.21 against 0.70, at 256
+# 1.08 against 0.76; Kummer's quartic 0.11 against 0.17 at 100.
+FEW_POINTS = 128
 
 
 def value_and_gradient(poly_array, points, gradient=True):
     """f (N,) and grad f (N, 3) (None unless gradient) at points (N, 3), float64, taken
     VALUE_CHUNK points at a time (about twice as fast as one pass over a million: measured)."""
     points = np.asarray(points, dtype=float)
+    if len(points) <= FEW_POINTS:
+        return _few_points(poly_array, points, gradient)
     if len(points) <= VALUE_CHUNK:
         return _value_and_gradient(poly_array, points, gradient)
     f = np.empty(len(points))
@@ -355,6 +362,32 @@ def value_and_gradient(poly_array, points, gradient=True):
         if gradient:
             grad[part] = slope
     return f, grad
+
+
+def _few_points(poly_array, points, gradient=True):
+    """f and grad f as _value_and_gradient gives them, by contracting the dense coefficients with
+    the points' power tables: F_pij = sum_k c_ijk z_p^k (one matrix product), G_pi = sum_j y_p^j
+    F_pij, f_p = sum_i x_p^i G_pi; each derivative puts the derivative's table (e t^(e-1)) in its
+    variable's place."""
+    c = np.asarray(poly_array, float)
+    d, n = c.shape[0] - 1, len(points)
+    powers = np.ones((3, n, d + 1))
+    for e in range(1, d + 1):
+        powers[:, :, e] = powers[:, :, e - 1] * points.T
+    x, y, z = powers
+    rows = c.reshape(-1, d + 1).T  # (k, i * (d + 1) + j)
+    f_z = (z @ rows).reshape(n, d + 1, d + 1)
+    g = np.einsum("pij,pj->pi", f_z, y)
+    f = np.einsum("pi,pi->p", x, g)
+    if not gradient:
+        return f, None
+    slopes = np.zeros_like(powers)
+    slopes[:, :, 1:] = powers[:, :, :-1] * np.arange(1, d + 1)
+    dx, dy, dz = slopes
+    fx = np.einsum("pi,pi->p", dx, g)
+    fy = np.einsum("pi,pi->p", x, np.einsum("pij,pj->pi", f_z, dy))
+    fz = np.einsum("pi,pi->p", x, np.einsum("pij,pj->pi", (dz @ rows).reshape(n, d + 1, d + 1), y))
+    return f, np.stack([fx, fy, fz], axis=-1)
 
 
 def _value_and_gradient(poly_array, points, gradient=True):

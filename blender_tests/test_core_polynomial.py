@@ -1,0 +1,43 @@
+"""f and grad f in float64 (core/polynomial.value_and_gradient), judged by exact rational
+arithmetic: a preset's coefficients are binary fractions and so are the points, so Python's
+Fraction gives f and its gradient with no rounding at all."""
+
+from fractions import Fraction
+
+import numpy as np
+import pytest
+
+from addon.core import presets
+from addon.core.polynomial import FEW_POINTS, value_and_gradient
+
+
+def exact(c, point):
+    """f and grad f at one point in Fractions, each with the sum of its terms' sizes."""
+    x, y, z = (Fraction(float(v)) for v in point)
+    values, sizes = [Fraction(0)] * 4, [Fraction(0)] * 4
+    for i, j, k in np.argwhere(c).tolist():
+        a = Fraction(float(c[i, j, k]))
+        terms = [a * x**i * y**j * z**k]
+        terms.append(a * i * x ** (i - 1) * y**j * z**k if i else Fraction(0))
+        terms.append(a * j * x**i * y ** (j - 1) * z**k if j else Fraction(0))
+        terms.append(a * k * x**i * y**j * z ** (k - 1) if k else Fraction(0))
+        for n, t in enumerate(terms):
+            values[n] += t
+            sizes[n] += abs(t)
+    return values, sizes
+
+
+@pytest.mark.parametrize("name", ["kummer", "sarti_dodecic", "chmutov_16"])
+@pytest.mark.parametrize("count", [1, 7, FEW_POINTS, FEW_POINTS + 1, 300])
+def test_f_and_its_gradient_match_exact_rational_arithmetic_for_few_and_many_points(name, count):
+    """Both ways of evaluating (dense contractions up to FEW_POINTS points, term by term above)
+    land within float64's rounding of the exact values: 1e-13 of the sum of the terms' sizes."""
+    c = presets.get(name).surface().normalized_monomials()
+    rng = np.random.default_rng(count)
+    points = rng.integers(-60, 61, (count, 3)) / 64.0  # dyadic: exact in float64 and in Fraction
+    f, g = value_and_gradient(c, points)
+    got = np.column_stack([f, g])
+    for row in rng.choice(count, size=min(count, 12), replace=False):
+        values, sizes = exact(c, points[row])
+        for n in range(4):
+            assert abs(got[row, n] - float(values[n])) <= 1e-13 * float(sizes[n]) + 1e-300

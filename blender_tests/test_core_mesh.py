@@ -502,3 +502,27 @@ def test_beside_close_sheets_few_triangles_fold_over_and_the_solid_stays_closed(
     t = mesh.triangles
     directed = np.concatenate([t[:, [0, 1]], t[:, [1, 2]], t[:, [2, 0]]]).astype(np.int64)
     assert len(np.unique(directed[:, 0] << 32 | directed[:, 1])) == len(directed), "faces not oriented alike"
+
+
+@pytest.mark.parametrize("same", [False, True])
+def test_the_nearest_point_through_boxes_is_the_nearest_of_all_pairs_within_reach(same):
+    """nodes._nearest_within (boxes of the reach's side) against every pair measured: the same
+    distance where the nearest is within reach, inf where it is not; with same, a point's
+    distance to itself left out. Binary fractions make the distances exact: points on a lattice
+    an eighth of the reach apart put many on a box's side, and the shifted copies' nearest lies
+    exactly at the reach."""
+    from addon.core.nodes import _nearest_within
+
+    rng = np.random.default_rng(3)
+    r = 1 / 16
+    points = rng.integers(-40, 41, (400, 3)) / 128
+    shifted = points[:50] + [r, 0.0, 0.0]
+    q = points if same else np.concatenate([rng.integers(-60, 61, (300, 3)) / 128, shifted])
+    d = np.linalg.norm(q[:, None] - points[None], axis=-1)
+    if same:
+        d[np.arange(len(q)), np.arange(len(q))] = np.inf
+    truth = d.min(axis=1)
+    truth[truth > r] = np.inf
+    got = _nearest_within(q, points, r, same=same)
+    assert np.array_equal(got, truth)
+    assert np.isinf(got).any() and np.isfinite(got).any() and (same or np.any(got == r))

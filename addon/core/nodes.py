@@ -137,19 +137,15 @@ def _nearest_within(q, points, r, same=False):
     out = np.full(len(q), np.inf)
     if not len(q) or not len(points):
         return out
-    keys = _box_keys(points, r)
-    order = np.argsort(keys)
-    ordered = keys[order]
+    grid = _VertexGrid(points, r)
     cells = np.floor(q / r).astype(np.int64)
     for offset in NEIGHBOURS:
-        key = _cell_keys(cells + offset)
-        lo = np.searchsorted(ordered, key)
-        count = np.searchsorted(ordered, key, side="right") - lo
+        lo, count = grid.boxes(cells + offset)
         rows = np.flatnonzero(count)
         if not len(rows):
             continue
         pairs = np.repeat(rows, count[rows])
-        other = order[ranges(lo[rows], count[rows])]
+        other = grid.order[ranges(lo[rows], count[rows])]
         if same:
             pairs, other = pairs[pairs != other], other[pairs != other]
         d = np.linalg.norm(q[pairs] - points[other], axis=1)
@@ -205,11 +201,16 @@ class _VertexGrid:
         order = np.argsort(keys)
         self.order, self.sorted = listed[order], keys[order]
 
+    def boxes(self, cells):
+        """Where the vertices of each box (integer indices (..., 3)) lie in order: (first, count)."""
+        keys = _cell_keys(cells)
+        lo = np.searchsorted(self.sorted, keys)
+        return lo, np.searchsorted(self.sorted, keys, side="right") - lo
+
     def near(self, p, radius):
         """Indices of the vertices within radius (<= r) of p."""
-        keys = _cell_keys(np.floor(p / self.r).astype(np.int64) + NEIGHBOURS)
-        lo, hi = np.searchsorted(self.sorted, keys), np.searchsorted(self.sorted, keys, side="right")
-        idx = self.order[ranges(lo, hi - lo)]
+        lo, count = self.boxes(np.floor(p / self.r).astype(np.int64) + NEIGHBOURS)
+        idx = self.order[ranges(lo, count)]
         return idx[np.sum((self.q[idx] - p) ** 2, axis=1) <= radius**2]
 
 

@@ -363,8 +363,8 @@ def cmd_bake(args):
     s = mesh.stats
     print(
         f"wrote {args.out} ({s['vertices']} vertices, {s['faces']} triangles, "
-        f"{'solid' if s['solid'] else 'open'}, N = {s['resolution']}; {s['singular_points_joined']} of "
-        f"{s['singular_points_found']} singular points made vertices); baked in {s['seconds']:.2f} s"
+        f"{'solid' if s['solid'] else 'open'}, N = {s['resolution']}; {core_mesh.nodes_made_vertices(s)}); "
+        f"baked in {s['seconds']:.2f} s"
     )
     return 0
 

@@ -210,8 +210,7 @@ class OBJECT_OT_algebraic_surface_to_mesh(bpy.types.Operator):
         self.report(
             {"INFO"},
             f"{obj.name}: {s['vertices']} vertices, {s['faces']} faces, "
-            f"{s['singular_points_joined']} of {s['singular_points_found']} singular points made vertices, "
-            f"in {s['seconds']:.1f} s",
+            f"{core_mesh.nodes_made_vertices(s)}, in {s['seconds']:.1f} s",
         )
         return {"FINISHED"}
 

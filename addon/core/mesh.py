@@ -154,6 +154,13 @@ def _unfold(mono, raw, lattice, q, grad):
     return np.nonzero(bad)[0]
 
 
+def nodes_made_vertices(stats):
+    """The bake's count of singular points made vertices, as the command line and Blender's
+    report both say it."""
+    joined, found = stats["singular_points_joined"], stats["singular_points_found"]
+    return f"{joined} of {found} singular points made vertices"
+
+
 def max_distance(surface, mesh):
     """Largest |f| / |grad f| (world units) over the vertices of the surface's triangles, nodes
     and points where grad f vanishes (normals.no_tangent_plane: on a singular curve, as the

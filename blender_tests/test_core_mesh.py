@@ -168,13 +168,15 @@ def test_record_surfaces_have_every_node_as_one_vertex_of_a_double_cone(name, co
 
 
 @pytest.mark.parametrize("solid", [False, True], ids=["open", "solid"])
-@pytest.mark.parametrize("name", ["endrass_octic", "barth_decic", "sarti_dodecic"])
+@pytest.mark.parametrize("name", ["endrass_octic", "barth_decic", "sarti_dodecic", "labs_septic"])
 def test_every_node_of_a_record_surface_is_a_double_cone_at_n_128(name, solid):
-    """Every node the preset's own check counts inside the volume (Newton from 60000 random
-    starts: 144, 300, 440) is a mesh vertex at N = 128, each a double cone where the ball does not
-    cut it, and the mesh is closed (solid) or closed up to the boundary. The hard ones: Endrass's
-    flat cones (Hessian eigenvalues -8686, -511, 248), whose nappes' tips the lattice misses for
-    about three cells, and close sheets passing within a cut's radius of a node."""
+    """Every node the preset's own check counts inside the volume (Newton from 20000 to 60000
+    random starts: 144, 300, 440, 71) is a mesh vertex at N = 128, each a double cone where the
+    ball does not cut it, and the mesh is closed (solid) or closed up to the boundary. The hard
+    ones: Endrass's flat cones (Hessian eigenvalues -8686, -511, 248), whose nappes' tips the
+    lattice misses for about three cells, close sheets passing within a cut's radius of a node,
+    and the Labs septic's two nodes 2.5 cells from others, where the surface leaves its tangent
+    cone within a cell."""
     surface, count = preset_surface(name), presets.get(name).facts["singular_points"]
     cell = 2 * surface.radius / 128
     open_mesh = bake(surface, 128)

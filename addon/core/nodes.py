@@ -8,8 +8,8 @@ each rim left behind (one per nappe of the cone) to the point by a fan of triang
 only when its rims are a cone's — two closed loops on opposite sides of the point, or one or two
 where the cut reaches the volume's boundary; one at an isolated cusp, whose one sheet comes to a
 point (its Hessian degenerate, _cusps) — and the segment from the point to each rim vertex runs
-along the surface (its midpoint within r/5 of f = 0): the tangent cone at a node is made of lines
-through it, a sheet passing by is not.
+along the surface (its midpoint within r/5 of f = 0, r/3.3 for the points no such cut was found
+for, last): the tangent cone at a node is made of lines through it, a sheet passing by is not.
 """
 
 from dataclasses import dataclass
@@ -35,7 +35,8 @@ WIDE_RIM_CELLS, WIDE_SHARE = 4.0, 0.6  # the last try's radius
 MIN_RIM_CELLS = 1.5
 CLOSE_RIM_CELLS = 0.5  # the last round's least radius, for points nearer each other (join)
 RETRY_SHARES = (1.0, 0.75, 0.55)  # of the largest radius: a smaller cut where a rim is pinched
-MIDPOINT_SHARE = 0.2
+MIDPOINT_SHARE = 0.2  # _cones_hold: a segment's midpoint within this share of r of f = 0
+LATE_MIDPOINT_SHARE = 0.3  # and in join's last round
 AXIS_SEED_CELLS = 0.4  # _axis_starts: seeds whose |grad f| / |H| is below this many cells
 AXIS_STEP_CELLS = 2.0  # and their starts this many cells along the axis, either way
 AXIS_ITERATIONS = 12
@@ -318,6 +319,16 @@ def join(mono, q, triangles, cap, points, cell, clip):
         close = (r < MIN_RIM_CELLS * cell) & (r >= CLOSE_RIM_CELLS * cell)
         if left and close[left].any():
             left = _late_round(mono, points, left, np.where(close, r, 0.0), m, taken, cuts, cusps)
+    # Last of all, the points still left try each radius again with the segments' test looser
+    # (LATE_MIDPOINT_SHARE): a surface may leave its tangent cone within a cell of a node when
+    # another node is a few cells off. The Labs septic at N = 128 has two nodes 2.5 cells from
+    # their neighbours whose rim vertices near the cone's axis have midpoints with the node 0.23
+    # to 0.43 r off f = 0 at r = 0.75 to 1.5 cells, while the other rim vertices' are at 0.01 r.
+    for share in RETRY_SHARES:
+        r = limits * share
+        if left:
+            radii = np.where(r >= CLOSE_RIM_CELLS * cell, r, 0.0)
+            left = _late_round(mono, points, left, radii, m, taken, cuts, cusps, LATE_MIDPOINT_SHARE)
     skipped = len(left)
     for n, (tris, rim) in sorted(cuts.items()):
         node = len(q) + len(node_ids)
@@ -362,25 +373,25 @@ def _tries(mono, points, limits, m, cell, cusps):
     return tries
 
 
-def _judged(mono, points, which, radii, m, cusps, avoid=None):
+def _judged(mono, points, which, radii, m, cusps, avoid=None, share=MIDPOINT_SHARE):
     """{n: (triangles, rim)} of the points `which` whose cut at radii[n] (0: none) is a cone's
     (one rim may do for a cusp, cusps[n]) and holds (_cones_hold), judged in one evaluation of f."""
     found = [(n, _cut_geometry(points[n], radii[n], m, cusps[n], avoid)) for n in which if radii[n] > 0]
     found = [(n, g) for n, g in found if g is not None]
-    held = _cones_hold(mono, m.q, [(points[n], g[2], radii[n]) for n, g in found])
+    held = _cones_hold(mono, m.q, [(points[n], g[2], radii[n]) for n, g in found], share)
     return {n: (g[0], g[1]) for (n, g), ok in zip(found, held, strict=True) if ok}
 
 
-def _late_round(mono, points, left, radii, m, taken, cuts, cusps):
+def _late_round(mono, points, left, radii, m, taken, cuts, cusps, share=MIDPOINT_SHARE):
     """A round after the first (at radii, 0: none) for the points left, judged together
     (_judged) with the cuts already made left out, so two rims may share edges, each fanned from
     its own side; in the points' order each that takes no triangle another took is made
     (cuts[n], taken marked). Returns the points still left."""
-    found = _judged(mono, points, left, radii, m, cusps, taken)
+    found = _judged(mono, points, left, radii, m, cusps, taken, share)
     for n in left:
         cut = found.get(n)
         if cut is not None and taken[cut[0]].any():  # judged again beside the cuts made since
-            cut = _judged(mono, points, [n], radii, m, cusps, taken).get(n)
+            cut = _judged(mono, points, [n], radii, m, cusps, taken, share).get(n)
         if cut is not None and not taken[cut[0]].any():
             cuts[n] = cut
             taken[cut[0]] = True
@@ -524,17 +535,17 @@ def _rim_radius(points, apart, clip, cell, solid, wide=False):
     return r
 
 
-def _cones_hold(mono, q, cuts):
+def _cones_hold(mono, q, cuts, share=MIDPOINT_SHARE):
     """Per cut (s, loops, r): whether every rim is swept by lines through s that lie on the
-    surface (each rim vertex's midpoint with s within MIDPOINT_SHARE r of f = 0), the midpoints
-    of all the cuts in one evaluation of f."""
+    surface (each rim vertex's midpoint with s within share r of f = 0: a sheet passing by has
+    its midpoints about r / 2 off), the midpoints of all the cuts in one evaluation of f."""
     mids = [0.5 * (q[loop] + s) for s, loops, _ in cuts for loop in loops]
     far = distance(mono, np.concatenate(mids)) if mids else np.zeros(0)
     out, at = [], 0
     for _, loops, r in cuts:
         ok = True
         for loop in loops:
-            ok &= not np.max(far[at : at + len(loop)]) > MIDPOINT_SHARE * r  # NaN (grad 0) passes
+            ok &= not np.max(far[at : at + len(loop)]) > share * r  # NaN (grad 0) passes
             at += len(loop)
         out.append(ok)
     return out

@@ -9,6 +9,7 @@ from addon.core import presets
 from addon.core.mesh import bake, max_distance
 from addon.core.parser import EquationError
 from addon.core.polynomial import evaluate
+from addon.core.singular import singular_points
 from addon.core.surface import Surface
 
 
@@ -192,6 +193,33 @@ def test_every_node_of_a_record_surface_is_a_double_cone_at_n_128(name, solid):
         assert nearest in mesh.nodes
         assert_double_cone(mesh, nearest)
     assert_closed(surface, mesh, solid)
+
+
+@pytest.mark.parametrize(
+    "name, n", [("labs_septic", 144), ("endrass_octic", 112), ("barth_decic", 100), ("sarti_dodecic", 160)]
+)
+def test_every_node_inside_is_a_double_cone_at_lattice_sizes_that_are_not_powers_of_two(name, n):
+    """The nodes Newton reaches from the preset's random starts (singular.singular_points, the
+    presets' own check), those more than three cells inside the ball, are each a mesh vertex where
+    a double cone meets, at N a user may type. Before the last round's wider, looser cuts, 67 of
+    the Labs septic's 71 were at N = 144 and 112 of Endrass's 128 inside at N = 112. Left out:
+    Endrass's 16 nodes 0.007 R inside the ball, whose needle nappes (Hessian eigenvalues -2.3e7,
+    -6.3e5, 4.9e4) are thinner than a cell, so the lattice sees no sheet there."""
+    p = presets.get(name)
+    surface = p.surface()
+    r, cell = surface.radius, 2 * surface.radius / n
+    truth = singular_points(
+        surface.monomials, r, surface.clip, starts=int(p.facts.get("singular_starts", 20000))
+    )
+    assert len(truth) == p.facts["singular_points"]
+    inside = truth[np.linalg.norm(truth, axis=1) < r - 3 * cell]
+    mesh = bake(surface, n)
+    for node in inside:
+        nearest = np.argmin(np.linalg.norm(mesh.vertices - node, axis=1))
+        assert np.linalg.norm(mesh.vertices[nearest] - node) <= 1e-9 * r
+        assert nearest in mesh.nodes
+        assert_double_cone(mesh, nearest)
+    assert_closed(surface, mesh, False)
 
 
 @pytest.mark.parametrize("solid", [False, True], ids=["open", "solid"])

@@ -8,8 +8,8 @@ each rim left behind (one per nappe of the cone) to the point by a fan of triang
 only when its rims are a cone's — two closed loops on opposite sides of the point, or one or two
 where the cut reaches the volume's boundary; one at an isolated cusp, whose one sheet comes to a
 point (its Hessian degenerate, _cusps) — and the segment from the point to each rim vertex runs
-along the surface (its midpoint within r/5 of f = 0, r/3.3 for the points no such cut was found
-for, last): the tangent cone at a node is made of lines through it, a sheet passing by is not.
+along the surface (its midpoint within r/5 of f = 0; within 0.3 r in a last round for the points
+left): the tangent cone at a node is made of lines through it, a sheet passing by is not.
 """
 
 from dataclasses import dataclass
@@ -36,7 +36,9 @@ MIN_RIM_CELLS = 1.5
 CLOSE_RIM_CELLS = 0.5  # the last round's least radius, for points nearer each other (join)
 RETRY_SHARES = (1.0, 0.75, 0.55)  # of the largest radius: a smaller cut where a rim is pinched
 MIDPOINT_SHARE = 0.2  # _cones_hold: a segment's midpoint within this share of r of f = 0
-LATE_MIDPOINT_SHARE = 0.3  # and in join's last round
+# join's last round: radii up to this share of the way to the nearest other point, these shares
+# of that, and the midpoints' test at this share
+LATE_APART_SHARE, LATE_SHARES, LATE_MIDPOINT_SHARE = 0.7, (1.0, 0.9, 0.8, 0.7, 0.6, 0.5), 0.3
 AXIS_SEED_CELLS = 0.4  # _axis_starts: seeds whose |grad f| / |H| is below this many cells
 AXIS_STEP_CELLS = 2.0  # and their starts this many cells along the axis, either way
 AXIS_ITERATIONS = 12
@@ -294,10 +296,11 @@ def join(mono, q, triangles, cap, points, cell, clip):
     drop, added, node_ids, node_points = [], [], [], []
     taken = np.zeros(len(triangles), bool)  # cut out for a node already: balls' triangles may touch
     solid = bool(cap.any())
-    reach = max(RIM_CELLS / APART_SHARE, WIDE_RIM_CELLS / WIDE_SHARE) * cell  # a farther one bounds no radius
+    shares = (RIM_CELLS / APART_SHARE, WIDE_RIM_CELLS / WIDE_SHARE, RIM_CELLS / LATE_APART_SHARE)
+    reach = max(shares) * cell  # a farther point bounds no radius
     apart = _nearest_within(points, points, reach, same=True)  # each point's nearest other (_rim_radius)
     limits = _rim_radius(points, apart, clip, cell, solid)
-    wide = _rim_radius(points, apart, clip, cell, solid, wide=True)
+    wide = _rim_radius(points, apart, clip, cell, solid, WIDE_RIM_CELLS, WIDE_SHARE)
     cusps = _cusps(mono, points, cell)
     cuts, left = {}, []
     tries = _tries(mono, points, limits, m, cell, cusps)
@@ -319,13 +322,16 @@ def join(mono, q, triangles, cap, points, cell, clip):
         close = (r < MIN_RIM_CELLS * cell) & (r >= CLOSE_RIM_CELLS * cell)
         if left and close[left].any():
             left = _late_round(mono, points, left, np.where(close, r, 0.0), m, taken, cuts, cusps)
-    # Last of all, the points still left try each radius again with the segments' test looser
-    # (LATE_MIDPOINT_SHARE): a surface may leave its tangent cone within a cell of a node when
-    # another node is a few cells off. The Labs septic at N = 128 has two nodes 2.5 cells from
-    # their neighbours whose rim vertices near the cone's axis have midpoints with the node 0.23
-    # to 0.43 r off f = 0 at r = 0.75 to 1.5 cells, while the other rim vertices' are at 0.01 r.
-    for share in RETRY_SHARES:
-        r = limits * share
+    # Last of all, the points still left try radii up to LATE_APART_SHARE of the way to their
+    # nearest neighbour, in finer steps (LATE_SHARES), with the segments' test looser
+    # (LATE_MIDPOINT_SHARE): near another node the surface leaves its tangent cone within a
+    # cell, and the lattice shows the cone only a cell or more out. The Labs septic at N = 128
+    # has two nodes 2.5 cells from others: the segments to their rim vertices near the cone's
+    # axis have midpoints 0.23 to 0.43 r off f = 0 at r = 0.75 to 1.5 cells (the others' 0.01 r).
+    # Balls may overlap now: no cut takes a triangle another took, and r stays below the way.
+    late = _rim_radius(points, apart, clip, cell, solid, RIM_CELLS, LATE_APART_SHARE)
+    for share in LATE_SHARES:
+        r = late * share
         if left:
             radii = np.where(r >= CLOSE_RIM_CELLS * cell, r, 0.0)
             left = _late_round(mono, points, left, radii, m, taken, cuts, cusps, LATE_MIDPOINT_SHARE)
@@ -517,17 +523,17 @@ def _pieces(tris):
     return [np.nonzero(labels == r)[0] for r in np.unique(labels)]
 
 
-def _rim_radius(points, apart, clip, cell, solid, wide=False):
-    """Per point: RIM_CELLS cells, less where another singular point is nearer (APART_SHARE of
-    the way; apart: each point's distance to the nearest other, so the cut-out balls stay apart)
-    and, for the solid, where the boundary is (its cap is not cut); under MIN_RIM_CELLS the point
-    waits for the last round, which cuts down to CLOSE_RIM_CELLS (join). In the open surface a
-    cut may reach the boundary: its rim then runs along the surface's own border there, and the
-    fan closes it just the same. wide: a later try for a point whose cuts found no rim of its
-    cones, made once the first round's cuts are (a cut never takes a triangle another took),
-    WIDE_RIM_CELLS cells or WIDE_SHARE of the way: where the lattice lost a flat cone's tips
-    (find_singular's _axis_starts) no vertex lies within the first radius."""
-    cells, share = (WIDE_RIM_CELLS, WIDE_SHARE) if wide else (RIM_CELLS, APART_SHARE)
+def _rim_radius(points, apart, clip, cell, solid, cells=RIM_CELLS, share=APART_SHARE):
+    """Per point: `cells` cells, less where another singular point is nearer (`share` of the
+    way; apart: each point's distance to the nearest other, so the first round's cut-out balls
+    stay apart) and, for the solid, where the boundary is (its cap is not cut); under
+    MIN_RIM_CELLS the point waits for the close round, which cuts down to CLOSE_RIM_CELLS (join).
+    In the open surface a cut may reach the boundary: its rim then runs along the surface's own
+    border there, and the fan closes it just the same. The later rounds, made once the first
+    round's cuts are (a cut never takes a triangle another took), ask for more: a point whose
+    cuts found no rim of its cones tries WIDE_RIM_CELLS cells or WIDE_SHARE of the way (where the
+    lattice lost a flat cone's tips, find_singular's _axis_starts, no vertex lies within the
+    first radius), and the last round LATE_APART_SHARE of the way."""
     r = np.minimum(cells * cell, share * apart)
     if solid:
         extent = np.max(np.abs(points), axis=1) if clip == "box" else np.linalg.norm(points, axis=1)

@@ -296,8 +296,8 @@ def join(mono, q, triangles, cap, points, cell, clip):
     drop, added, node_ids, node_points = [], [], [], []
     taken = np.zeros(len(triangles), bool)  # cut out for a node already: balls' triangles may touch
     solid = bool(cap.any())
-    shares = (RIM_CELLS / APART_SHARE, WIDE_RIM_CELLS / WIDE_SHARE, RIM_CELLS / LATE_APART_SHARE)
-    reach = max(shares) * cell  # a farther point bounds no radius
+    reaches = (RIM_CELLS / APART_SHARE, WIDE_RIM_CELLS / WIDE_SHARE, RIM_CELLS / LATE_APART_SHARE)
+    reach = max(reaches) * cell  # a farther point bounds no radius
     apart = _nearest_within(points, points, reach, same=True)  # each point's nearest other (_rim_radius)
     limits = _rim_radius(points, apart, clip, cell, solid)
     wide = _rim_radius(points, apart, clip, cell, solid, WIDE_RIM_CELLS, WIDE_SHARE)
@@ -331,10 +331,10 @@ def join(mono, q, triangles, cap, points, cell, clip):
     # Balls may overlap now: no cut takes a triangle another took, and r stays below the way.
     late = _rim_radius(points, apart, clip, cell, solid, RIM_CELLS, LATE_APART_SHARE)
     for share in LATE_SHARES:
-        r = late * share
-        if left:
-            radii = np.where(r >= CLOSE_RIM_CELLS * cell, r, 0.0)
-            left = _late_round(mono, points, left, radii, m, taken, cuts, cusps, LATE_MIDPOINT_SHARE)
+        if not left:
+            break
+        radii = np.where(late * share >= CLOSE_RIM_CELLS * cell, late * share, 0.0)
+        left = _late_round(mono, points, left, radii, m, taken, cuts, cusps, LATE_MIDPOINT_SHARE)
     skipped = len(left)
     for n, (tris, rim) in sorted(cuts.items()):
         node = len(q) + len(node_ids)

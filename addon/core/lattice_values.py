@@ -79,8 +79,12 @@ class LatticeValues:
         kappa_power = {}
 
         def kp(n):
-            if n not in kappa_power:
-                kappa_power[n] = kappa_power[1] if n == 1 else kp(n - 1) * kappa_power[1]
+            # each power from the one below, in a loop: a closure that calls itself is a reference
+            # cycle, and its powers (a chunk's size each) stayed until the cyclic collector ran,
+            # 0.5 GB of them during Sarti's projection at N = 512
+            for k in range(2, n + 1):
+                if k not in kappa_power:
+                    kappa_power[k] = kappa_power[k - 1] * kappa_power[1]
             return kappa_power[n]
 
         if self.lattice.clip != "box":

@@ -62,17 +62,18 @@ def _candidates(q_rows, grad_rows, triangles, bad, every):
     return pairs[fine], new[fine]
 
 
-def unfold_by_flips(q, grad, triangles, cap, bad):
+def unfold_by_flips(q_rows, grad_rows, triangles, cap, bad):
     """Triangles (T, 3) with flips made where they unfold triangles (module docstring), ROUNDS
-    rounds at most; cap triangles (cap (T,) True) and their edges are left alone. q, grad: the
-    vertices and grad f there; bad: the folded triangles, as indices among those not the cap's.
-    Returns the new triangles and how many flips were made. A flip moves no vertex, so only the
-    triangles it replaces change, and both of its new ones are unfolded: bad stays true."""
+    rounds at most, in place (a copy of the mesh's triangles was 0.4 GB at N = 1024); cap
+    triangles (cap (T,) True) and their edges are left alone. q_rows, grad_rows: the vertices and
+    grad f there, in folded's layout (3, V); bad: the folded triangles, as indices among those
+    not the cap's. Returns the triangles and how many flips were made. A flip moves no vertex,
+    so only the triangles it replaces change, and both of its new ones are unfolded: bad stays
+    true."""
     if not len(bad):
         return triangles, 0
     surface = np.nonzero(~cap)[0] if cap.any() else None
-    t = triangles.copy() if surface is None else triangles[surface]
-    q_rows, grad_rows = q.T.copy(), grad.T.copy()  # folded's layout
+    t = triangles if surface is None else triangles[surface]
     flips = 0
     for _ in range(ROUNDS):
         if not len(bad):
@@ -93,8 +94,6 @@ def unfold_by_flips(q, grad, triangles, cap, bad):
         t[pairs[chosen, 0]], t[pairs[chosen, 1]] = new[chosen, 0], new[chosen, 1]
         bad = np.setdiff1d(bad, pairs[chosen].ravel())
         flips += len(chosen)
-    if surface is None:
-        return t, flips
-    out = triangles.copy()
-    out[surface] = t
-    return out, flips
+    if surface is not None:
+        triangles[surface] = t
+    return triangles, flips

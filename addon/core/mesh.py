@@ -77,14 +77,17 @@ def bake_steps(surface, resolution, solid=False, hull=True):
             "one sign at every lattice point, and there is nothing to mesh"
         )
     q, grad, moving = yield from _scaled(_project_crossings(mono, raw, clip, cell), 0.6, 0.85)
-    still_folded = _unfold(mono, raw, lattice, q, grad)
-    triangles, flips = unfold_by_flips(q, grad, raw.triangles, raw.cap, still_folded)
+    still_folded, q_rows, grad_rows = _unfold(mono, raw, lattice, q, grad)
+    triangles, flips = unfold_by_flips(q_rows, grad_rows, raw.triangles, raw.cap, still_folded)
+    del q_rows, grad_rows
+    cap = raw.cap
+    del raw  # its cube coordinates, keys and first triangles: 0.7 GB at N = 1024 (Sarti), unread from here
     clock("project")
     yield 0.87  # each yield a point where a host may cancel: the steps between run a second or two at N = 512
     points = find_singular(mono, q[moving], grad[moving], clip, cell)
     clock("singular points")
     yield 0.9
-    q, triangles, cap, nodes, skipped = join(mono, q, triangles, raw.cap, points, cell, clip)
+    q, triangles, cap, nodes, skipped = join(mono, q, triangles, cap, points, cell, clip)
     clock("join")
     yield 0.95
     grad = np.concatenate([grad, np.zeros((len(q) - len(grad), 3))])
@@ -130,15 +133,17 @@ def _unfold(mono, raw, lattice, q, grad):
     are oriented by the lattice's signs); repeated while a fold with a crossing not yet so
     placed is left, UNFOLD_ROUNDS times at most. Folds the lattice itself makes (sheets closer
     than a cell) stay. In place on q and grad; returns the surface triangles still folded (their
-    indices among the triangles that are not the cap's)."""
+    indices among the triangles that are not the cap's), and q and grad f as rows (3, V), the
+    layout flips.unfold_by_flips reads too."""
     # lattice points stay where they are; a cell's own vertex (marching_cubes.CENTRE) has no edge
     placed = raw.lattice_point | lattice.is_centre(raw.keys)
     surface = raw.triangles[~raw.cap] if raw.cap.any() else raw.triangles
     q_rows, grad_rows = q.T.copy(), grad.T.copy()  # folded's layout, kept up to date below
-    check = np.arange(len(surface))
-    bad = np.zeros(len(surface), bool)
+    bad = _folded(q_rows, grad_rows, surface)  # every triangle, without a copy of them all
+    check = np.flatnonzero(bad)  # the triangles whose verdict each round reads
     for done in range(UNFOLD_ROUNDS + 1):
-        bad[check] = split_rows(lambda t: folded(q_rows, grad_rows, t), surface[check])
+        if done:
+            bad[check] = _folded(q_rows, grad_rows, surface[check])
         corners = np.unique(surface[check[bad[check]]])
         corners = corners[~placed[corners]]
         if not len(corners) or done == UNFOLD_ROUNDS:
@@ -151,7 +156,18 @@ def _unfold(mono, raw, lattice, q, grad):
         moved[corners] = True
         touched = moved[surface[:, 0]] | moved[surface[:, 1]] | moved[surface[:, 2]]
         check = np.nonzero(touched)[0]  # only these can have folded or unfolded
-    return np.nonzero(bad)[0]
+    return np.nonzero(bad)[0], q_rows, grad_rows
+
+
+def _folded(q_rows, grad_rows, triangles):
+    """project.folded in chunks of PROJECT_CHUNK triangles, each shared among the cores: its
+    temporaries, a dozen arrays of its triangles' length, stay a chunk's size (over all 4.1
+    million of Sarti's at N = 512 at once they were 0.5 GB, the bake's peak)."""
+    out = np.empty(len(triangles), bool)
+    for s in range(0, len(triangles), PROJECT_CHUNK):
+        part = triangles[s : s + PROJECT_CHUNK]
+        out[s : s + len(part)] = split_rows(lambda t: folded(q_rows, grad_rows, t), part)
+    return out
 
 
 def nodes_made_vertices(stats):

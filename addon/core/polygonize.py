@@ -230,19 +230,31 @@ class _Builder:
 
 
 def merge(parts):
-    """One RawMesh of the chunks' parts: vertices shared across chunks (same lattice edge) merged."""
+    """One RawMesh of the chunks' parts: vertices shared across chunks (same lattice edge) merged
+    (_unique_vertices' rule). Field by field, each let go from the parts once gathered (the parts
+    are emptied), so that the parts and their merge are not whole at once: Sarti's bake at
+    N = 1024 peaked here at 2.45 GB of arrays."""
     parts = [p for p in parts if p is not None]
     if not parts:
         return RawMesh(
             np.zeros((0, 3)), np.zeros(0, bool), np.zeros((0, 3), int), np.zeros(0, bool), np.zeros(0, int)
         )
     offsets = np.cumsum([0] + [len(p.keys) for p in parts[:-1]])
-    return _unique_vertices(
-        np.concatenate([p.keys for p in parts]), np.concatenate([p.u for p in parts]),
-        np.concatenate([p.lattice_point for p in parts]),
-        np.concatenate([p.triangles + o for p, o in zip(parts, offsets, strict=True)]),
-        np.concatenate([p.cap for p in parts]),
-    )  # fmt: skip
+    for p, offset in zip(parts, offsets, strict=True):
+        p.triangles += offset  # slots into the gathered vertices
+    keys, first, inverse = np.unique(_gathered(parts, "keys"), return_index=True, return_inverse=True)
+    u = np.take(_gathered(parts, "u"), first, axis=0)
+    lattice_point = _gathered(parts, "lattice_point")[first]
+    triangles = np.take(inverse, _gathered(parts, "triangles"))
+    return RawMesh(u, lattice_point, triangles, _gathered(parts, "cap"), keys)
+
+
+def _gathered(parts, name):
+    """The parts' field `name` concatenated, and let go from each part."""
+    out = np.concatenate([getattr(p, name) for p in parts])
+    for p in parts:
+        setattr(p, name, None)
+    return out
 
 
 def _crossed_cells(neg):

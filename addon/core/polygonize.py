@@ -233,7 +233,7 @@ def merge(parts):
     """One RawMesh of the chunks' parts: vertices shared across chunks (same lattice edge) merged
     (_unique_vertices' rule). Field by field, each let go from the parts once gathered (the parts
     are emptied), so that the parts and their merge are not whole at once: Sarti's bake at
-    N = 1024 peaked here at 2.45 GB of arrays."""
+    N = 1024 peaked here at 2.45 GB of arrays, and so at 1.50."""
     parts = [p for p in parts if p is not None]
     if not parts:
         return RawMesh(

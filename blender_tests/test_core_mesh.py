@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from addon.core import presets
-from addon.core.mesh import bake, max_distance
+from addon.core.mesh import bake, max_distance, nodes_made_vertices
 from addon.core.parser import EquationError
 from addon.core.polynomial import evaluate
 from addon.core.singular import singular_points
@@ -579,3 +579,17 @@ def test_a_bake_leaves_nothing_for_the_cyclic_collector(solid):
         gc.garbage.clear()
     assert len(mesh.nodes) == 16
     assert garbage == []
+
+
+def test_the_bake_report_says_how_many_singular_points_are_left_and_what_may_join_them():
+    """The line the command line prints and Blender reports: at N = 64 Endrass's octic has
+    nodes the lattice does not resolve (114 of the 140 found are joined), at N = 128 none."""
+    coarse, fine = (bake(preset_surface("endrass_octic"), n).stats for n in (64, 128))
+    left = coarse["singular_points_found"] - coarse["singular_points_joined"]
+    assert left > 0
+    joined, found = coarse["singular_points_joined"], coarse["singular_points_found"]
+    assert nodes_made_vertices(coarse) == (
+        f"{joined} of {found} singular points made vertices "
+        f"(the other {left} are finer than the lattice: a higher resolution may join them)"
+    )
+    assert nodes_made_vertices(fine) == "144 of 144 singular points made vertices"

@@ -174,7 +174,10 @@ def nodes_made_vertices(stats):
     """The bake's count of singular points made vertices, as the command line and Blender's
     report both say it."""
     joined, found = stats["singular_points_joined"], stats["singular_points_found"]
-    return f"{joined} of {found} singular points made vertices"
+    line = f"{joined} of {found} singular points made vertices"
+    if joined < found:  # their cones finer than the lattice shows, or nearer the cap than a cut
+        line += f" (the other {found - joined} are finer than the lattice: a higher resolution may join them)"
+    return line
 
 
 def max_distance(surface, mesh):

@@ -333,7 +333,8 @@ def join(mono, q, triangles, cap, points, cell, clip):
     for share in LATE_SHARES:
         if not left:
             break
-        radii = np.where(late * share >= CLOSE_RIM_CELLS * cell, late * share, 0.0)
+        r = late * share
+        radii = np.where(r >= CLOSE_RIM_CELLS * cell, r, 0.0)
         left = _late_round(mono, points, left, radii, m, taken, cuts, cusps, LATE_MIDPOINT_SHARE)
     skipped = len(left)
     for n, (tris, rim) in sorted(cuts.items()):

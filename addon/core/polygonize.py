@@ -231,9 +231,9 @@ class _Builder:
 
 def merge(parts):
     """One RawMesh of the chunks' parts: vertices shared across chunks (same lattice edge) merged
-    (_unique_vertices' rule). Field by field, each let go from the parts once gathered (the parts
-    are emptied), so that the parts and their merge are not whole at once: Sarti's bake at
-    N = 1024 peaked here at 2.45 GB of arrays, and so at 1.50."""
+    (_unique_vertices). Each field is let go from the parts once gathered (the parts are
+    emptied), so that the parts and their concatenation are not whole at once: Sarti's bake at
+    N = 1024 peaked here at 2.45 GB of arrays, and so at 1.80, below the later steps' 2.1."""
     parts = [p for p in parts if p is not None]
     if not parts:
         return RawMesh(
@@ -242,11 +242,8 @@ def merge(parts):
     offsets = np.cumsum([0] + [len(p.keys) for p in parts[:-1]])
     for p, offset in zip(parts, offsets, strict=True):
         p.triangles += offset  # slots into the gathered vertices
-    keys, first, inverse = np.unique(_gathered(parts, "keys"), return_index=True, return_inverse=True)
-    u = np.take(_gathered(parts, "u"), first, axis=0)
-    lattice_point = _gathered(parts, "lattice_point")[first]
-    triangles = np.take(inverse, _gathered(parts, "triangles"))
-    return RawMesh(u, lattice_point, triangles, _gathered(parts, "cap"), keys)
+    fields = [_gathered(parts, name) for name in ("keys", "u", "lattice_point", "triangles", "cap")]
+    return _unique_vertices(*fields)
 
 
 def _gathered(parts, name):

@@ -1,4 +1,5 @@
-"""f and grad f in float64 (core/polynomial.value_and_gradient), judged by exact rational
+"""f and grad f in float64 (core/polynomial.value_and_gradient), and with the Hessian
+(core/singular.value_gradient_hessian), judged by exact rational
 arithmetic: a preset's coefficients are binary fractions and so are the points, so Python's
 Fraction gives f and its gradient with no rounding at all."""
 
@@ -9,6 +10,8 @@ import pytest
 
 from addon.core import presets
 from addon.core.polynomial import FEW_POINTS, value_and_gradient
+from addon.core.singular import FEW_POINTS as SINGULAR_FEW_POINTS
+from addon.core.singular import value_gradient_hessian
 
 
 def exact(c, point):
@@ -40,4 +43,47 @@ def test_f_and_its_gradient_match_exact_rational_arithmetic_for_few_and_many_poi
     for row in rng.choice(count, size=min(count, 12), replace=False):
         values, sizes = exact(c, points[row])
         for n in range(4):
+            assert abs(got[row, n] - float(values[n])) <= 1e-13 * float(sizes[n]) + 1e-300
+
+
+def exact_second_order(c, point):
+    """f, grad f and the Hessian's six entries (xx, xy, xz, yy, yz, zz) at one point in
+    Fractions, each with the sum of its terms' sizes."""
+    x, y, z = (Fraction(float(v)) for v in point)
+    orders = [(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1)]  # f and grad f
+    orders += [(2, 0, 0), (1, 1, 0), (1, 0, 1), (0, 2, 0), (0, 1, 1), (0, 0, 2)]  # the Hessian's
+    values, sizes = [Fraction(0)] * len(orders), [Fraction(0)] * len(orders)
+
+    def falling(e, n):  # d^n/dt^n t^e = e (e - 1) ... t^(e - n)
+        out = 1
+        for m in range(n):
+            out *= e - m
+        return out
+
+    for i, j, k in np.argwhere(c).tolist():
+        a = Fraction(float(c[i, j, k]))
+        for n, (p, q, r) in enumerate(orders):
+            if p > i or q > j or r > k:
+                continue
+            t = a * falling(i, p) * falling(j, q) * falling(k, r) * x ** (i - p) * y ** (j - q) * z ** (k - r)
+            values[n] += t
+            sizes[n] += abs(t)
+    return values, sizes
+
+
+@pytest.mark.parametrize("name", ["kummer", "sarti_dodecic", "chmutov_16"])
+@pytest.mark.parametrize("count", [1, 7, SINGULAR_FEW_POINTS, SINGULAR_FEW_POINTS + 1, 400])
+def test_the_singular_point_search_s_f_gradient_and_hessian_match_exact_rational_arithmetic(name, count):
+    """singular.value_gradient_hessian, both ways (dense contractions up to its FEW_POINTS
+    points, term by term above), within float64's rounding of the exact values: 1e-13 of the
+    sum of the terms' sizes, for f, its gradient and each entry of its Hessian."""
+    c = presets.get(name).surface().normalized_monomials()
+    rng = np.random.default_rng(count + 1)
+    points = rng.integers(-60, 61, (count, 3)) / 64.0  # dyadic: exact in float64 and in Fraction
+    f, g, h = value_gradient_hessian(c, points)
+    got = np.column_stack([f, g, h[:, 0, 0], h[:, 0, 1], h[:, 0, 2], h[:, 1, 1], h[:, 1, 2], h[:, 2, 2]])
+    assert np.array_equal(h, np.transpose(h, (0, 2, 1)))
+    for row in rng.choice(count, size=min(count, 8), replace=False):
+        values, sizes = exact_second_order(c, points[row])
+        for n in range(len(values)):
             assert abs(got[row, n] - float(values[n])) <= 1e-13 * float(sizes[n]) + 1e-300

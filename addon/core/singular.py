@@ -27,8 +27,54 @@ def _power_tables(points, d):
 ORDER_2 = [(a, b, c) for a in range(3) for b in range(3) for c in range(3) if a + b + c <= 2]
 
 
+# At most this many points, value_gradient_hessian contracts (_few_points). Measured (a scratch
+# run, ms, contractions against terms): Sarti's dodecic (84 terms) at 5 points 0.18 / 1.44, at
+# 100 0.34 / 1.49, at 256 0.68 / 1.61, at 512 2.23 / 1.84; Endrass's octic at 256 0.41 / 0.84;
+# Kummer's quartic at 256 0.28 / 0.37, at 512 0.41 / 0.41.
+FEW_POINTS = 256
+
+
 def value_gradient_hessian(c, points):
-    """f, grad f (N, 3) and Hessian (N, 3, 3) from dense monomials c[i, j, k], nested as
+    """f (N,), grad f (N, 3) and the Hessian (N, 3, 3) at points (N, 3) from dense monomials
+    c[i, j, k]: few points by dense contractions (_few_points), more term by term (_by_terms)."""
+    if len(points) <= FEW_POINTS:
+        return _few_points(np.asarray(c, float), np.asarray(points, float))
+    return _by_terms(c, points)
+
+
+def _few_points(c, points):
+    """value_gradient_hessian by contracting the dense coefficients with the points' tables of
+    powers and their first and second derivatives, one variable at a time: F_pij = sum_k c_ijk
+    t_k(z_p) (a matrix product per table t), G_pi = sum_j t_j(y_p) F_pij, then over x; each
+    derivative puts the derivative's table (e t^(e-1), e (e-1) t^(e-2)) in its variable's
+    place. A score of numpy calls, where the sums over the terms make several per term: most of
+    Newton's steps on grad f = 0 (nodes.find_singular) move a few hundred points or fewer, and
+    the search's time was those calls (Endrass's octic at N = 64: 0.060 s, so 0.047)."""
+    d, n = c.shape[0] - 1, len(points)
+    t0 = np.ones((3, n, d + 1))  # t0[a, p, e] = points[p, a]^e, then its derivatives
+    for e in range(1, d + 1):
+        t0[:, :, e] = t0[:, :, e - 1] * points.T
+    e = np.arange(d + 1)
+    t1, t2 = np.zeros_like(t0), np.zeros_like(t0)
+    t1[:, :, 1:] = t0[:, :, :-1] * e[1:]
+    t2[:, :, 2:] = t0[:, :, :-2] * (e[2:] * e[1:-1])
+    rows = c.reshape(-1, d + 1).T  # (k, i * (d + 1) + j)
+    by_z = [(t[2] @ rows).reshape(n, d + 1, d + 1) for t in (t0, t1, t2)]  # z's order 0, 1, 2
+    # over y: G[(order in y, order in z)] (n, i)
+    by_y = {(a, b): np.einsum("pij,pj->pi", by_z[b], t[1]) for a, t in enumerate((t0, t1, t2))
+            for b in range(3) if a + b <= 2}  # fmt: skip
+    x = (t0[0], t1[0], t2[0])
+    part = {(a, b, k): np.einsum("pi,pi->p", x[a], by_y[b, k]) for (b, k) in by_y for a in range(3 - b - k)}
+    g = np.stack([part[1, 0, 0], part[0, 1, 0], part[0, 0, 1]], axis=-1)
+    h = np.empty((n, 3, 3))
+    for p in range(3):
+        for q in range(3):
+            h[:, p, q] = part[tuple(np.bincount([p, q], minlength=3))]
+    return part[0, 0, 0], g, h
+
+
+def _by_terms(c, points):
+    """value_gradient_hessian from dense monomials c[i, j, k], nested as
     f = sum_i x^i A_i(y, z), A_i = sum_j y^j B_ij(z), B_ij = sum_k c_ijk z^k: each level carries
     its derivatives up to order 2 in the variables met so far (_raise), so each nonzero
     coefficient costs three products, not ten (polynomial._value_and_gradient, one order up)."""

@@ -581,6 +581,41 @@ def test_a_bake_leaves_nothing_for_the_cyclic_collector(solid):
     assert garbage == []
 
 
+def on_the_heart_s_ellipse(p):
+    """The Taubin heart's grad f = 0 along the ellipse x^2 + 9/4 y^2 = 1, z = 0 of a smooth sheet
+    (f vanishes to third order there: Newton's points converge slowly, to 1e-4 or so)."""
+    return (np.abs(p[:, 0] ** 2 + 2.25 * p[:, 1] ** 2 - 1) < 1e-3) & (np.abs(p[:, 2]) < 1e-3)
+
+
+def on_the_cross_cap_s_double_line(p):
+    """The cross cap's two sheets cross along x = y = 0, -1 <= z <= 0."""
+    return (np.abs(p[:, :2]) < 1e-6).all(axis=1) & (p[:, 2] < 1e-6) & (p[:, 2] > -1 - 1e-6)
+
+
+@pytest.mark.parametrize(
+    "name, on_curve", [("heart", on_the_heart_s_ellipse), ("cross_cap", on_the_cross_cap_s_double_line)]
+)
+def test_the_bake_report_tells_points_on_curves_of_singular_points_from_nodes_finer_than_the_lattice(
+    name, on_curve
+):
+    """Points of a curve along which grad f vanishes are not isolated nodes, which a higher
+    resolution could join: the report counts them apart ("lie on curves of singular points"), and
+    the points nodes.on_curves calls so are the curves' (closed forms), the others not."""
+    from addon.core.nodes import on_curves
+
+    surface = preset_surface(name)
+    s = bake(surface, 96).stats
+    curves = s["singular_points_on_curves"]
+    assert 0 < curves <= s["singular_points_found"] - s["singular_points_joined"]
+    line = nodes_made_vertices(s)
+    assert f"{curves} lie on curves of singular points, left as the lattice shows them" in line
+    points = singular_points(surface.monomials, surface.radius, surface.clip, starts=4000)
+    mono, cell = surface.normalized_monomials(), 2.0 / 96
+    called = on_curves(mono, points / surface.radius, cell)
+    assert called.any()
+    assert np.array_equal(called, on_curve(points))
+
+
 def test_the_bake_report_says_how_many_singular_points_are_left_and_what_may_join_them():
     """The line the command line prints and Blender reports: at N = 64 Endrass's octic has
     nodes the lattice does not resolve (114 of the 140 found are joined), at N = 128 none."""

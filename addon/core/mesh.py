@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .flips import unfold_by_flips
-from .nodes import find_singular, join
+from .nodes import find_singular, join, on_curves
 from .normals import corner_normals, no_tangent_plane
 from .parser import EquationError
 from .polygonize import polygonize_steps, run
@@ -87,7 +87,8 @@ def bake_steps(surface, resolution, solid=False, hull=True):
     points = find_singular(mono, q[moving], grad[moving], clip, cell)
     clock("singular points")
     yield 0.9
-    q, triangles, cap, nodes, skipped = join(mono, q, triangles, cap, points, cell, clip)
+    q, triangles, cap, nodes, left = join(mono, q, triangles, cap, points, cell, clip)
+    curves = int(np.sum(on_curves(mono, points, cell)[left]))
     clock("join")
     yield 0.95
     grad = np.concatenate([grad, np.zeros((len(q) - len(grad), 3))])
@@ -98,7 +99,7 @@ def bake_steps(surface, resolution, solid=False, hull=True):
     stats.update(
         resolution=n, solid=bool(solid), hull=bool(hull), vertices=int(len(q)), faces=int(len(triangles)),
         singular_points_found=int(len(points)), singular_points_joined=int(len(nodes)),
-        singular_points_left=int(skipped), flips=int(flips),
+        singular_points_left=int(len(left)), singular_points_on_curves=curves, flips=int(flips),
         seconds=clock.total(), seconds_by_step=clock.seconds,
     )  # fmt: skip
     yield 1.0
@@ -172,11 +173,20 @@ def _folded(q_rows, grad_rows, triangles):
 
 def nodes_made_vertices(stats):
     """The bake's count of singular points made vertices, as the command line and Blender's
-    report both say it."""
+    report both say it: of those left, how many lie on curves of singular points (nodes.on_curves:
+    not isolated, left as the lattice shows them) and how many are isolated points whose cones
+    are finer than the lattice (or nearer the cap than a cut), which a higher resolution may join."""
     joined, found = stats["singular_points_joined"], stats["singular_points_found"]
     line = f"{joined} of {found} singular points made vertices"
-    if joined < found:  # their cones finer than the lattice shows, or nearer the cap than a cut
-        line += f" (the other {found - joined} are finer than the lattice: a higher resolution may join them)"
+    curves = stats.get("singular_points_on_curves", 0)
+    finer = found - joined - curves
+    parts = []
+    if finer:
+        parts.append(f"{finer} are finer than the lattice: a higher resolution may join them")
+    if curves:
+        parts.append(f"{curves} lie on curves of singular points, left as the lattice shows them")
+    if parts:
+        line += " (the other " + "; ".join(parts) + ")"
     return line
 
 

@@ -288,8 +288,9 @@ def _around(q, triangles, cap, points, reach, border):
 
 def join(mono, q, triangles, cap, points, cell, clip):
     """Make each isolated singular point a vertex joined to its sheets. Returns the new vertices
-    (q with the points appended), triangles, cap flags, the points' vertex indices, and a count of
-    the points left alone (clustered, at the boundary, or rims that are not the node's cones)."""
+    (q with the points appended), triangles, cap flags, the points' vertex indices, and the
+    indices of the points left alone (clustered, at the boundary, on a curve of singular points,
+    or rims that are not the node's cones)."""
     extent = np.max(np.abs(q), axis=1) if clip == "box" else np.linalg.norm(q, axis=1)
     border = extent >= 1.0 - 1e-9
     m = _around(q, triangles, cap, points, RIM_CELLS * cell, border)
@@ -336,7 +337,6 @@ def join(mono, q, triangles, cap, points, cell, clip):
         r = late * share
         radii = np.where(r >= CLOSE_RIM_CELLS * cell, r, 0.0)
         left = _late_round(mono, points, left, radii, m, taken, cuts, cusps, LATE_MIDPOINT_SHARE)
-    skipped = len(left)
     for n, (tris, rim) in sorted(cuts.items()):
         node = len(q) + len(node_ids)
         drop.append(tris)
@@ -350,7 +350,7 @@ def join(mono, q, triangles, cap, points, cell, clip):
     vertices = np.concatenate([q, np.reshape(node_points, (-1, 3))])
     out_tris = np.concatenate([triangles[keep], new])
     out_cap = np.concatenate([cap[keep], np.zeros(len(new), bool)])
-    return vertices, out_tris, out_cap, np.array(node_ids, int), skipped
+    return vertices, out_tris, out_cap, np.array(node_ids, int), np.array(left, int)
 
 
 def _tries(mono, points, limits, m, cell, cusps):
@@ -444,24 +444,40 @@ def _a_cone(loops, rim, m, s, cusp=False):
 
 def _cusps(mono, points, cell):
     """Per point: whether it is an isolated cusp (or worse), not a node's cone: its Hessian
-    degenerate (least |eigenvalue| below DEGENERATE of its largest) and no other point found
-    along its null space (the eigenvectors of such eigenvalues) within CURVE_REACH seed boxes.
-    Points of a curve along which grad f vanishes (the Taubin heart's ellipse z = 0, where the
-    surface itself is smooth) have degenerate Hessians too, null along the curve, where the
-    search finds the curve's other points a box or two away."""
+    degenerate (least |eigenvalue| below DEGENERATE of its largest) and not on a curve of
+    singular points (degenerate)."""
+    degenerate, curve = _degenerate(mono, points, cell)
+    return degenerate & ~curve
+
+
+def on_curves(mono, points, cell):
+    """Per point: whether it lies on a curve of singular points (_degenerate): where sheets cross
+    along a line (x y z = 0's axes, the cross cap's double line) or where grad f vanishes along a
+    curve of a smooth sheet (the Taubin heart's ellipse). Such points are not isolated: the
+    joins, which make a point's cones meet in it, leave them as the lattice shows them."""
+    return _degenerate(mono, points, cell)[1]
+
+
+def _degenerate(mono, points, cell):
+    """Per point: (its Hessian degenerate: least |eigenvalue| below DEGENERATE of its largest;
+    degenerate and on a curve: another point found along its null space, the eigenvectors of such
+    eigenvalues, within CURVE_REACH seed boxes). Points of a curve along which grad f vanishes
+    have degenerate Hessians, null along the curve, where the search finds the curve's other
+    points a box or two away."""
     if not len(points):
-        return np.zeros(0, bool)
+        return np.zeros(0, bool), np.zeros(0, bool)
     w, v = eigh(value_gradient_hessian(mono, points)[2])
     w = np.abs(w)
-    cusp = w.min(axis=1) <= DEGENERATE * w.max(axis=1)
+    degenerate = w.min(axis=1) <= DEGENERATE * w.max(axis=1)
+    curve = np.zeros(len(points), bool)
     reach = CURVE_REACH * _seed_side(cell)
-    for n in np.nonzero(cusp)[0]:
+    for n in np.nonzero(degenerate)[0]:
         null = v[n][:, w[n] <= DEGENERATE * w[n].max()]  # the null space: a line, or a plane
         d = points - points[n]
         far = np.linalg.norm(d, axis=1)
         near = (far > 0) & (far < reach)
-        cusp[n] = not np.any(np.linalg.norm(d[near] @ null, axis=1) > CURVE_ALIGNED * far[near])
-    return cusp
+        curve[n] = np.any(np.linalg.norm(d[near] @ null, axis=1) > CURVE_ALIGNED * far[near])
+    return degenerate, curve
 
 
 def _opposite(q, s, a, b):

@@ -1,7 +1,7 @@
-"""f and grad f in float64 (core/polynomial.value_and_gradient), and with the Hessian
-(core/singular.value_gradient_hessian), judged by exact rational
-arithmetic: a preset's coefficients are binary fractions and so are the points, so Python's
-Fraction gives f and its gradient with no rounding at all."""
+"""f and grad f in float64 (core/polynomial.value_and_gradient), and with the Hessian too
+(core/singular.value_gradient_hessian), judged by exact rational arithmetic: a preset's
+coefficients are binary fractions and so are the points, so Python's Fraction gives f and its
+derivatives with no rounding at all."""
 
 from fractions import Fraction
 
@@ -13,20 +13,30 @@ from addon.core.polynomial import FEW_POINTS, value_and_gradient
 from addon.core.singular import FEW_POINTS as SINGULAR_FEW_POINTS
 from addon.core.singular import value_gradient_hessian
 
+FIRST = [(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1)]  # f and grad f
+SECOND = FIRST + [(2, 0, 0), (1, 1, 0), (1, 0, 1), (0, 2, 0), (0, 1, 1), (0, 0, 2)]  # and the Hessian's
 
-def exact(c, point):
-    """f and grad f at one point in Fractions, each with the sum of its terms' sizes."""
+
+def exact(c, point, orders=FIRST):
+    """f's derivatives of the given orders (dx, dy, dz) at one point in Fractions, each with the
+    sum of its terms' sizes."""
     x, y, z = (Fraction(float(v)) for v in point)
-    values, sizes = [Fraction(0)] * 4, [Fraction(0)] * 4
+    values, sizes = [Fraction(0)] * len(orders), [Fraction(0)] * len(orders)
+
+    def falling(e, n):  # d^n/dt^n t^e = e (e - 1) ... t^(e - n)
+        out = 1
+        for m in range(n):
+            out *= e - m
+        return out
+
     for i, j, k in np.argwhere(c).tolist():
         a = Fraction(float(c[i, j, k]))
-        terms = [a * x**i * y**j * z**k]
-        terms.append(a * i * x ** (i - 1) * y**j * z**k if i else Fraction(0))
-        terms.append(a * j * x**i * y ** (j - 1) * z**k if j else Fraction(0))
-        terms.append(a * k * x**i * y**j * z ** (k - 1) if k else Fraction(0))
-        for n, t in enumerate(terms):
-            values[n] += t
-            sizes[n] += abs(t)
+        for n, (p, q, r) in enumerate(orders):
+            if p <= i and q <= j and r <= k:
+                scale = falling(i, p) * falling(j, q) * falling(k, r)
+                t = a * scale * x ** (i - p) * y ** (j - q) * z ** (k - r)
+                values[n] += t
+                sizes[n] += abs(t)
     return values, sizes
 
 
@@ -46,31 +56,6 @@ def test_f_and_its_gradient_match_exact_rational_arithmetic_for_few_and_many_poi
             assert abs(got[row, n] - float(values[n])) <= 1e-13 * float(sizes[n]) + 1e-300
 
 
-def exact_second_order(c, point):
-    """f, grad f and the Hessian's six entries (xx, xy, xz, yy, yz, zz) at one point in
-    Fractions, each with the sum of its terms' sizes."""
-    x, y, z = (Fraction(float(v)) for v in point)
-    orders = [(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1)]  # f and grad f
-    orders += [(2, 0, 0), (1, 1, 0), (1, 0, 1), (0, 2, 0), (0, 1, 1), (0, 0, 2)]  # the Hessian's
-    values, sizes = [Fraction(0)] * len(orders), [Fraction(0)] * len(orders)
-
-    def falling(e, n):  # d^n/dt^n t^e = e (e - 1) ... t^(e - n)
-        out = 1
-        for m in range(n):
-            out *= e - m
-        return out
-
-    for i, j, k in np.argwhere(c).tolist():
-        a = Fraction(float(c[i, j, k]))
-        for n, (p, q, r) in enumerate(orders):
-            if p > i or q > j or r > k:
-                continue
-            t = a * falling(i, p) * falling(j, q) * falling(k, r) * x ** (i - p) * y ** (j - q) * z ** (k - r)
-            values[n] += t
-            sizes[n] += abs(t)
-    return values, sizes
-
-
 @pytest.mark.parametrize("name", ["kummer", "sarti_dodecic", "chmutov_16"])
 @pytest.mark.parametrize("count", [1, 7, SINGULAR_FEW_POINTS, SINGULAR_FEW_POINTS + 1, 400])
 def test_the_singular_point_search_s_f_gradient_and_hessian_match_exact_rational_arithmetic(name, count):
@@ -84,6 +69,6 @@ def test_the_singular_point_search_s_f_gradient_and_hessian_match_exact_rational
     got = np.column_stack([f, g, h[:, 0, 0], h[:, 0, 1], h[:, 0, 2], h[:, 1, 1], h[:, 1, 2], h[:, 2, 2]])
     assert np.array_equal(h, np.transpose(h, (0, 2, 1)))
     for row in rng.choice(count, size=min(count, 8), replace=False):
-        values, sizes = exact_second_order(c, points[row])
+        values, sizes = exact(c, points[row], SECOND)
         for n in range(len(values)):
             assert abs(got[row, n] - float(values[n])) <= 1e-13 * float(sizes[n]) + 1e-300

@@ -65,12 +65,17 @@ def _few_points(c, points):
             for b in range(3) if a + b <= 2}  # fmt: skip
     x = (t0[0], t1[0], t2[0])
     part = {(a, b, k): np.einsum("pi,pi->p", x[a], by_y[b, k]) for (b, k) in by_y for a in range(3 - b - k)}
-    g = np.stack([part[1, 0, 0], part[0, 1, 0], part[0, 0, 1]], axis=-1)
+    return _assembled(part, n)
+
+
+def _assembled(derivatives, n):
+    """(f, grad f, the Hessian) from the derivatives keyed by their orders (dx, dy, dz)."""
+    g = np.stack([derivatives[1, 0, 0], derivatives[0, 1, 0], derivatives[0, 0, 1]], axis=-1)
     h = np.empty((n, 3, 3))
     for p in range(3):
         for q in range(3):
-            h[:, p, q] = part[tuple(np.bincount([p, q], minlength=3))]
-    return part[0, 0, 0], g, h
+            h[:, p, q] = derivatives[tuple(np.bincount([p, q], minlength=3))]
+    return derivatives[0, 0, 0], g, h
 
 
 def _by_terms(c, points):
@@ -94,12 +99,7 @@ def _by_terms(c, points):
                 _raise(b, {(0, 0, 0): c[i, j, k]}, Z, k, 2)
             _raise(a, b, Y, j, 1)
         _raise(f, a, X, i, 0)
-    g = np.stack([f[1, 0, 0], f[0, 1, 0], f[0, 0, 1]], axis=-1)
-    h = np.empty((n, 3, 3))
-    for p in range(3):
-        for q in range(3):
-            h[:, p, q] = f[tuple(np.bincount([p, q], minlength=3))]
-    return f[0, 0, 0], g, h
+    return _assembled(f, n)
 
 
 def term_size(c, points):

@@ -251,6 +251,44 @@ def _steps_table(rows):
     return lines
 
 
+def _equal_accuracy_table(rows):
+    """Time at equal accuracy, from the rows above (no new measurement): for each of our bakes,
+    the least N at which Geometry Nodes' largest centroid distance (its chord error) is no larger
+    than ours, and the two times; at the vertices no N of Geometry Nodes' comes near ours."""
+    ours_max, gn_max = ([r[k]["max_vertex"] for r in rows] for k in ("ours", "gn"))
+    lines = [
+        "",
+        "## At equal accuracy",
+        "",
+        "From the table above: for each of our bakes, the least N of those measured at which",
+        "Geometry Nodes' largest distance of a triangle's centroid from f = 0 (its chord error) is no",
+        "larger than ours, and the two times (ours into Blender). At the vertices no N comes near:",
+        f"Geometry Nodes' largest distances are {_fmt(min(gn_max))} to {_fmt(max(gn_max))} R, ours",
+        f"{_fmt(min(ours_max))} to {_fmt(max(ours_max))}.",
+        "",
+        "| surface | our N | our max at centroids | our s | GN's N as close | GN's max there | GN s |"
+        " GN s / ours |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        o = r["ours"]
+        gn = [g for g in rows if g["name"] == r["name"] and g["gn"]["max_centroid"] <= o["max_centroid"]]
+        cells = [r["name"], r["n"], _fmt(o["max_centroid"]), f"{o['seconds']:.2f}"]
+        if gn:
+            g = min(gn, key=lambda x: x["n"])
+            seconds = g["gn"]["seconds"]
+            cells += [
+                g["n"],
+                _fmt(g["gn"]["max_centroid"]),
+                f"{seconds:.2f}",
+                f"{seconds / o['seconds']:.1f}",
+            ]
+        else:
+            cells += ["none measured", "", "", ""]
+        lines.append("| " + " | ".join(str(c) for c in cells) + " |")
+    return lines
+
+
 def write(rows, hull_rows):
     lines = [
         "# Exact mesh vs Geometry Nodes (Volume Cube → Volume to Mesh)",
@@ -289,6 +327,7 @@ def write(rows, hull_rows):
         cells += [f"{o['folded']:.2%} / {g['folded']:.2%}", _nodes(r["name"], o)]
         lines.append("| " + " | ".join(str(c) for c in cells + [f"{o['peak_mb']:.0f}"]) + " |")
     lines += _steps_table(rows)
+    lines += _equal_accuracy_table(rows)
     lines += [
         "",
         "## The hull test",

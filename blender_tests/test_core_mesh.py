@@ -268,6 +268,135 @@ def test_every_cusp_is_a_vertex_where_its_one_sheet_comes_to_a_point(n, solid):
     assert_closed(surface, mesh, solid)
 
 
+def distance_to_mesh(mesh, points):
+    """Each point's distance to the nearest of the mesh's triangles (exact point-triangle
+    distance: the nearest of the plane's foot, when inside, and the three edges)."""
+    v = mesh.vertices[mesh.triangles]
+    a, ab, ac = v[:, 0], v[:, 1] - v[:, 0], v[:, 2] - v[:, 0]
+    normal = np.cross(ab, ac)
+    area2 = np.einsum("ij,ij->i", normal, normal)
+    out = []
+    for p in points:
+        ap = p - a
+        # barycentric coordinates of the foot of p on each triangle's plane
+        s = np.einsum("ij,ij->i", np.cross(ap, ac), normal) / area2
+        t = np.einsum("ij,ij->i", np.cross(ab, ap), normal) / area2
+        foot = np.abs(np.einsum("ij,ij->i", ap, normal)) / np.sqrt(area2)
+        best = np.min(np.where((s >= 0) & (t >= 0) & (s + t <= 1), foot, np.inf))
+        for x, d in ((a, ab), (a, ac), (v[:, 1], v[:, 2] - v[:, 1])):
+            u = np.clip(np.einsum("ij,ij->i", p - x, d) / np.einsum("ij,ij->i", d, d), 0, 1)
+            best = min(best, float(np.min(np.linalg.norm(p - (x + u[:, None] * d), axis=1))))
+        out.append(best)
+    return np.array(out)
+
+
+def steiner_s_double_lines(surface):
+    """Points of the Roman surface's three double lines, the axes: x^2 y^2 + ... - r^2 x y z has
+    the quadratic form r^2 (a^2 (y^2 + z^2) - r^2 a y z) across the x axis at x = a, of two
+    signs for |a| < r^2 / 2 (its pinch points); the triple point (the origin) and the pinch
+    points' neighbourhoods left out."""
+    r2 = surface.params["r"] ** 2
+    t = np.concatenate([np.linspace(-0.4, -0.1, 12), np.linspace(0.1, 0.4, 12)]) * r2
+    return np.concatenate([np.outer(t, e) for e in np.eye(3)])
+
+
+ROTATED = ("(0.8*x+0.6*y+0.05)", "(-0.6*x+0.8*y-0.03)", "(z+0.1)")  # X, Y, Z: an orthonormal frame
+
+
+def rotated_umbrella_s_double_line():
+    """The Whitney umbrella X^2 = Y^2 Z in the frame ROTATED: its double line X = Y = 0, Z > 0
+    (the pinch point at Z = 0 left out), in general position against the lattice."""
+    xy = np.linalg.solve([[0.8, 0.6], [-0.6, 0.8]], [-0.05, 0.03])
+    return np.column_stack([np.full((30, 2), xy), np.linspace(0.1, 0.8, 30)])
+
+
+def on_an_axis(p):
+    return np.sum(np.abs(p) < 1e-9, axis=1) >= 2
+
+
+def on_the_rotated_line(p):
+    x, y = p[:, 0], p[:, 1]
+    return (np.abs(0.8 * x + 0.6 * y + 0.05) < 1e-9) & (np.abs(-0.6 * x + 0.8 * y - 0.03) < 1e-9)
+
+
+@pytest.mark.parametrize(
+    "surface, line, on_line",
+    [
+        (
+            preset_surface("steiner_roman"),
+            steiner_s_double_lines(preset_surface("steiner_roman")),
+            on_an_axis,
+        ),
+        (
+            Surface("{}^2-{}^2*{}".format(*ROTATED), {}, 1.0, "sphere"),
+            rotated_umbrella_s_double_line(),
+            on_the_rotated_line,
+        ),
+    ],
+    ids=["steiner", "rotated_umbrella"],
+)
+@pytest.mark.parametrize("n", [64, 65, 128])
+def test_the_sheets_meet_along_a_double_line(surface, line, on_line, n):
+    """Where two sheets cross along a curve, the lattice splits them into folded sheets that pass
+    each other a cell apart (Steiner at N = 64 to 128: 0.86 cells at the median, a slit in a
+    render); curves.snap moves the fold's vertices onto the curve. Judged against the curves'
+    closed forms: the double line lies on the mesh (at the median to 1e-9 R, everywhere within
+    0.6 cells), every vertex moved is on it (grad f vanishes), and the mesh is still closed."""
+    from addon.core import mesh as core_mesh
+
+    baked = bake(surface, n)
+    cell = 2 * surface.radius / n
+    d = distance_to_mesh(baked, line)
+    assert np.median(d) < 1e-9 * surface.radius and np.max(d) < 0.6 * cell
+    moved = baked.stats["double_curve_vertices"]
+    assert moved > 0 and np.sum(on_line(baked.vertices)) >= moved  # each on the line, to 1e-9
+    assert_closed(surface, baked, False)
+    # without the step, the line stays a slit (the test can fail)
+    kept = core_mesh.snap
+    try:
+        core_mesh.snap = lambda mono, q, grad, *rest: (q, grad, 0)
+        before = bake(surface, n)
+    finally:
+        core_mesh.snap = kept
+    assert np.median(distance_to_mesh(before, line)) > 0.05 * cell
+
+
+@pytest.mark.parametrize(
+    "name, beside, taken",
+    [
+        ("steiner_roman", (0.3, 0.01, -0.012), True),  # beside the x axis, where two sheets cross
+        ("cross_cap", (0.01, -0.012, -0.5), False),  # beside its axis below the pinch point: alone
+        ("cross_cap", (0.01, -0.012, 0.5), True),  # above it: the cross cap's double line
+        ("kummer", None, False),  # beside a node (the preset's own points)
+    ],
+)
+def test_only_points_where_two_sheets_cross_take_a_vertex(name, beside, taken):
+    """curves._onto_crossings from a point a third of a cell off each: Steiner's axis and the
+    cross cap's z axis above its pinch point (0, 0, 0) have f's quadratic form of two signs
+    across them (4 x^2 (z^2 + z) + y^2 (z^2 - 1) there), the cross cap's axis below it of one
+    sign (a line of the real surface standing alone in space, no sheet through it), a node of
+    Kummer's no null direction: only the first two are crossings."""
+    from addon.core.curves import _onto_crossings
+
+    surface = preset_surface(name)
+    mono, cell = surface.normalized_monomials(), 2.0 / 64
+    if beside is None:
+        node = singular_points(surface.monomials, surface.radius, surface.clip, starts=2000)[0]
+        beside = node + np.array([0.01, -0.012, 0.008]) * surface.radius
+    start = np.array([beside], float) / surface.radius
+    point, ok = _onto_crossings(mono, start, cell, surface.clip)
+    assert bool(ok[0]) is taken
+    if taken:  # on the axis, to rounding
+        assert np.sum(np.abs(point[0] * surface.radius) < 1e-9) >= 2
+
+
+@pytest.mark.parametrize("name", ["kummer", "barth_sextic", "endrass_octic", "sarti_dodecic"])
+def test_surfaces_with_only_isolated_singular_points_have_no_vertex_moved_onto_a_double_curve(name):
+    """Their singular points are isolated (the presets' checked counts): no vertex is taken for
+    a double curve's."""
+    assert bake(preset_surface(name), 64).stats["double_curve_vertices"] == 0
+
+
 def test_a_smooth_sheet_where_grad_f_vanishes_along_a_curve_is_left_as_it_is():
     """The Taubin heart's f = (x^2 + 9/4 y^2 + z^2 - 1)^3 - x^2 z^3 - 9/80 y^2 z^3 has grad f = 0
     along the ellipse x^2 + 9/4 y^2 = 1, z = 0, where the surface itself is smooth (a sheet

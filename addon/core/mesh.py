@@ -8,7 +8,8 @@ Steps (``bake_steps`` yields its progress, so a host can show it and cancel betw
    it (project.py), so every vertex is on f = 0 or on the boundary; where that folded triangles
    over (close sheets), their crossings put at f's root on their own lattice edge instead, and
    where a fold is left, its diagonal with a neighbour swapped if that unfolds both (flips.py);
-3. each isolated singular point made a vertex where its sheets meet (nodes.py);
+3. each isolated singular point made a vertex where its sheets meet (nodes.py), and where two
+   sheets cross along a curve the vertices beside it moved onto it (curves.py);
 4. normals from the exact gradient (surface) and the boundary's normal (cap), per corner; where
    grad f gives none (nodes, singular curves) from the faces of the corner's own sheet (normals.py).
 """
@@ -18,6 +19,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .curves import snap
 from .flips import unfold_by_flips
 from .nodes import find_singular, join, on_curves
 from .normals import corner_normals, no_tangent_plane
@@ -92,6 +94,11 @@ def bake_steps(surface, resolution, solid=False, hull=True):
     clock("join")
     yield 0.95
     grad = np.concatenate([grad, np.zeros((len(q) - len(grad), 3))])
+    fixed = np.zeros(len(q), bool)
+    fixed[nodes] = True
+    fixed |= (np.max(np.abs(q), axis=1) if clip == "box" else np.linalg.norm(q, axis=1)) >= 1.0 - 1e-9
+    q, grad, on_double_curves = snap(mono, q, grad, triangles, cap, fixed, points, cell, clip)
+    clock("double curves")
     triangles, cap = _drop_degenerate(triangles, cap)
     q, triangles, nodes, grad = _compact(q, triangles, nodes, grad)
     normals = corner_normals(q, grad, triangles, cap, nodes, clip)
@@ -100,6 +107,7 @@ def bake_steps(surface, resolution, solid=False, hull=True):
         resolution=n, solid=bool(solid), hull=bool(hull), vertices=int(len(q)), faces=int(len(triangles)),
         singular_points_found=int(len(points)), singular_points_joined=int(len(nodes)),
         singular_points_left=int(len(left)), singular_points_on_curves=curves, flips=int(flips),
+        double_curve_vertices=on_double_curves,
         seconds=clock.total(), seconds_by_step=clock.seconds,
     )  # fmt: skip
     yield 1.0

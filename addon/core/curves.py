@@ -1,0 +1,193 @@
+"""Double curves: the sheets of the mesh made to meet along the curves where the surface crosses
+itself.
+
+Where two sheets cross along a curve (Steiner's Roman surface along its three axes, the Whitney
+umbrella's handle, the seed paper's quartic) every point of the curve is singular: grad f
+vanishes there and f is about a quadratic form of two opposite signs across it,
+f ~ (p - c)^T H (p - c) / 2 with H of rank 2, null along the curve. The lattice cannot show the
+crossing: its piecewise-linear zero set splits the four half-sheets into two folded sheets that
+pass each other, and after projection the fold's triangles bridge them about a cell from the
+curve (Steiner's at N = 128: 0.86 cells at the median, a dark slit along each axis in a
+render). Here the vertices the curve attracts are moved onto it:
+1. the candidates: vertices where |grad f| is small (under CANDIDATE of its median) and turns
+   by more than 60 degrees to a neighbour's (the fold), not within POINT_CELLS of a singular
+   point the search found (the joins' business), nor on the boundary;
+2. of those, the ones whose grad f and Hessian look as they do beside a crossing
+   (_beside_a_crossing) take Newton's steps on grad f = 0 across the curve (_across: the
+   Hessian's pseudo-inverse in the plane of its two largest eigenvalues, which from a quadratic
+   f lands on the curve in one step);
+3. a vertex moves where Newton converged within SNAP_CELLS cells of it, to a singular point
+   whose Hessian has one null direction and two eigenvalues of opposite signs (a crossing: not a
+   node, whose Hessian has none; not a line standing alone in space, whose two are of one sign;
+   not a curve of a smooth sheet, where it vanishes);
+4. nearest first, and not where that would put a triangle's three corners on the curve (no
+   triangle loses its area) or turn one of its triangles over.
+The triangles stay as they are, so the mesh stays closed: each folded sheet becomes two
+half-sheets meeting on the curve, and the four meet there as the surface's do.
+"""
+
+import numpy as np
+
+from .incidence import incidence
+from .nodes import _any_within
+from .polynomial import value_and_gradient
+from .singular import value_gradient_hessian
+from .symmetric3 import eigh
+from .volume_map import inside
+
+SNAP_CELLS = 1.5  # a vertex moves onto the curve from at most this far (in lattice cells)
+CANDIDATE = 0.25  # |grad f| under this share of its median over the vertices: tried
+POINT_CELLS = 4.0  # no vertex this near a singular point the search found is tried
+BESIDE = 0.2  # _beside_a_crossing's shares
+FOLD = 0.5  # _folding: the cosine between neighbours' gradients under which a vertex is tried
+NULL = 1e-3  # a Hessian eigenvalue under this share of its largest is null
+ITERATIONS = 12
+CONVERGED = 1e-12  # Newton's last step, in R
+SINGULAR = 1e-8  # |grad f| under this (in R) times the Hessian's size: grad f = 0 there
+
+
+def snap(mono, q, grad, triangles, cap, fixed, points, cell, clip):
+    """(q, grad) with the vertices on double curves' reach moved onto them (module docstring),
+    and how many were moved. fixed (V,) bool: vertices that stay (the boundary's, the nodes');
+    points: the singular points the search found, near which (POINT_CELLS) nothing is tried: the
+    joins have seen to them, and Newton from beside a node goes to the node."""
+    length = np.sqrt(np.einsum("ij,ij->i", grad, grad))  # 0 at the cap's lattice points (not computed)
+    computed = length > 0
+    if not computed.any():
+        return q, grad, 0
+    small = computed & ~fixed & (length < CANDIDATE * np.median(length[computed]))
+    surface = triangles[~cap] if cap.any() else triangles
+    rows = np.flatnonzero(
+        small & _folding(grad, length, surface[np.take(small, surface).any(axis=1)], len(q))
+    )
+    if len(rows) and len(points):
+        rows = rows[~_any_within(q[rows], points, POINT_CELLS * cell)]
+    if not len(rows):
+        return q, grad, 0
+    target, ok = _onto_crossings(mono, q[rows], cell, clip)
+    rows, target = rows[ok], target[ok]
+    if not len(rows):
+        return q, grad, 0
+    moved = _moves(q, triangles, cap, rows, target)
+    q = q.copy()
+    grad = grad.copy()
+    q[rows[moved]] = target[moved]
+    grad[rows[moved]] = value_and_gradient(mono, target[moved])[1]
+    return q, grad, int(moved.sum())
+
+
+def _folding(grad, length, triangles, count):
+    """(count,) bool: the vertices of the triangles with a neighbour whose grad f is more than 60
+    degrees from theirs (cosine under FOLD): where the lattice's sheets fold over beside a
+    crossing, the fold's two sides' normals are far apart; on a sheet the lattice resolves,
+    neighbours' nearly agree."""
+    out = np.zeros(count, bool)
+    for a, b in ((0, 1), (1, 2), (2, 0)):
+        i, j = triangles[:, a], triangles[:, b]
+        turned = np.einsum("ij,ij->i", grad[i], grad[j]) < FOLD * length[i] * length[j]
+        out[i[turned]] = True
+        out[j[turned]] = True
+    return out
+
+
+def _onto_crossings(mono, starts, cell, clip):
+    """Newton on grad f = 0 from the starts: (the points reached, whether each is a crossing's,
+    reached within SNAP_CELLS cells and inside the volume)."""
+    _, g, h = value_gradient_hessian(mono, starts)
+    first = _across(g, h)
+    keep = np.flatnonzero(_beside_a_crossing(g, h) & (np.linalg.norm(first, axis=1) <= 2 * SNAP_CELLS * cell))
+    out, ok = starts.copy(), np.zeros(len(starts), bool)
+    if len(keep):
+        out[keep] = starts[keep] - first[keep]
+        out[keep], ok[keep] = _newton(mono, out[keep], starts[keep], cell, clip)
+    return out, ok
+
+
+def _newton(mono, p, starts, cell, clip):
+    """Newton's steps across the curve (_across) from p; (the points, whether each is a crossing's
+    point within SNAP_CELLS cells of its start and inside the volume)."""
+    done = np.zeros(len(p), bool)
+    for _ in range(ITERATIONS):
+        active = np.flatnonzero(~done)
+        if not len(active):
+            break
+        _, g, h = value_gradient_hessian(mono, p[active])
+        step = _across(g, h)
+        p[active] -= step
+        done[active] = np.linalg.norm(step, axis=1) < CONVERGED
+    f, g, h = value_gradient_hessian(mono, p)
+    w = eigh(h)[0]  # ascending
+    big = np.max(np.abs(w), axis=1)
+    null = np.abs(w) <= NULL * big[:, None]
+    crossing = (null.sum(axis=1) == 1) & (np.min(w, axis=1) < 0) & (np.max(w, axis=1) > 0)
+    # a singular point: grad f and f vanish there, as far as the Hessian's size tells (the step
+    # left out the direction along the curve, so elsewhere grad f is left along it)
+    singular = (np.linalg.norm(g, axis=1) <= SINGULAR * big) & (np.abs(f) <= SINGULAR**2 * big)
+    near = np.linalg.norm(p - starts, axis=1) <= SNAP_CELLS * cell
+    return p, done & crossing & singular & near & inside(p, clip)
+
+
+def _beside_a_crossing(g, h):
+    """(N,) bool: where grad f and the Hessian look as they do beside a double curve, where
+    f ~ (p - c)^T H (p - c) / 2: the Hessian's least |eigenvalue| small against its largest
+    (BESIDE), the other two of opposite signs, and grad f ~ H (p - c) nearly across the curve
+    (its share along the least one's eigenvector under BESIDE). Most of the candidates are
+    nowhere near a curve: on Sarti's dodecic at N = 256 a quarter of the vertices have |grad f|
+    under CANDIDATE of its median, and Newton from all of them took 0.7 s."""
+    w, v = eigh(h)  # ascending
+    order = np.argsort(np.abs(w), axis=1)
+    rows = np.arange(len(g))
+    least, mid, most = (w[rows, order[:, k]] for k in range(3))
+    along = np.abs(np.einsum("nj,nj->n", v[rows, :, order[:, 0]], g))
+    return (
+        (np.abs(least) <= BESIDE * np.abs(most))
+        & (mid * most < 0)
+        & (along <= BESIDE * np.linalg.norm(g, axis=1))
+    )
+
+
+def _across(g, h):
+    """Newton's step on grad f = 0 in the plane of the Hessian's two largest |eigenvalues| (the
+    plane across the curve; along it, the least, which vanishes on the curve, is left out):
+    sum over those of (v . g) / lambda v."""
+    w, v = eigh(h)  # ascending
+    order = np.argsort(np.abs(w), axis=1)[:, 1:]  # the two largest |eigenvalues|
+    rows = np.arange(len(g))[:, None]
+    w2, v2 = w[rows, order], np.transpose(v, (0, 2, 1))[rows, order]  # (n, 2), (n, 2, 3)
+    with np.errstate(all="ignore"):
+        coef = np.einsum("nkj,nj->nk", v2, g) / w2
+    step = np.einsum("nk,nkj->nj", coef, v2)
+    return np.where(np.isfinite(step), step, 0.0)
+
+
+def _moves(q, triangles, cap, rows, target):
+    """Which of the vertices rows (to go to target) move: nearest first, none that would put all
+    three corners of a triangle on the curve or fold a triangle against the others' turn."""
+    distance = np.linalg.norm(q[rows] - target, axis=1)
+    tri_of, starts = incidence(triangles, len(q))
+    on_curve = np.zeros(len(q), bool)
+    position = q.copy()
+    moved = np.zeros(len(rows), bool)
+    for k in np.argsort(distance):
+        v = rows[k]
+        around = tri_of[starts[v] : starts[v + 1]]
+        corners = triangles[around]
+        if cap[around].any():
+            continue
+        others = corners[corners != v].reshape(-1, 2)
+        if np.any(on_curve[others[:, 0]] & on_curve[others[:, 1]]):
+            continue
+        before = _normals(position, corners)
+        position[v] = target[k]
+        after = _normals(position, corners)
+        if np.any(np.einsum("ij,ij->i", before, after) <= 0):  # turned over
+            position[v] = q[v]
+            continue
+        on_curve[v] = True
+        moved[k] = True
+    return moved
+
+
+def _normals(position, corners):
+    p = position[corners]
+    return np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])

@@ -57,9 +57,8 @@ def snap(mono, q, grad, triangles, cap, fixed, points, cell, clip):
         return q, grad, 0
     small = computed & ~fixed & (length < CANDIDATE * np.median(length[computed]))
     surface = triangles[~cap] if cap.any() else triangles
-    rows = np.flatnonzero(
-        small & _folding(grad, length, surface[np.take(small, surface).any(axis=1)], len(q))
-    )
+    touching = small[surface[:, 0]] | small[surface[:, 1]] | small[surface[:, 2]]
+    rows = np.flatnonzero(small & _folding(grad, length, surface[touching], len(q)))
     if len(rows) and len(points):
         rows = rows[~_any_within(q[rows], points, POINT_CELLS * cell)]
     if not len(rows):
@@ -80,11 +79,20 @@ def _folding(grad, length, triangles, count):
     """(count,) bool: the vertices of the triangles with a neighbour whose grad f is more than 60
     degrees from theirs (cosine under FOLD): where the lattice's sheets fold over beside a
     crossing, the fold's two sides' normals are far apart; on a sheet the lattice resolves,
-    neighbours' nearly agree."""
+    neighbours' nearly agree. Unit gradients in float32, three components as rows: the gathers
+    over the triangles' edges are this step's cost (Sarti at N = 512: 0.30 s in float64 rows)."""
+    corners = np.zeros(count, bool)
+    corners[triangles.ravel()] = True
+    rows = np.flatnonzero(corners)
+    unit = np.zeros((3, count), np.float32)
+    unit[:, rows] = (grad[rows] / np.where(length[rows] > 0, length[rows], 1.0)[:, None]).T  # nodes' 0: 0
     out = np.zeros(count, bool)
     for a, b in ((0, 1), (1, 2), (2, 0)):
         i, j = triangles[:, a], triangles[:, b]
-        turned = np.einsum("ij,ij->i", grad[i], grad[j]) < FOLD * length[i] * length[j]
+        cosine = np.take(unit[0], i) * np.take(unit[0], j)
+        cosine += np.take(unit[1], i) * np.take(unit[1], j)
+        cosine += np.take(unit[2], i) * np.take(unit[2], j)
+        turned = cosine < FOLD
         out[i[turned]] = True
         out[j[turned]] = True
     return out

@@ -98,6 +98,7 @@ bench: setup
 gallery: setup
 	$(PY) -m bench.gallery docs/gallery.png
 	$(PY) -m bench.bake_picture docs/bake.png
+	$(PY) -m bench.bake_picture docs/bake_steiner.png --preset steiner_roman --resolution 128
 	$(PY) -m bench.closeup --picture docs/closeup.png
 
 clean:

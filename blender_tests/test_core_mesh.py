@@ -350,6 +350,9 @@ def test_the_sheets_meet_along_a_double_line(surface, line, on_line, n):
     assert np.median(d) < 1e-9 * surface.radius and np.max(d) < 0.6 * cell
     moved = baked.stats["double_curve_vertices"]
     assert moved > 0 and np.sum(on_line(baked.vertices)) >= moved  # each on the line, to 1e-9
+    assert nodes_made_vertices(baked.stats).endswith(
+        f", {moved} vertices put on curves where two sheets cross"
+    )
     assert_closed(surface, baked, False)
     # without the step, the line stays a slit (the test can fail)
     kept = core_mesh.snap

@@ -180,10 +180,11 @@ def _folded(q_rows, grad_rows, triangles):
 
 
 def nodes_made_vertices(stats):
-    """The bake's count of singular points made vertices, as the command line and Blender's
-    report both say it: of those left, how many lie on curves of singular points (nodes.on_curves:
-    not isolated, left as the lattice shows them) and how many are isolated points whose cones
-    are finer than the lattice (or nearer the cap than a cut), which a higher resolution may join."""
+    """The bake's count of singular points made vertices, and of vertices put on double curves,
+    as the command line and Blender's report both say it: of the points left, how many lie on
+    curves of singular points (nodes.on_curves: not isolated, left as the lattice shows them)
+    and how many are isolated points whose cones are finer than the lattice (or nearer the cap
+    than a cut), which a higher resolution may join."""
     joined, found = stats["singular_points_joined"], stats["singular_points_found"]
     line = f"{joined} of {found} singular points made vertices"
     curves = stats.get("singular_points_on_curves", 0)
@@ -195,6 +196,8 @@ def nodes_made_vertices(stats):
         parts.append(f"{curves} lie on curves of singular points, left as the lattice shows them")
     if parts:
         line += " (the other " + "; ".join(parts) + ")"
+    if stats.get("double_curve_vertices"):  # curves.snap
+        line += f", {stats['double_curve_vertices']} vertices put on curves where two sheets cross"
     return line
 
 

@@ -719,13 +719,15 @@ def on_the_heart_s_ellipse(p):
     return (np.abs(p[:, 0] ** 2 + 2.25 * p[:, 1] ** 2 - 1) < 1e-3) & (np.abs(p[:, 2]) < 1e-3)
 
 
-def on_the_cross_cap_s_double_line(p):
-    """The cross cap's two sheets cross along x = y = 0, -1 <= z <= 0."""
+def on_the_cross_cap_s_lone_axis(p):
+    """The cross cap's axis x = y = 0 for -1 <= z <= 0, below its pinch point: a line of the real
+    surface standing alone in space (4 x^2 (z^2 + z) + y^2 (z^2 - 1) is of one sign across it),
+    where random starts find its points."""
     return (np.abs(p[:, :2]) < 1e-6).all(axis=1) & (p[:, 2] < 1e-6) & (p[:, 2] > -1 - 1e-6)
 
 
 @pytest.mark.parametrize(
-    "name, on_curve", [("heart", on_the_heart_s_ellipse), ("cross_cap", on_the_cross_cap_s_double_line)]
+    "name, on_curve", [("heart", on_the_heart_s_ellipse), ("cross_cap", on_the_cross_cap_s_lone_axis)]
 )
 def test_the_bake_report_tells_points_on_curves_of_singular_points_from_nodes_finer_than_the_lattice(
     name, on_curve

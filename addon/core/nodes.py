@@ -452,9 +452,11 @@ def _cusps(mono, points, cell):
 
 def on_curves(mono, points, cell):
     """Per point: whether it lies on a curve of singular points (_degenerate): where sheets cross
-    along a line (x y z = 0's axes, the cross cap's double line) or where grad f vanishes along a
-    curve of a smooth sheet (the Taubin heart's ellipse). Such points are not isolated: the
-    joins, which make a point's cones meet in it, leave them as the lattice shows them."""
+    along a line (x y z = 0's axes), along a line of the real surface standing alone in space
+    (the cross cap's axis below its pinch point) or where grad f vanishes along a curve of a
+    smooth sheet (the Taubin heart's ellipse). Such points are not isolated: the joins, which
+    make a point's cones meet in it, leave them as the lattice shows them (curves.snap puts the
+    sheets that cross on their curve)."""
     return _degenerate(mono, points, cell)[1]
 
 

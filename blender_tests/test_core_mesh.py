@@ -742,7 +742,7 @@ def test_the_bake_report_tells_points_on_curves_of_singular_points_from_nodes_fi
     curves = s["singular_points_on_curves"]
     assert 0 < curves <= s["singular_points_found"] - s["singular_points_joined"]
     line = nodes_made_vertices(s)
-    assert f"{curves} lie on curves of singular points, left as the lattice shows them" in line
+    assert f"{curves} lie on curves of singular points, not made single vertices" in line
     points = singular_points(surface.monomials, surface.radius, surface.clip, starts=4000)
     mono, cell = surface.normalized_monomials(), 2.0 / 96
     called = on_curves(mono, points / surface.radius, cell)

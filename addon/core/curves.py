@@ -44,6 +44,7 @@ NULL = 1e-3  # a Hessian eigenvalue under this share of its largest is null
 ITERATIONS = 12
 CONVERGED = 1e-12  # Newton's last step, in R
 SINGULAR = 1e-8  # |grad f| under this (in R) times the Hessian's size: grad f = 0 there
+RESTING = 1e-6  # |grad f| under this share of its median: a vertex on a singular curve already
 
 
 def snap(mono, q, grad, triangles, cap, fixed, points, cell, clip):
@@ -67,7 +68,10 @@ def snap(mono, q, grad, triangles, cap, fixed, points, cell, clip):
     rows, target = rows[ok], target[ok]
     if not len(rows):
         return q, grad, 0
-    moved = _moves(q, triangles, cap, rows, target)
+    # on a singular curve already: a lattice point on it (f = 0 there to the bit), or a node
+    resting = length < RESTING * np.median(length[computed])
+    resting[fixed & ~computed] = True
+    moved = _moves(q, triangles, cap, rows, target, resting)
     q = q.copy()
     grad = grad.copy()
     q[rows[moved]] = target[moved]
@@ -168,12 +172,14 @@ def _across(g, h):
     return np.where(np.isfinite(step), step, 0.0)
 
 
-def _moves(q, triangles, cap, rows, target):
+def _moves(q, triangles, cap, rows, target, resting):
     """Which of the vertices rows (to go to target) move: nearest first, none that would put all
-    three corners of a triangle on the curve or fold a triangle against the others' turn."""
+    three corners of a triangle on a curve, counting those resting on one already (a triangle
+    of three points of a line has no area and no normal: the seed quartic's, at N = 48, whose
+    lines pass through lattice points), or turn a triangle over."""
     distance = np.linalg.norm(q[rows] - target, axis=1)
     tri_of, starts = incidence(triangles, len(q))
-    on_curve = np.zeros(len(q), bool)
+    on_curve = resting.copy()
     position = q.copy()
     moved = np.zeros(len(rows), bool)
     for k in np.argsort(distance):

@@ -89,15 +89,17 @@ def bake_steps(surface, resolution, solid=False, hull=True):
     points = find_singular(mono, q[moving], grad[moving], clip, cell)
     clock("singular points")
     yield 0.9
-    q, triangles, cap, nodes, left = join(mono, q, triangles, cap, points, cell, clip)
-    curves = int(np.sum(on_curves(mono, points, cell)[left]))
+    # points of a curve of singular points are no nodes: the joins take the isolated ones
+    isolated = points[~on_curves(mono, points, cell)]
+    q, triangles, cap, nodes, left = join(mono, q, triangles, cap, isolated, cell, clip)
+    curves = len(points) - len(isolated)
     clock("join")
     yield 0.95
     grad = np.concatenate([grad, np.zeros((len(q) - len(grad), 3))])
     fixed = np.zeros(len(q), bool)
     fixed[nodes] = True
     fixed |= (np.max(np.abs(q), axis=1) if clip == "box" else np.linalg.norm(q, axis=1)) >= 1.0 - 1e-9
-    q, grad, on_double_curves = snap(mono, q, grad, triangles, cap, fixed, points, cell, clip)
+    q, grad, on_double_curves = snap(mono, q, grad, triangles, cap, fixed, isolated, cell, clip)
     clock("double curves")
     triangles, cap = _drop_degenerate(triangles, cap)
     q, triangles, nodes, grad = _compact(q, triangles, nodes, grad)
@@ -106,7 +108,7 @@ def bake_steps(surface, resolution, solid=False, hull=True):
     stats.update(
         resolution=n, solid=bool(solid), hull=bool(hull), vertices=int(len(q)), faces=int(len(triangles)),
         singular_points_found=int(len(points)), singular_points_joined=int(len(nodes)),
-        singular_points_left=int(len(left)), singular_points_on_curves=curves, flips=int(flips),
+        singular_points_left=int(len(left) + curves), singular_points_on_curves=curves, flips=int(flips),
         double_curve_vertices=on_double_curves,
         seconds=clock.total(), seconds_by_step=clock.seconds,
     )  # fmt: skip
@@ -182,7 +184,7 @@ def _folded(q_rows, grad_rows, triangles):
 def nodes_made_vertices(stats):
     """The bake's count of singular points made vertices, and of vertices put on double curves,
     as the command line and Blender's report both say it: of the points left, how many lie on
-    curves of singular points (nodes.on_curves: not isolated, left as the lattice shows them)
+    curves of singular points (nodes.on_curves: not isolated, so no single vertex is theirs)
     and how many are isolated points whose cones are finer than the lattice (or nearer the cap
     than a cut), which a higher resolution may join."""
     joined, found = stats["singular_points_joined"], stats["singular_points_found"]
@@ -193,7 +195,7 @@ def nodes_made_vertices(stats):
     if finer:
         parts.append(f"{finer} are finer than the lattice: a higher resolution may join them")
     if curves:
-        parts.append(f"{curves} lie on curves of singular points, left as the lattice shows them")
+        parts.append(f"{curves} lie on curves of singular points, not made single vertices")
     if parts:
         line += " (the other " + "; ".join(parts) + ")"
     if stats.get("double_curve_vertices"):  # curves.snap

@@ -364,6 +364,21 @@ def test_the_sheets_meet_along_a_double_line(surface, line, on_line, n):
     assert np.median(distance_to_mesh(before, line)) > 0.05 * cell
 
 
+def test_the_points_of_a_double_line_are_not_joined_as_nodes():
+    """Two planes crossing in general position, (0.8 x + 0.6 y + 0.01)(-0.6 x + 0.8 y + 0.02) = 0:
+    the search finds points all along their line of crossing, which are no nodes. Joined, two of
+    them pinched the sheets, and their nearness kept the sheets off the line (none of its
+    vertices moved); now none is joined, all count as on a curve, and the line lies on the mesh."""
+    surface = Surface("(0.8*x+0.6*y+0.01)*(-0.6*x+0.8*y+0.02)", {}, 1.0, "sphere")
+    baked = bake(surface, 65)
+    s = baked.stats
+    assert len(baked.nodes) == 0 and s["singular_points_found"] > 0
+    assert s["singular_points_on_curves"] == s["singular_points_found"] and s["double_curve_vertices"] > 0
+    xy = np.linalg.solve([[0.8, 0.6], [-0.6, 0.8]], [-0.01, -0.02])
+    line = np.column_stack([np.full((30, 2), xy), np.linspace(-0.8, 0.8, 30)])
+    assert np.median(distance_to_mesh(baked, line)) < 1e-9
+
+
 @pytest.mark.parametrize(
     "name, beside, taken",
     [

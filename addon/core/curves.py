@@ -30,7 +30,9 @@ import numpy as np
 
 from .incidence import incidence
 from .nodes import _any_within
+from .normals import _faces
 from .polynomial import value_and_gradient
+from .project import row_norm
 from .singular import value_gradient_hessian
 from .symmetric3 import eigh
 from .volume_map import inside
@@ -52,7 +54,7 @@ def snap(mono, q, grad, triangles, cap, fixed, points, cell, clip):
     and how many were moved. fixed (V,) bool: vertices that stay (the boundary's, the nodes');
     points: the singular points the search found, near which (POINT_CELLS) nothing is tried: the
     joins have seen to them, and Newton from beside a node goes to the node."""
-    length = np.sqrt(np.einsum("ij,ij->i", grad, grad))  # 0 at the cap's lattice points (not computed)
+    length = row_norm(grad)  # 0 at the cap's lattice points (not computed)
     computed = length > 0
     if not computed.any():
         return q, grad, 0
@@ -106,8 +108,9 @@ def _onto_crossings(mono, starts, cell, clip):
     """Newton on grad f = 0 from the starts: (the points reached, whether each is a crossing's,
     reached within SNAP_CELLS cells and inside the volume)."""
     _, g, h = value_gradient_hessian(mono, starts)
-    first = _across(g, h)
-    keep = np.flatnonzero(_beside_a_crossing(g, h) & (np.linalg.norm(first, axis=1) <= 2 * SNAP_CELLS * cell))
+    w, v = eigh(h)
+    first = _across(g, w, v)
+    keep = np.flatnonzero(_beside_a_crossing(g, w, v) & (row_norm(first) <= 2 * SNAP_CELLS * cell))
     out, ok = starts.copy(), np.zeros(len(starts), bool)
     if len(keep):
         out[keep] = starts[keep] - first[keep]
@@ -124,7 +127,7 @@ def _newton(mono, p, starts, cell, clip):
         if not len(active):
             break
         _, g, h = value_gradient_hessian(mono, p[active])
-        step = _across(g, h)
+        step = _across(g, *eigh(h))
         p[active] -= step
         done[active] = np.linalg.norm(step, axis=1) < CONVERGED
     f, g, h = value_gradient_hessian(mono, p)
@@ -139,14 +142,14 @@ def _newton(mono, p, starts, cell, clip):
     return p, done & crossing & singular & near & inside(p, clip)
 
 
-def _beside_a_crossing(g, h):
+def _beside_a_crossing(g, w, v):
     """(N,) bool: where grad f and the Hessian look as they do beside a double curve, where
     f ~ (p - c)^T H (p - c) / 2: the Hessian's least |eigenvalue| small against its largest
     (BESIDE), the other two of opposite signs, and grad f ~ H (p - c) nearly across the curve
     (its share along the least one's eigenvector under BESIDE). Most of the candidates are
     nowhere near a curve: on Sarti's dodecic at N = 256 a quarter of the vertices have |grad f|
-    under CANDIDATE of its median, and Newton from all of them took 0.7 s."""
-    w, v = eigh(h)  # ascending
+    under CANDIDATE of its median, and Newton from all of them took 0.7 s. w, v: the Hessian's
+    eigenvalues (ascending) and eigenvectors."""
     order = np.argsort(np.abs(w), axis=1)
     rows = np.arange(len(g))
     least, mid, most = (w[rows, order[:, k]] for k in range(3))
@@ -158,11 +161,10 @@ def _beside_a_crossing(g, h):
     )
 
 
-def _across(g, h):
+def _across(g, w, v):
     """Newton's step on grad f = 0 in the plane of the Hessian's two largest |eigenvalues| (the
     plane across the curve; along it, the least, which vanishes on the curve, is left out):
-    sum over those of (v . g) / lambda v."""
-    w, v = eigh(h)  # ascending
+    sum over those of (v . g) / lambda v. w, v: the Hessian's eigenvalues and eigenvectors."""
     order = np.argsort(np.abs(w), axis=1)[:, 1:]  # the two largest |eigenvalues|
     rows = np.arange(len(g))[:, None]
     w2, v2 = w[rows, order], np.transpose(v, (0, 2, 1))[rows, order]  # (n, 2), (n, 2, 3)
@@ -191,17 +193,12 @@ def _moves(q, triangles, cap, rows, target, resting):
         others = corners[corners != v].reshape(-1, 2)
         if np.any(on_curve[others[:, 0]] & on_curve[others[:, 1]]):
             continue
-        before = _normals(position, corners)
+        before = _faces(position, corners)[0]
         position[v] = target[k]
-        after = _normals(position, corners)
+        after = _faces(position, corners)[0]
         if np.any(np.einsum("ij,ij->i", before, after) <= 0):  # turned over
             position[v] = q[v]
             continue
         on_curve[v] = True
         moved[k] = True
     return moved
-
-
-def _normals(position, corners):
-    p = position[corners]
-    return np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])

@@ -21,14 +21,14 @@ import numpy as np
 
 from .curves import snap
 from .flips import unfold_by_flips
-from .nodes import find_singular, join, on_curves
+from .nodes import find_singular, join, kinds
 from .normals import corner_normals, no_tangent_plane
 from .parser import EquationError
 from .polygonize import polygonize_steps, run
 from .polynomial import value_and_gradient
 from .project import UNFOLD_ROUNDS, folded, hold, onto_edges, project_free
 from .threads import split_rows
-from .volume_map import to_volume
+from .volume_map import on_border, to_volume
 
 MIN_RESOLUTION, MAX_RESOLUTION = 4, 1024
 PROJECT_CHUNK = 200_000
@@ -90,15 +90,16 @@ def bake_steps(surface, resolution, solid=False, hull=True):
     clock("singular points")
     yield 0.9
     # points of a curve of singular points are no nodes: the joins take the isolated ones
-    isolated = points[~on_curves(mono, points, cell)]
-    q, triangles, cap, nodes, left = join(mono, q, triangles, cap, isolated, cell, clip)
+    cusps, on_curve = kinds(mono, points, cell)
+    isolated = points[~on_curve]
+    q, triangles, cap, nodes, left = join(mono, q, triangles, cap, isolated, cusps[~on_curve], cell, clip)
     curves = len(points) - len(isolated)
     clock("join")
     yield 0.95
     grad = np.concatenate([grad, np.zeros((len(q) - len(grad), 3))])
     fixed = np.zeros(len(q), bool)
     fixed[nodes] = True
-    fixed |= (np.max(np.abs(q), axis=1) if clip == "box" else np.linalg.norm(q, axis=1)) >= 1.0 - 1e-9
+    fixed |= on_border(q, clip)
     q, grad, on_double_curves = snap(mono, q, grad, triangles, cap, fixed, isolated, cell, clip)
     clock("double curves")
     triangles, cap = _drop_degenerate(triangles, cap)
@@ -184,7 +185,7 @@ def _folded(q_rows, grad_rows, triangles):
 def nodes_made_vertices(stats):
     """The bake's count of singular points made vertices, and of vertices put on double curves,
     as the command line and Blender's report both say it: of the points left, how many lie on
-    curves of singular points (nodes.on_curves: not isolated, so no single vertex is theirs)
+    curves of singular points (nodes.kinds: not isolated, so no single vertex is theirs)
     and how many are isolated points whose cones are finer than the lattice (or nearer the cap
     than a cut), which a higher resolution may join."""
     joined, found = stats["singular_points_joined"], stats["singular_points_found"]

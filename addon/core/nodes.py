@@ -7,7 +7,7 @@ from beside them along a cone's axis), cuts out the triangles within ``r`` of ea
 each rim left behind (one per nappe of the cone) to the point by a fan of triangles. A cut is made
 only when its rims are a cone's — two closed loops on opposite sides of the point, or one or two
 where the cut reaches the volume's boundary; one at an isolated cusp, whose one sheet comes to a
-point (its Hessian degenerate, _cusps) — and the segment from the point to each rim vertex runs
+point (its Hessian degenerate, kinds) — and the segment from the point to each rim vertex runs
 along the surface (its midpoint within r/5 of f = 0; within 0.3 r in a last round for the points
 left): the tangent cone at a node is made of lines through it, a sheet passing by is not.
 """
@@ -22,6 +22,7 @@ from .project import distance
 from .singular import distinct, pseudo_solve, refine, term_size, value_gradient_hessian
 from .symmetric3 import eigh
 from .threads import split_rows
+from .volume_map import extent, on_border
 
 SEED_CELL = 1 / 48  # one seed per box of this side (in R), whatever the resolution
 # f and grad f below this share of their terms' sizes: a node, also where a parameter is a
@@ -46,7 +47,7 @@ SAME_POINT_CELLS = 0.01  # an axis start's point this near a found one is that o
 # Newton's starts this near each other (in cells), stepping less, go on as one: points nearer
 # each other than a few tenths of a cell cannot be joined apart (CLOSE_RIM_CELLS) anyway.
 BASIN_CELLS = 0.05
-DEGENERATE = 1e-3  # a Hessian's eigenvalue ratio below which a point may be a cusp (_cusps)
+DEGENERATE = 1e-3  # a Hessian's eigenvalue ratio below which a point may be a cusp (kinds)
 CURVE_REACH, CURVE_ALIGNED = 4.0, 0.8  # seed boxes, and the cosine with the Hessian's null space
 NEIGHBOURS = np.stack(np.meshgrid([-1, 0, 1], [-1, 0, 1], [-1, 0, 1], indexing="ij"), -1).reshape(-1, 3)
 
@@ -286,13 +287,12 @@ def _around(q, triangles, cap, points, reach, border):
     return _Around(q, triangles, cap, grid, nearby[tri_of], starts, border)
 
 
-def join(mono, q, triangles, cap, points, cell, clip):
-    """Make each isolated singular point a vertex joined to its sheets. Returns the new vertices
-    (q with the points appended), triangles, cap flags, the points' vertex indices, and the
-    indices of the points left alone (clustered, at the boundary, on a curve of singular points,
-    or rims that are not the node's cones)."""
-    extent = np.max(np.abs(q), axis=1) if clip == "box" else np.linalg.norm(q, axis=1)
-    border = extent >= 1.0 - 1e-9
+def join(mono, q, triangles, cap, points, cusps, cell, clip):
+    """Make each isolated singular point a vertex joined to its sheets (points: none of a curve
+    of singular points; cusps: which are cusps, kinds). Returns the new vertices (q with the
+    points appended), triangles, cap flags, the points' vertex indices, and the indices of the
+    points left alone (clustered, at the boundary, or rims that are not the node's cones)."""
+    border = on_border(q, clip)
     m = _around(q, triangles, cap, points, RIM_CELLS * cell, border)
     drop, added, node_ids, node_points = [], [], [], []
     taken = np.zeros(len(triangles), bool)  # cut out for a node already: balls' triangles may touch
@@ -302,7 +302,6 @@ def join(mono, q, triangles, cap, points, cell, clip):
     apart = _nearest_within(points, points, reach, same=True)  # each point's nearest other (_rim_radius)
     limits = _rim_radius(points, apart, clip, cell, solid)
     wide = _rim_radius(points, apart, clip, cell, solid, WIDE_RIM_CELLS, WIDE_SHARE)
-    cusps = _cusps(mono, points, cell)
     cuts, left = {}, []
     tries = _tries(mono, points, limits, m, cell, cusps)
     for n in range(len(points)):  # in order, each its largest cut that holds and is free
@@ -431,7 +430,7 @@ def _cut_geometry(s, r, m, cusp, avoid=None):
 def _a_cone(loops, rim, m, s, cusp=False):
     """Whether a cut's rims are a cone's: closed loops of three or more, two on opposite sides of
     s, or one or two where they run along the surface's border (the volume's boundary); at a cusp
-    (an isolated point whose Hessian is degenerate, _cusps) one rim, its one sheet's, does too:
+    (an isolated point whose Hessian is degenerate, kinds) one rim, its one sheet's, does too:
     x^2 + y^2 = z^3 is a spike, not two nappes."""
     if not loops or any(len(loop) < 3 for loop in loops):
         return False
@@ -442,30 +441,21 @@ def _a_cone(loops, rim, m, s, cusp=False):
     return len(loops) == 2 and _opposite(m.q, s, *loops)
 
 
-def _cusps(mono, points, cell):
-    """Per point: whether it is an isolated cusp (or worse), not a node's cone: its Hessian
-    degenerate (least |eigenvalue| below DEGENERATE of its largest) and not on a curve of
-    singular points (degenerate)."""
-    degenerate, curve = _degenerate(mono, points, cell)
-    return degenerate & ~curve
-
-
 def on_curves(mono, points, cell):
-    """Per point: whether it lies on a curve of singular points (_degenerate): where sheets cross
-    along a line (x y z = 0's axes), along a line of the real surface standing alone in space
-    (the cross cap's axis below its pinch point) or where grad f vanishes along a curve of a
-    smooth sheet (the Taubin heart's ellipse). Such points are not isolated: the joins, which
-    make a point's cones meet in it, leave them as the lattice shows them (curves.snap puts the
-    sheets that cross on their curve)."""
-    return _degenerate(mono, points, cell)[1]
+    """Per point: whether it lies on a curve of singular points (kinds)."""
+    return kinds(mono, points, cell)[1]
 
 
-def _degenerate(mono, points, cell):
-    """Per point: (its Hessian degenerate: least |eigenvalue| below DEGENERATE of its largest;
-    degenerate and on a curve: another point found along its null space, the eigenvectors of such
-    eigenvalues, within CURVE_REACH seed boxes). Points of a curve along which grad f vanishes
-    have degenerate Hessians, null along the curve, where the search finds the curve's other
-    points a box or two away."""
+def kinds(mono, points, cell):
+    """Per point, (an isolated cusp or worse, not a node's cone; on a curve of singular points).
+    Both have a degenerate Hessian (least |eigenvalue| below DEGENERATE of its largest); a point
+    is on a curve where another point found lies along its null space (the eigenvectors of such
+    eigenvalues) within CURVE_REACH seed boxes, as the search finds a curve's other points a box
+    or two away. Such curves: where sheets cross along a line (x y z = 0's axes), a line of the
+    real surface standing alone in space (the cross cap's axis below its pinch point), or where
+    grad f vanishes along a curve of a smooth sheet (the Taubin heart's ellipse). Their points
+    are not isolated: the joins, which make a point's cones meet in it, take none of them
+    (curves.snap puts the sheets that cross on their curve)."""
     if not len(points):
         return np.zeros(0, bool), np.zeros(0, bool)
     w, v = eigh(value_gradient_hessian(mono, points)[2])
@@ -479,7 +469,7 @@ def _degenerate(mono, points, cell):
         far = np.linalg.norm(d, axis=1)
         near = (far > 0) & (far < reach)
         curve[n] = np.any(np.linalg.norm(d[near] @ null, axis=1) > CURVE_ALIGNED * far[near])
-    return degenerate, curve
+    return degenerate & ~curve, curve
 
 
 def _opposite(q, s, a, b):
@@ -555,8 +545,7 @@ def _rim_radius(points, apart, clip, cell, solid, cells=RIM_CELLS, share=APART_S
     first radius), and the last round LATE_APART_SHARE of the way."""
     r = np.minimum(cells * cell, share * apart)
     if solid:
-        extent = np.max(np.abs(points), axis=1) if clip == "box" else np.linalg.norm(points, axis=1)
-        r = np.minimum(r, (1.0 - extent) / 1.25)
+        r = np.minimum(r, (1.0 - extent(points, clip)) / 1.25)
     return r
 
 

@@ -51,8 +51,20 @@ def image_bounds(lo, hi, clip):
     return products.min(axis=0), products.max(axis=0)
 
 
+def extent(p, clip):
+    """The volume's own gauge of points p (..., 3): max |p_i| for the box, |p| for the ball (the
+    volume of radius r is extent <= r)."""
+    return np.max(np.abs(p), axis=-1) if clip == "box" else np.linalg.norm(p, axis=-1)
+
+
 def inside(p, clip, radius=1.0):
     """Whether points p (..., 3) lie in the volume of that radius (the unit one in q)."""
-    if clip == "box":
-        return np.max(np.abs(p), axis=-1) <= radius
-    return np.linalg.norm(p, axis=-1) <= radius
+    return extent(p, clip) <= radius
+
+
+BORDER = 1e-9  # a vertex this near the unit volume's boundary (in R) is on it (held there)
+
+
+def on_border(q, clip):
+    """(V,) bool: the vertices on the unit volume's boundary (projection held them on it)."""
+    return extent(q, clip) >= 1.0 - BORDER

@@ -247,7 +247,7 @@ def _steps_table(rows):
     ]
     for r in rows:
         o = r["ours"]
-        steps = [f"{o['steps'].get(k, 0.0):.3f}" for k in STEPS]
+        steps = [f"{o['steps'][k]:.3f}" for k in STEPS]
         steps += [f"{o['write_seconds']:.3f}", f"{r['gn']['seconds']:.3f}"]
         lines.append(f"| {r['name']} | {r['n']} | " + " | ".join(steps) + " |")
     return lines

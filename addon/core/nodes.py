@@ -19,6 +19,7 @@ import numpy as np
 from .incidence import incidence, ranges
 from .loops import closed_loops
 from .project import distance
+from .rims import chained, group_edges, loop_order, once_in_group
 from .singular import distinct, pseudo_solve, refine, term_size, value_gradient_hessian
 from .symmetric3 import eigh
 from .threads import split_rows
@@ -217,6 +218,16 @@ class _VertexGrid:
         idx = self.order[ranges(lo, count)]
         return idx[np.sum((self.q[idx] - p) ** 2, axis=1) <= radius**2]
 
+    def near_many(self, points, radii):
+        """near for each of points (K, 3) at radii (K,) at once: (owner, index) pairs, owner
+        ascending and each owner's vertices in near's order."""
+        cells = np.floor(points / self.r).astype(np.int64)[:, None, :] + NEIGHBOURS
+        lo, count = self.boxes(cells)
+        idx = self.order[ranges(lo.ravel(), count.ravel())]
+        owner = np.repeat(np.arange(len(points)), count.sum(axis=1))
+        keep = np.sum((self.q[idx] - points[owner]) ** 2, axis=1) <= radii[owner] ** 2
+        return owner[keep], idx[keep]
+
 
 def _edges(tris):
     """The triangles' directed edges (3T, 2), triangle t's at rows t, T + t and 2T + t, and one
@@ -276,6 +287,15 @@ class _Around:
         verts = np.asarray(verts, int)
         lo = self.starts[verts]
         return _sorted_unique(self.tri_of[ranges(lo, self.starts[verts + 1] - lo)])
+
+    def star_many(self, owner, verts):
+        """star for groups of vertices (owner ascending) at once: (owner, triangle) pairs, each
+        owner's triangles ascending."""
+        lo = self.starts[verts]
+        count = self.starts[verts + 1] - lo
+        keys = np.repeat(owner.astype(np.int64), count) * len(self.triangles) + self.tri_of[ranges(lo, count)]
+        keys = _sorted_unique(keys)
+        return keys // len(self.triangles), keys % len(self.triangles)
 
 
 def _around(q, triangles, cap, points, reach, border):
@@ -382,8 +402,7 @@ def _tries(mono, points, limits, m, cell, cusps):
 def _judged(mono, points, which, radii, m, cusps, avoid=None, share=MIDPOINT_SHARE):
     """{n: (triangles, rim)} of the points `which` whose cut at radii[n] (0: none) is a cone's
     (one rim may do for a cusp, cusps[n]) and holds (_cones_hold), judged in one evaluation of f."""
-    found = [(n, _cut_geometry(points[n], radii[n], m, cusps[n], avoid)) for n in which if radii[n] > 0]
-    found = [(n, g) for n, g in found if g is not None]
+    found = [(n, g) for n, g in _cut_geometries(points, which, radii, m, cusps, avoid) if g is not None]
     held = _cones_hold(mono, m.q, [(points[n], g[2], radii[n]) for n, g in found], share)
     return {n: (g[0], g[1]) for (n, g), ok in zip(found, held, strict=True) if ok}
 
@@ -402,6 +421,73 @@ def _late_round(mono, points, left, radii, m, taken, cuts, cusps, share=MIDPOINT
             cuts[n] = cut
             taken[cut[0]] = True
     return [n for n in left if n not in cuts]
+
+
+def _cut_geometries(points, which, radii, m, cusps, avoid=None):
+    """[(n, _cut_geometry of point n at radii[n])] for the points `which` with radii[n] > 0, in
+    that order: their vertices, stars, rims and whether those are a cone's found for all at
+    once (rims.py), the points whose rims are to be mended (and a point on its own) through
+    _cut_geometry. Made one by one, the cuts took 0.12 s of the joins' 0.29 for Sarti's dodecic's
+    440 nodes at N = 256."""
+    which = [n for n in which if radii[n] > 0]
+    if len(which) < 2:
+        return [(n, _cut_geometry(points[n], radii[n], m, cusps[n], avoid)) for n in which]
+    k = len(which)
+    owner, verts = m.grid.near_many(points[which], np.array([radii[n] for n in which], float))
+    owner, tris = m.star_many(owner, verts)
+    if avoid is not None:
+        keep = ~avoid[tris]
+        owner, tris = owner[keep], tris[keep]
+    none = (np.bincount(owner, minlength=k) == 0) | (np.bincount(owner, weights=m.cap[tris], minlength=k) > 0)
+    keep = ~none[owner]
+    owner, tris = owner[keep], tris[keep]
+    edges, edge_owner = group_edges(m.triangles[tris], owner)
+    once = once_in_group(edges, edge_owner)
+    rim, rim_owner = edges[once], edge_owner[once]
+    good, successor = chained(rim, rim_owner, k)
+    label, rank = loop_order(successor, good[rim_owner])
+    order = np.lexsort((rank, label, rim_owner))  # each group's loops in turn, each from its start
+    loop_vertices, loop_label = rim[order, 0], label[order]
+    loop_starts = np.flatnonzero(np.diff(loop_label, prepend=-1))  # each loop's first row
+    cone = _cones_at_once(points[which], cusps[which], m, rim, rim_owner, good, loop_vertices, loop_starts,
+                          rim_owner[order][loop_starts])  # fmt: skip
+    tri_at, rim_at = _offsets(owner, k), _offsets(rim_owner, k)
+    loop_at = np.searchsorted(loop_starts, rim_at)  # each group's first loop
+    bounds = np.append(loop_starts, len(order))
+    out = []
+    for j, n in enumerate(which):
+        if none[j]:
+            out.append((n, None))
+        elif cone[j]:
+            loops = [loop_vertices[bounds[i] : bounds[i + 1]] for i in range(loop_at[j], loop_at[j + 1])]
+            out.append((n, (tris[tri_at[j] : tri_at[j + 1]], rim[rim_at[j] : rim_at[j + 1]], loops)))
+        else:
+            out.append((n, _cut_geometry(points[n], radii[n], m, cusps[n], avoid)))
+    return out
+
+
+def _offsets(owner, k):
+    """Where each of the k groups of an owner-sorted array starts, and its end: (k + 1,)."""
+    return np.concatenate([[0], np.cumsum(np.bincount(owner, minlength=k))])
+
+
+def _cones_at_once(s, cusp, m, rim, rim_owner, good, loop_vertices, loop_starts, loop_owner):
+    """(K,) bool: _a_cone of each group's rims (rims.chained's good groups; their loops' vertices
+    in order, loop_vertices, each loop starting at loop_starts, of group loop_owner), at once."""
+    k = len(s)
+    length = np.diff(np.append(loop_starts, len(loop_vertices)))
+    loops = np.bincount(loop_owner, minlength=k)
+    short = np.bincount(loop_owner, weights=length < 3, minlength=k) > 0
+    border = np.bincount(rim_owner, weights=m.border[rim].any(axis=1), minlength=k) > 0
+    opposite = np.zeros(k, bool)
+    pairs = np.flatnonzero(loops == 2)
+    if len(pairs):  # the means of the loops' vertices, as np.mean adds them (row by row)
+        centre = np.add.reduceat(m.q[loop_vertices], loop_starts, axis=0) / length[:, None]
+        first = np.searchsorted(loop_owner, pairs)  # each pair's two loops: rows first, first + 1
+        side = np.einsum("ij,ij->i", centre[first] - s[pairs], centre[first + 1] - s[pairs])
+        opposite[pairs] = side < 0.0
+    cone = np.where(border, loops <= 2, (cusp & (loops == 1)) | opposite)
+    return good & ~short & (loops > 0) & cone
 
 
 def _cut_geometry(s, r, m, cusp, avoid=None):

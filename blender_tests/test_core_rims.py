@@ -166,3 +166,14 @@ def test_cuts_made_at_once_are_the_cuts_made_one_by_one(name, n):
             assert np.array_equal(cut[0], alone[0]) and np.array_equal(cut[1], alone[1])
             assert [list(loop) for loop in cut[2]] == [list(loop) for loop in alone[2]]
     assert kinds["none"] >= 5 and kinds["1 loops"] + kinds["2 loops"] >= 40, kinds
+
+
+@pytest.mark.parametrize("offset", [0, 2**31])  # the second past one int64 key per edge and group
+def test_edges_used_once_in_their_group_are_found_however_large_the_vertex_ids(offset):
+    rng = np.random.default_rng(11)
+    owners = np.concatenate([np.sort(rng.integers(0, 30, 3000)), [30, 31]])  # the last two: an edge
+    edges = np.concatenate([rng.integers(0, 40, (3000, 2)), [(1, 2), (2, 1)]]) + offset  # once in each
+    truth = Counter((o, frozenset(e)) for o, e in zip(owners.tolist(), edges.tolist(), strict=True))
+    expected = [truth[o, frozenset(e)] == 1 for o, e in zip(owners.tolist(), edges.tolist(), strict=True)]
+    once = once_in_group(edges, owners)
+    assert once.tolist() == expected and 0 < once.sum() < len(once)

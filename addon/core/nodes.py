@@ -177,22 +177,27 @@ def _box_keys(q, side):
 
 def _near_any(q, points, r):
     """(V,) bool: the vertices in the boxes of side r around the points' boxes (a superset of
-    those within r of a point), from a dense table of the boxes: no sort over the mesh."""
+    those within r of a point), from a dense table of the boxes, with a margin of unmarked
+    boxes where every vertex beyond it is clipped to: no sort over the mesh, and one gather of
+    the flat table (per component, as reductions over a last axis of 3 are several times
+    slower)."""
     if not len(points):
         return np.zeros(len(q), bool)
-    lo = np.floor(points.min(axis=0) / r).astype(np.int64) - 1
-    hi = np.floor(points.max(axis=0) / r).astype(np.int64) + 1
-    marked = np.zeros(tuple(hi - lo + 1), bool)
+    lo = np.floor(points.min(axis=0) / r).astype(np.int64) - 2
+    shape = np.floor(points.max(axis=0) / r).astype(np.int64) + 3 - lo
+    marked = np.zeros(tuple(shape), bool)
     base = np.floor(points / r).astype(np.int64) - lo
     for offset in NEIGHBOURS:
         i = base + offset
         marked[i[:, 0], i[:, 1], i[:, 2]] = True
-    box = np.floor(q / r).astype(np.int64) - lo
-    inside = np.all((box >= 0) & (box <= hi - lo), axis=1)
-    out = np.zeros(len(q), bool)
-    b = box[inside]
-    out[inside] = marked[b[:, 0], b[:, 1], b[:, 2]]
-    return out
+    flat = np.zeros(len(q), np.int64)
+    for a in range(3):
+        box = np.floor(q[:, a] / r).astype(np.int64)
+        box -= lo[a]
+        np.clip(box, 0, shape[a] - 1, out=box)
+        flat *= shape[a]
+        flat += box
+    return marked.ravel().take(flat)
 
 
 class _VertexGrid:
@@ -300,7 +305,8 @@ class _Around:
 
 def _around(q, triangles, cap, points, reach, border):
     """The _Around of the triangles within reach of the points (the cuts' candidates)."""
-    nearby = np.flatnonzero(np.take(_near_any(q, points, reach), triangles).any(axis=1))
+    near = _near_any(q, points, reach)
+    nearby = np.flatnonzero(near[triangles[:, 0]] | near[triangles[:, 1]] | near[triangles[:, 2]])
     corners = triangles[nearby]
     tri_of, starts = incidence(corners, len(q))
     grid = _VertexGrid(q, reach, np.flatnonzero(np.diff(starts)))  # the vertices of those triangles

@@ -18,19 +18,32 @@ import numpy as np
 def group_edges(tris, owner):
     """The directed edges (3P, 2) of the triangles (P, 3) of groups owner (P,) (ascending), and
     each edge's group: per group its triangles' first edges (0 -> 1) in order, then their second
-    (1 -> 2), then their third (2 -> 0), as nodes._edges orders one group's."""
-    edges = np.concatenate([tris[:, [0, 1]], tris[:, [1, 2]], tris[:, [2, 0]]])
-    owners = np.tile(owner, 3)
-    order = np.argsort(owners, kind="stable")
-    return edges[order], owners[order]
+    (1 -> 2), then their third (2 -> 0), as nodes._edges orders one group's. Each edge is put
+    where that order has it (group g's triangles from start_g, c_g of them: triangle p's edge k
+    at 3 start_g + k c_g + p - start_g), without a sort."""
+    start = np.concatenate([[0], np.cumsum(np.bincount(owner))])[owner]
+    size = np.bincount(owner)[owner]
+    place = 2 * start + np.arange(len(owner))  # 3 start + (p - start)
+    edges = np.empty((3 * len(tris), 2), tris.dtype)
+    for k, (a, b) in enumerate(((0, 1), (1, 2), (2, 0))):
+        edges[place + k * size, 0], edges[place + k * size, 1] = tris[:, a], tris[:, b]
+    return edges, np.repeat(owner, 3)
 
 
 def once_in_group(edges, owners):
-    """(E,) bool: the edges whose undirected edge occurs once in its group."""
+    """(E,) bool: the edges whose undirected edge occurs once in its group (equal keys found by
+    one sort of a key per edge and group: a third of the time of sorting by the three)."""
     lo, hi = np.minimum(edges[:, 0], edges[:, 1]), np.maximum(edges[:, 0], edges[:, 1])
-    order = np.lexsort((hi, lo, owners))
-    o, a, b = owners[order], lo[order], hi[order]
-    same = (o[1:] == o[:-1]) & (a[1:] == a[:-1]) & (b[1:] == b[:-1])
+    span = int(hi.max()) + 1 if len(hi) else 1
+    key = lo.astype(np.int64) * span + hi
+    groups = int(owners.max()) + 1 if len(owners) else 1
+    if groups * span * span < 2**62:
+        key += owners.astype(np.int64) * (span * span)
+        order = np.argsort(key)
+        same = key[order[1:]] == key[order[:-1]]
+    else:  # too many vertices and groups for one int64
+        order = np.lexsort((key, owners))
+        same = (key[order[1:]] == key[order[:-1]]) & (owners[order[1:]] == owners[order[:-1]])
     repeated = np.zeros(len(edges), bool)
     repeated[1:] |= same
     repeated[:-1] |= same

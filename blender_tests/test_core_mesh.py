@@ -707,6 +707,40 @@ def test_the_nearest_point_through_boxes_is_the_nearest_of_all_pairs_within_reac
     assert np.isinf(got).any() and np.isfinite(got).any() and (same or np.any(got == r))
 
 
+def test_the_search_s_seed_in_each_box_is_its_vertex_of_least_gradient():
+    """nodes._least_in_each_box against a walk over the points: per box of the side (binary
+    fractions, so many points lie on boxes' sides), the first point of least value, the boxes
+    in their keys' order; values with ties in a box."""
+    from addon.core.nodes import _box_keys, _least_in_each_box
+
+    rng = np.random.default_rng(5)
+    side = 1 / 8
+    q = rng.integers(-64, 65, (3000, 3)) / 64
+    values = rng.integers(0, 6, len(q)).astype(float)  # ties within boxes
+    best = {}
+    for i, key in enumerate(_box_keys(q, side).tolist()):
+        if key not in best or values[i] < values[best[key]]:
+            best[key] = i
+    truth = [best[key] for key in sorted(best)]
+    assert _least_in_each_box(q, values, side).tolist() == truth
+    assert len(truth) > 100 and len(set(values[truth])) > 1
+
+
+def test_the_vertices_near_the_points_are_those_in_the_boxes_around_theirs():
+    """nodes._near_any against the boxes compared point by point: a vertex is marked where a
+    point's box is its own or a neighbour (27 boxes), also far beyond the points' boxes."""
+    from addon.core.nodes import _near_any
+
+    rng = np.random.default_rng(6)
+    r = 1 / 16
+    points = rng.uniform(-0.3, 0.2, (40, 3))
+    q = rng.uniform(-1.0, 1.0, (4000, 3))
+    box = np.floor(q / r)[:, None, :] - np.floor(points / r)[None, :, :]
+    truth = np.any(np.all(np.abs(box) <= 1, axis=-1), axis=1)
+    got = _near_any(q, points, r)
+    assert np.array_equal(got, truth) and 0 < truth.sum() < len(q) // 2
+
+
 @pytest.mark.parametrize("solid", [False, True], ids=["open", "solid"])
 def test_a_bake_leaves_nothing_for_the_cyclic_collector(solid):
     """Arrays held in a reference cycle live until Python's cyclic collector runs, and it counts

@@ -60,9 +60,7 @@ def find_singular(mono, q, grad, clip, cell):
     box's least is beside it; a global threshold would not do, as |grad f| spans orders of
     magnitude across the volume at high degree."""
     side = _seed_side(cell)
-    order = np.argsort(np.einsum("ij,ij->i", grad, grad))  # least |grad f| first
-    _, first = np.unique(_box_keys(q[order], side), return_index=True)  # each box's first
-    seeds = q[order[first]]
+    seeds = q[_least_in_each_box(q, np.einsum("ij,ij->i", grad, grad), side)]
     # grad f and the Hessian at the seeds: Newton's first step's, and _axis_starts'
     g, h = split_rows(lambda p: value_gradient_hessian(mono, p)[1:], seeds)
     basin = BASIN_CELLS * cell
@@ -78,6 +76,23 @@ def find_singular(mono, q, grad, clip, cell):
             more = more[~_any_within(more, found, SAME_POINT_CELLS * cell)]
         points = distinct(np.concatenate([found, more]), 1e-6)
     return points
+
+
+def _least_in_each_box(q, values, side):
+    """The index of the point of least value in each box of the given side that holds one (the
+    first of equals), boxes in _box_keys' order: by a minimum into a dense table of the boxes
+    (at most 97^3: side >= SEED_CELL), not a sort of the points (Sarti's 520 000 vertices at
+    N = 256: 0.08 s by an argsort and np.unique)."""
+    least, most = _bounds(q)
+    lo = np.floor(least / side).astype(np.int64)
+    shape = np.floor(most / side).astype(np.int64) - lo + 1
+    flat = _flat_boxes(q, side, lo, shape)
+    least = np.full(int(np.prod(shape)), np.inf)
+    np.minimum.at(least, flat, values)
+    winners = np.flatnonzero(values == least.take(flat))[::-1]
+    chosen = np.full(len(least), -1)
+    chosen[flat[winners]] = winners  # repeated boxes: the last written, the first of equals, stays
+    return chosen[chosen >= 0]
 
 
 def _on_the_surface(mono, points, cell):
@@ -183,21 +198,36 @@ def _near_any(q, points, r):
     slower)."""
     if not len(points):
         return np.zeros(len(q), bool)
-    lo = np.floor(points.min(axis=0) / r).astype(np.int64) - 2
-    shape = np.floor(points.max(axis=0) / r).astype(np.int64) + 3 - lo
+    least, most = _bounds(points)
+    lo = np.floor(least / r).astype(np.int64) - 2
+    shape = np.floor(most / r).astype(np.int64) + 3 - lo
     marked = np.zeros(tuple(shape), bool)
     base = np.floor(points / r).astype(np.int64) - lo
     for offset in NEIGHBOURS:
         i = base + offset
         marked[i[:, 0], i[:, 1], i[:, 2]] = True
+    return marked.ravel().take(_flat_boxes(q, r, lo, shape))
+
+
+def _bounds(q):
+    """The least and the largest of each component of the points (N, 3), column by column: a
+    reduction over the first axis of (N, 3) took 7 times as long (20 ms for Sarti's 520 000
+    vertices at N = 256)."""
+    return np.array([q[:, a].min() for a in range(3)]), np.array([q[:, a].max() for a in range(3)])
+
+
+def _flat_boxes(q, side, lo, shape):
+    """Each point's box of the given side as a flat index into a table of the boxes from lo
+    (3,), shape (3,), a point beyond it clipped to its edge; per component, as numpy's
+    reductions and gathers over a last axis of 3 are several times slower."""
     flat = np.zeros(len(q), np.int64)
     for a in range(3):
-        box = np.floor(q[:, a] / r).astype(np.int64)
+        box = np.floor(q[:, a] / side).astype(np.int64)
         box -= lo[a]
         np.clip(box, 0, shape[a] - 1, out=box)
         flat *= shape[a]
         flat += box
-    return marked.ravel().take(flat)
+    return flat
 
 
 class _VertexGrid:

@@ -61,7 +61,8 @@ def corner_normals(q, grad, triangles, cap, nodes, clip):
         out[cap] = _cap_normals(q[triangles[cap]], clip)
     near_vertex = length < NEAR_SINGULAR * scale  # the bad vertices among them
     # the surface's triangles at those vertices: every face around each, so the rest is theirs
-    rows = np.nonzero(np.take(near_vertex | bad_vertex, triangles).any(axis=1) & ~cap)[0]
+    near = near_vertex | bad_vertex
+    rows = np.nonzero((near[triangles[:, 0]] | near[triangles[:, 1]] | near[triangles[:, 2]]) & ~cap)[0]
     if not len(rows):
         return out
     sub = triangles[rows]

@@ -25,7 +25,7 @@ import numpy as np
 OUT = Path(__file__).resolve().parent
 SURFACES = ["kummer", "barth_sextic", "endrass_octic", "sarti_dodecic"]
 RESOLUTIONS = [64, 128, 256, 512]
-REPEATS = {64: 3, 128: 3, 256: 3, 512: 1}  # alternating ours / GN, the median kept: the machine is shared
+REPEATS = {64: 3, 128: 3, 256: 5, 512: 1}  # alternating ours / GN, the median kept: the machine is shared
 
 
 def _surface(name):
@@ -297,13 +297,14 @@ def write(rows, hull_rows):
         "",
         "`make bench` (`python -m bench.bake`): same f, same lattice N, same run, each bake in its own",
         "process on this two-core machine; times are the median of three runs alternating ours and",
-        "Geometry Nodes' (one run at N = 512), as this machine is shared and noisy. Distances are",
-        "|f| / |grad f| in units of R, at the vertices and at the triangles' centroids (the chord error",
-        "between vertices). Nodes: singular points made single mesh vertices, of the singular points",
-        "inside the volume (the preset's checked count, presets/*.toml `singular_points`: Newton on",
-        "grad f = 0 from 20000-60000 starts), and how many the mesher's own search found (seeded from",
-        "the mesh's vertices of least |grad f|). Geometry Nodes' vertices on its sphere cap are left out",
-        "of its distances; its nodes are never vertices (a gap or a thin tube at every N). Folded: the",
+        "Geometry Nodes' (five at N = 256, where the two are closest; one at N = 512), as this machine",
+        "is shared and noisy. Distances are |f| / |grad f| in units of R, at the vertices and at the",
+        "triangles' centroids (the chord error between vertices). Nodes: singular points made single",
+        "mesh vertices, of the singular points inside the volume (the preset's checked count,",
+        "presets/*.toml `singular_points`: Newton on grad f = 0 from 20000-60000 starts), and how many",
+        "the mesher's own search found (seeded from the mesh's vertices of least |grad f|). Geometry",
+        "Nodes' vertices on its sphere cap are left out of its distances; its nodes are never vertices",
+        "(a gap or a thin tube at every N). Folded: the",
         "share of triangles whose face normal is against grad f (folded over), ours / GN. Ours s: the",
         "core's bake and then its writing into a Blender mesh (mesh_bake.write_mesh: vertices,",
         "triangles, material indices, custom normals), the second part also on its own; GN s: until its",

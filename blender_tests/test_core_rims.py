@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from addon.core import mesh, nodes, presets
+from addon.core.loops import closed_loops
 from addon.core.rims import chained, group_edges, loop_order, once_in_group
 
 
@@ -20,28 +21,15 @@ def _walk(tris):
 
 
 def _walk_rim(rim):
-    """The loops a walk along the directed edges finds, each from the first tail not yet met,
-    or None where a vertex is the tail of two edges or a walk does not come back to its start."""
+    """The loops a walk along the directed edges finds (loops.closed_loops, one vertex after
+    another, as the joins chained one cut's rim), or None where a vertex is the tail of two edges
+    or a walk does not come back to its start."""
     successor = {}
     for a, b in rim:
         if a in successor:
             return None
         successor[a] = b
-    loops, seen = [], set()
-    for start in successor:
-        if start in seen:
-            continue
-        loop, v = [], start
-        while v not in seen:
-            seen.add(v)
-            loop.append(v)
-            v = successor.get(v)
-            if v is None:
-                return None
-        if v != start:
-            return None
-        loops.append(loop)
-    return loops or None
+    return closed_loops(successor) or None
 
 
 def _groups():

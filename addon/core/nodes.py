@@ -82,7 +82,7 @@ def _least_in_each_box(q, values, side):
     """The index of the point of least value in each box of the given side that holds one (the
     first of equals), boxes in _box_keys' order: by a minimum into a dense table of the boxes
     (at most 97^3: side >= SEED_CELL), not a sort of the points (Sarti's 520 000 vertices at
-    N = 256: 0.08 s by an argsort and np.unique)."""
+    N = 256: 0.08 s by an argsort and np.unique, 0.016 s so; a scratch run)."""
     least, most = _bounds(q)
     lo = np.floor(least / side).astype(np.int64)
     shape = np.floor(most / side).astype(np.int64) - lo + 1
@@ -212,7 +212,7 @@ def _near_any(q, points, r):
 def _bounds(q):
     """The least and the largest of each component of the points (N, 3), column by column: a
     reduction over the first axis of (N, 3) took 7 times as long (20 ms for Sarti's 520 000
-    vertices at N = 256)."""
+    vertices at N = 256, a scratch run)."""
     return np.array([q[:, a].min() for a in range(3)]), np.array([q[:, a].max() for a in range(3)])
 
 
@@ -464,7 +464,7 @@ def _cut_geometries(points, which, radii, m, cusps, avoid=None):
     that order: their vertices, stars, rims and whether those are a cone's found for all at
     once (rims.py), the points whose rims are to be mended (and a point on its own) through
     _cut_geometry. Made one by one, the cuts took 0.12 s of the joins' 0.29 for Sarti's dodecic's
-    440 nodes at N = 256."""
+    440 nodes at N = 256 (a scratch run)."""
     which = [n for n in which if radii[n] > 0]
     if len(which) < 2:
         return [(n, _cut_geometry(points[n], radii[n], m, cusps[n], avoid)) for n in which]

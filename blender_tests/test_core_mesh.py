@@ -379,6 +379,30 @@ def test_the_points_of_a_double_line_are_not_joined_as_nodes():
     assert np.median(distance_to_mesh(baked, line)) < 1e-9
 
 
+def test_a_point_found_alone_on_a_double_line_is_on_a_curve_and_an_isolated_point_like_it_is_not():
+    """nodes.kinds with no other point found beside it: a point of Steiner's x axis (|x| < r^2 / 2,
+    where two sheets cross) lies on a curve of singular points; the origin of x^2 - y^2 + z^3,
+    whose Hessian is the same (one null direction, two eigenvalues of opposite signs) but where
+    f = z^3 along it, is an isolated cusp (closed forms)."""
+    from addon.core.nodes import kinds
+
+    steiner = preset_surface("steiner_roman")
+    x = 0.3 * steiner.params["r"] ** 2 / steiner.radius  # in R
+    cusp, curve = kinds(steiner.normalized_monomials(), np.array([[x, 0.0, 0.0]]), 2 / 64)
+    assert curve.tolist() == [True] and cusp.tolist() == [False]
+    a2 = Surface("x^2-y^2+z^3", {}, 1.0, "sphere")
+    cusp, curve = kinds(a2.normalized_monomials(), np.zeros((1, 3)), 2 / 64)
+    assert curve.tolist() == [False] and cusp.tolist() == [True]
+
+
+@pytest.mark.parametrize("n", [64, 65, 97])
+def test_no_point_of_steiner_s_double_lines_is_joined_as_a_node(n):
+    """At these sizes the search finds a point or none on Steiner's axes: alone on its line, it
+    counts as on a curve, never joined (it once pinched the sheets at N = 64)."""
+    s = bake(preset_surface("steiner_roman"), n).stats
+    assert s["singular_points_joined"] == 0 and s["singular_points_on_curves"] == s["singular_points_found"]
+
+
 @pytest.mark.parametrize(
     "name, beside, taken",
     [

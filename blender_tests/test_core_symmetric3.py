@@ -55,3 +55,21 @@ def test_a_matrix_that_is_not_finite_gives_values_that_are_not_finite_and_spares
     ok = np.ones(len(h), bool)
     ok[[5, 9]] = False
     assert np.allclose(np.sort(w[ok], axis=1), np.linalg.eigh(h[ok])[0], rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("kind", [k for k in KINDS if k != "spread"])
+def test_the_pseudo_inverse_solve_is_numpys_pinv_for_well_and_ill_conditioned_matrices(kind):
+    """singular.pseudo_solve (Cramer's rule where the matrix is well conditioned, the
+    eigen-decomposition elsewhere) against numpy.linalg.pinv with the same cut-off, matrix by
+    matrix: the same step to rounding (a rank-deficient matrix steps within its range). Not
+    "spread": its middle eigenvalue, 1, is the cut-off itself (1e-12 of 1e12), where either
+    answer is right."""
+    from addon.core.singular import pseudo_solve
+
+    rng = np.random.default_rng(12)
+    h = _matrices(kind, rng)
+    g = rng.normal(size=(len(h), 3)) * np.abs(h).max(axis=(1, 2))[:, None]
+    got = pseudo_solve(h, g)
+    truth = np.einsum("nij,nj->ni", np.linalg.pinv(h, rcond=1e-12, hermitian=True), g)
+    size = np.linalg.norm(truth, axis=1)
+    assert np.all(np.linalg.norm(got - truth, axis=1) <= 1e-8 * size + 1e-300), kind

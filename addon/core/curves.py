@@ -13,7 +13,7 @@ render). Here the vertices the curve attracts are moved onto it:
    by more than 60 degrees to a neighbour's (the fold), not within POINT_CELLS of a singular
    point the search found (the joins' business), nor on the boundary;
 2. of those, the ones whose grad f and Hessian look as they do beside a crossing
-   (_beside_a_crossing) take Newton's steps on grad f = 0 across the curve (_across: the
+   (_beside_a_crossing) take Newton's steps on grad f = 0 across the curve (step_across: the
    Hessian's pseudo-inverse in the plane of its two largest eigenvalues, which from a quadratic
    f lands on the curve in one step);
 3. a vertex moves where Newton converged within SNAP_CELLS cells of it, to a singular point
@@ -33,7 +33,7 @@ from .nodes import _any_within
 from .normals import _faces
 from .polynomial import value_and_gradient
 from .project import row_norm
-from .singular import value_gradient_hessian
+from .singular import crossings, newton_across, step_across, value_gradient_hessian
 from .symmetric3 import eigh
 from .volume_map import inside
 
@@ -42,10 +42,8 @@ CANDIDATE = 0.25  # |grad f| under this share of its median over the vertices: t
 POINT_CELLS = 4.0  # no vertex this near a singular point the search found is tried
 BESIDE = 0.2  # _beside_a_crossing's shares
 FOLD = 0.5  # _folding: the cosine between neighbours' gradients under which a vertex is tried
-NULL = 1e-3  # a Hessian eigenvalue under this share of its largest is null
 ITERATIONS = 12
 CONVERGED = 1e-12  # Newton's last step, in R
-SINGULAR = 1e-8  # |grad f| under this (in R) times the Hessian's size: grad f = 0 there
 RESTING = 1e-6  # |grad f| under this share of its median: a vertex on a singular curve already
 
 
@@ -109,7 +107,7 @@ def _onto_crossings(mono, starts, cell, clip):
     reached within SNAP_CELLS cells and inside the volume)."""
     _, g, h = value_gradient_hessian(mono, starts)
     w, v = eigh(h)
-    first = _across(g, w, v)
+    first = step_across(g, w, v)
     keep = np.flatnonzero(_beside_a_crossing(g, w, v) & (row_norm(first) <= 2 * SNAP_CELLS * cell))
     out, ok = starts.copy(), np.zeros(len(starts), bool)
     if len(keep):
@@ -119,27 +117,12 @@ def _onto_crossings(mono, starts, cell, clip):
 
 
 def _newton(mono, p, starts, cell, clip):
-    """Newton's steps across the curve (_across) from p; (the points, whether each is a crossing's
-    point within SNAP_CELLS cells of its start and inside the volume)."""
-    done = np.zeros(len(p), bool)
-    for _ in range(ITERATIONS):
-        active = np.flatnonzero(~done)
-        if not len(active):
-            break
-        _, g, h = value_gradient_hessian(mono, p[active])
-        step = _across(g, *eigh(h))
-        p[active] -= step
-        done[active] = np.linalg.norm(step, axis=1) < CONVERGED
-    f, g, h = value_gradient_hessian(mono, p)
-    w = eigh(h)[0]  # ascending
-    big = np.max(np.abs(w), axis=1)
-    null = np.abs(w) <= NULL * big[:, None]
-    crossing = (null.sum(axis=1) == 1) & (np.min(w, axis=1) < 0) & (np.max(w, axis=1) > 0)
-    # a singular point: grad f and f vanish there, as far as the Hessian's size tells (the step
-    # left out the direction along the curve, so elsewhere grad f is left along it)
-    singular = (np.linalg.norm(g, axis=1) <= SINGULAR * big) & (np.abs(f) <= SINGULAR**2 * big)
+    """Newton's steps across the curve (singular.newton_across) from p; (the points, whether each
+    is a crossing's point (singular.crossings) within SNAP_CELLS cells of its start and inside
+    the volume)."""
+    p, done = newton_across(mono, p, ITERATIONS, CONVERGED)
     near = np.linalg.norm(p - starts, axis=1) <= SNAP_CELLS * cell
-    return p, done & crossing & singular & near & inside(p, clip)
+    return p, done & crossings(mono, p) & near & inside(p, clip)
 
 
 def _beside_a_crossing(g, w, v):
@@ -159,19 +142,6 @@ def _beside_a_crossing(g, w, v):
         & (mid * most < 0)
         & (along <= BESIDE * np.linalg.norm(g, axis=1))
     )
-
-
-def _across(g, w, v):
-    """Newton's step on grad f = 0 in the plane of the Hessian's two largest |eigenvalues| (the
-    plane across the curve; along it, the least, which vanishes on the curve, is left out):
-    sum over those of (v . g) / lambda v. w, v: the Hessian's eigenvalues and eigenvectors."""
-    order = np.argsort(np.abs(w), axis=1)[:, 1:]  # the two largest |eigenvalues|
-    rows = np.arange(len(g))[:, None]
-    w2, v2 = w[rows, order], np.transpose(v, (0, 2, 1))[rows, order]  # (n, 2), (n, 2, 3)
-    with np.errstate(all="ignore"):
-        coef = np.einsum("nkj,nj->nk", v2, g) / w2
-    step = np.einsum("nk,nkj->nj", coef, v2)
-    return np.where(np.isfinite(step), step, 0.0)
 
 
 def _moves(q, triangles, cap, rows, target, resting):

@@ -20,7 +20,15 @@ from .incidence import incidence, ranges
 from .loops import closed_loops
 from .project import distance
 from .rims import chained, group_edges, loop_order, once_in_group
-from .singular import distinct, pseudo_solve, refine, term_size, value_gradient_hessian
+from .singular import (
+    crossings,
+    distinct,
+    newton_across,
+    pseudo_solve,
+    refine,
+    term_size,
+    value_gradient_hessian,
+)
 from .symmetric3 import eigh
 from .threads import split_rows
 from .volume_map import extent, on_border
@@ -50,6 +58,8 @@ SAME_POINT_CELLS = 0.01  # an axis start's point this near a found one is that o
 BASIN_CELLS = 0.05
 DEGENERATE = 1e-3  # a Hessian's eigenvalue ratio below which a point may be a cusp (kinds)
 CURVE_REACH, CURVE_ALIGNED = 4.0, 0.8  # seed boxes, and the cosine with the Hessian's null space
+# _crossing_either_side: cells either way along the null direction, Newton's steps, its last step
+PROBE_CELLS, PROBE_ITERATIONS, PROBE_CONVERGED = 1.0, 12, 1e-12
 NEIGHBOURS = np.stack(np.meshgrid([-1, 0, 1], [-1, 0, 1], [-1, 0, 1], indexing="ij"), -1).reshape(-1, 3)
 
 
@@ -575,9 +585,11 @@ def kinds(mono, points, cell):
     eigenvalues) within CURVE_REACH seed boxes, as the search finds a curve's other points a box
     or two away. Such curves: where sheets cross along a line (x y z = 0's axes), a line of the
     real surface standing alone in space (the cross cap's axis below its pinch point), or where
-    grad f vanishes along a curve of a smooth sheet (the Taubin heart's ellipse). Their points
-    are not isolated: the joins, which make a point's cones meet in it, take none of them
-    (curves.snap puts the sheets that cross on their curve)."""
+    grad f vanishes along a curve of a smooth sheet (the Taubin heart's ellipse). A point found
+    alone on a curve where two sheets cross is told by its Hessian and its neighbourhood
+    (_crossing_either_side). Their points are not isolated: the joins, which make a point's
+    cones meet in it, take none of them (curves.snap puts the sheets that cross on their
+    curve)."""
     if not len(points):
         return np.zeros(0, bool), np.zeros(0, bool)
     w, v = eigh(value_gradient_hessian(mono, points)[2])
@@ -591,7 +603,28 @@ def kinds(mono, points, cell):
         far = np.linalg.norm(d, axis=1)
         near = (far > 0) & (far < reach)
         curve[n] = np.any(np.linalg.norm(d[near] @ null, axis=1) > CURVE_ALIGNED * far[near])
+    lone = np.flatnonzero(degenerate & ~curve)
+    if len(lone):
+        lone = lone[crossings(mono, points[lone])]
+        least = np.argmin(w[lone], axis=1)
+        curve[lone] = _crossing_either_side(mono, points[lone], v[lone, :, least], cell)
     return degenerate & ~curve, curve
+
+
+def _crossing_either_side(mono, points, null, cell):
+    """(M,) bool: of points where two sheets cross (singular.crossings) with the Hessian's null
+    direction `null` (M, 3), those with more such points PROBE_CELLS either way along it: the
+    curve of a crossing runs on (Steiner's axes, found at one point at N = 64, 65 and 97 and
+    joined as a node once), where an isolated point whose Hessian is the same, as
+    x^2 - y^2 + z^3's origin, has none (there f = z^3 and grad f = (0, 0, 3 z^2) off it).
+    Newton across the curve (singular.newton_across) from either side must land within
+    PROBE_CELLS of where it starts."""
+    step = PROBE_CELLS * cell * null
+    starts = np.concatenate([points + step, points - step])
+    reached, done = newton_across(mono, starts.copy(), PROBE_ITERATIONS, PROBE_CONVERGED)
+    near = np.linalg.norm(reached - starts, axis=1) <= PROBE_CELLS * cell
+    ok = done & near & crossings(mono, reached)
+    return ok[: len(points)] | ok[len(points) :]
 
 
 def _opposite(q, s, a, b):

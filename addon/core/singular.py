@@ -158,14 +158,85 @@ def refine(c, radius, clip, starts, iterations=60, tolerance=1e-9, reach=None, b
     return distinct(reached, 1e-6 * radius)
 
 
+WELL = 1e-6  # pseudo_solve: |det h| above this share of its largest entry cubed: solved directly
+
+
 def pseudo_solve(h, g, rcond=1e-12):
-    """pinv(h) g for symmetric h (n, 3, 3), by its eigen-decomposition (a rank-deficient h, along
-    a line of singular points, steps within its range)."""
-    w, v = eigh(h)
-    big = np.abs(w) > rcond * np.max(np.abs(w), axis=1, keepdims=True)
+    """pinv(h) g for symmetric h (n, 3, 3). Where h is well conditioned (|det h| > WELL m^3, m its
+    largest |entry|: its condition number is below about 1 / WELL), h^-1 g = adj(h) g / det h
+    (Cramer's rule), a score of operations per matrix; elsewhere by h's eigen-decomposition, so
+    that a rank-deficient h (along a line of singular points) steps within its range. The
+    eigen-decomposition of every matrix was half of the singular-point search's Newton (its
+    Jacobi sweeps: Sarti's dodecic at N = 256, a scratch run)."""
+    h, g = np.asarray(h, float), np.asarray(g, float)
+    a, b, c = h[:, 0, 0], h[:, 1, 1], h[:, 2, 2]
+    d, e, f = h[:, 0, 1], h[:, 0, 2], h[:, 1, 2]
+    m = np.abs(h).reshape(len(h), 9).max(axis=1) if len(h) else np.zeros(0)
+    with np.errstate(all="ignore"):  # huge entries overflow here: not well, solved below
+        adj = (b * c - f * f, e * f - d * c, d * f - b * e, a * c - e * e, d * e - a * f, a * b - d * d)
+        det = a * adj[0] + d * adj[1] + e * adj[2]
+        well = np.abs(det) > WELL * m**3  # NaN: not well
+        g0, g1, g2 = g[:, 0], g[:, 1], g[:, 2]
+        out = np.stack(
+            [adj[0] * g0 + adj[1] * g1 + adj[2] * g2, adj[1] * g0 + adj[3] * g1 + adj[4] * g2,
+             adj[2] * g0 + adj[4] * g1 + adj[5] * g2], axis=1,
+        ) / np.where(well, det, 1.0)[:, None]  # fmt: skip
+    rest = np.flatnonzero(~well)
+    if len(rest):
+        w, v = eigh(h[rest])
+        big = np.abs(w) > rcond * np.max(np.abs(w), axis=1, keepdims=True)
+        with np.errstate(all="ignore"):
+            inv = np.where(big, 1.0 / np.where(big, w, 1.0), 0.0)
+        out[rest] = np.einsum("nij,nj->ni", v, inv * np.einsum("nkj,nk->nj", v, g[rest]))
+    return out
+
+
+NULL = 1e-3  # crossings: a Hessian eigenvalue under this share of its largest is null
+SINGULAR = 1e-8  # crossings: |grad f| under this (in R) times the Hessian's size: grad f = 0 there
+
+
+def step_across(g, w, v):
+    """Newton's step on grad f = 0 in the plane of the Hessian's two largest |eigenvalues| (the
+    plane across a curve of singular points; along it, the least, which vanishes on the curve,
+    is left out): sum over those of (v . g) / lambda v. w, v: the Hessian's eigenvalues and
+    eigenvectors."""
+    order = np.argsort(np.abs(w), axis=1)[:, 1:]  # the two largest |eigenvalues|
+    rows = np.arange(len(g))[:, None]
+    w2, v2 = w[rows, order], np.transpose(v, (0, 2, 1))[rows, order]  # (n, 2), (n, 2, 3)
     with np.errstate(all="ignore"):
-        inv = np.where(big, 1.0 / np.where(big, w, 1.0), 0.0)
-    return np.einsum("nij,nj->ni", v, inv * np.einsum("nkj,nk->nj", v, g))
+        coef = np.einsum("nkj,nj->nk", v2, g) / w2
+    step = np.einsum("nk,nkj->nj", coef, v2)
+    return np.where(np.isfinite(step), step, 0.0)
+
+
+def newton_across(c, p, iterations, converged):
+    """Newton's steps across (step_across) from the points p (moved in place, and returned), and
+    whether each converged (its last step under `converged`)."""
+    done = np.zeros(len(p), bool)
+    for _ in range(iterations):
+        active = np.flatnonzero(~done)
+        if not len(active):
+            break
+        _, g, h = value_gradient_hessian(c, p[active])
+        step = step_across(g, *eigh(h))
+        p[active] -= step
+        done[active] = np.linalg.norm(step, axis=1) < converged
+    return p, done
+
+
+def crossings(c, p):
+    """(N,) bool: the points where two sheets cross: f and grad f vanish there, as far as the
+    Hessian's size tells, and the Hessian has one null direction and two eigenvalues of
+    opposite signs (f ~ a quadratic form of two signs across a curve, constant along it)."""
+    f, g, h = value_gradient_hessian(c, p)
+    w = eigh(h)[0]
+    big = np.max(np.abs(w), axis=1)
+    null = np.abs(w) <= NULL * big[:, None]
+    crossing = (null.sum(axis=1) == 1) & (np.min(w, axis=1) < 0) & (np.max(w, axis=1) > 0)
+    # a singular point: grad f and f vanish there (Newton across left out the direction along
+    # the curve, so elsewhere grad f is left along it)
+    singular = (np.linalg.norm(g, axis=1) <= SINGULAR * big) & (np.abs(f) <= SINGULAR**2 * big)
+    return crossing & singular
 
 
 SAME_BASIN = 1e-6  # of the radius: points this near each other, stepping less than this, meet

@@ -365,29 +365,45 @@ def value_and_gradient(poly_array, points, gradient=True):
 
 
 def _few_points(poly_array, points, gradient=True):
-    """f and grad f as _value_and_gradient gives them, by contracting the dense coefficients with
-    the points' power tables: F_pij = sum_k c_ijk z_p^k (one matrix product), G_pi = sum_j y_p^j
-    F_pij, f_p = sum_i x_p^i G_pi; each derivative puts the derivative's table (e t^(e-1)) in its
-    variable's place."""
-    c = np.asarray(poly_array, float)
-    d, n = c.shape[0] - 1, len(points)
-    powers = np.ones((3, n, d + 1))
-    for e in range(1, d + 1):
-        powers[:, :, e] = powers[:, :, e - 1] * points.T
-    x, y, z = powers
-    rows = c.reshape(-1, d + 1).T  # (k, i * (d + 1) + j)
-    f_z = (z @ rows).reshape(n, d + 1, d + 1)
-    g = np.einsum("pij,pj->pi", f_z, y)
-    f = np.einsum("pi,pi->p", x, g)
+    """f and grad f as _value_and_gradient gives them, from dense_derivatives."""
+    part = dense_derivatives(poly_array, points, 1 if gradient else 0)
     if not gradient:
-        return f, None
-    slopes = np.zeros_like(powers)
-    slopes[:, :, 1:] = powers[:, :, :-1] * np.arange(1, d + 1)
-    dx, dy, dz = slopes
-    fx = np.einsum("pi,pi->p", dx, g)
-    fy = np.einsum("pi,pi->p", x, np.einsum("pij,pj->pi", f_z, dy))
-    fz = np.einsum("pi,pi->p", x, np.einsum("pij,pj->pi", (dz @ rows).reshape(n, d + 1, d + 1), y))
-    return f, np.stack([fx, fy, fz], axis=-1)
+        return part[0, 0, 0], None
+    return part[0, 0, 0], np.stack([part[1, 0, 0], part[0, 1, 0], part[0, 0, 1]], axis=-1)
+
+
+def dense_derivatives(poly_array, points, order):
+    """f's derivatives up to `order` (0, 1 or 2) at points (N, 3), keyed by their orders
+    (dx, dy, dz), by contracting the dense coefficients with the points' tables of powers and of
+    their derivatives, one variable at a time: F_pij = sum_k c_ijk t_k(z_p) (a matrix product per
+    table t), G_pi = sum_j t_j(y_p) F_pij, then over x; each derivative puts the derivative's
+    table (e t^(e-1), e (e-1) t^(e-2)) in its variable's place. A score of numpy calls, where the
+    sums over the terms make several per term (few points: _few_points here, the singular-point
+    search's Hessians in singular._few_points)."""
+    c = np.asarray(poly_array, float)
+    points = np.asarray(points, float)
+    d, n = c.shape[0] - 1, len(points)
+    t0 = np.ones((3, n, d + 1))  # t0[a, p, e] = points[p, a]^e, then its derivatives
+    for e in range(1, d + 1):
+        t0[:, :, e] = t0[:, :, e - 1] * points.T
+    e = np.arange(d + 1)
+    tables = [t0]
+    if order >= 1:
+        tables.append(np.zeros_like(t0))
+        tables[1][:, :, 1:] = t0[:, :, :-1] * e[1:]
+    if order >= 2:
+        tables.append(np.zeros_like(t0))
+        tables[2][:, :, 2:] = t0[:, :, :-2] * (e[2:] * e[1:-1])
+    rows = c.reshape(-1, d + 1).T  # (k, i * (d + 1) + j)
+    by_z = [(t[2] @ rows).reshape(n, d + 1, d + 1) for t in tables]  # z's order 0, 1, 2
+    # over y: G[(order in y, order in z)] (n, i)
+    by_y = {(a, b): np.einsum("pij,pj->pi", by_z[b], t[1]) for a, t in enumerate(tables)
+            for b in range(order + 1) if a + b <= order}  # fmt: skip
+    return {
+        (a, b, k): np.einsum("pi,pi->p", tables[a][0], by_y[b, k])
+        for (b, k) in by_y
+        for a in range(order + 1 - b - k)
+    }
 
 
 def _value_and_gradient(poly_array, points, gradient=True):

@@ -7,6 +7,7 @@ merged. This checks the facts the presets claim (node counts) instead of copying
 
 import numpy as np
 
+from .polynomial import dense_derivatives
 from .symmetric3 import eigh
 from .threads import split_rows
 from .volume_map import inside
@@ -43,29 +44,11 @@ def value_gradient_hessian(c, points):
 
 
 def _few_points(c, points):
-    """value_gradient_hessian by contracting the dense coefficients with the points' tables of
-    powers and their first and second derivatives, one variable at a time: F_pij = sum_k c_ijk
-    t_k(z_p) (a matrix product per table t), G_pi = sum_j t_j(y_p) F_pij, then over x; each
-    derivative puts the derivative's table (e t^(e-1), e (e-1) t^(e-2)) in its variable's
-    place. A score of numpy calls, where the sums over the terms make several per term: most of
+    """value_gradient_hessian by dense contractions (polynomial.dense_derivatives): most of
     Newton's steps on grad f = 0 (nodes.find_singular) move a few hundred points or fewer, and
-    the search's time was those calls (Endrass's octic at N = 64: 0.060 s, so 0.047)."""
-    d, n = c.shape[0] - 1, len(points)
-    t0 = np.ones((3, n, d + 1))  # t0[a, p, e] = points[p, a]^e, then its derivatives
-    for e in range(1, d + 1):
-        t0[:, :, e] = t0[:, :, e - 1] * points.T
-    e = np.arange(d + 1)
-    t1, t2 = np.zeros_like(t0), np.zeros_like(t0)
-    t1[:, :, 1:] = t0[:, :, :-1] * e[1:]
-    t2[:, :, 2:] = t0[:, :, :-2] * (e[2:] * e[1:-1])
-    rows = c.reshape(-1, d + 1).T  # (k, i * (d + 1) + j)
-    by_z = [(t[2] @ rows).reshape(n, d + 1, d + 1) for t in (t0, t1, t2)]  # z's order 0, 1, 2
-    # over y: G[(order in y, order in z)] (n, i)
-    by_y = {(a, b): np.einsum("pij,pj->pi", by_z[b], t[1]) for a, t in enumerate((t0, t1, t2))
-            for b in range(3) if a + b <= 2}  # fmt: skip
-    x = (t0[0], t1[0], t2[0])
-    part = {(a, b, k): np.einsum("pi,pi->p", x[a], by_y[b, k]) for (b, k) in by_y for a in range(3 - b - k)}
-    return _assembled(part, n)
+    the search's time was the sums' numpy calls, several per term (Endrass's octic at N = 64:
+    0.060 s, so 0.047)."""
+    return _assembled(dense_derivatives(c, points, 2), len(points))
 
 
 def _assembled(derivatives, n):

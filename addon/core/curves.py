@@ -33,7 +33,7 @@ from .nodes import _any_within
 from .normals import _faces
 from .polynomial import value_and_gradient
 from .project import row_norm
-from .singular import crossings, newton_across, step_across, value_gradient_hessian
+from .singular import reach_crossings, step_across, value_gradient_hessian
 from .symmetric3 import eigh
 from .volume_map import inside
 
@@ -117,12 +117,10 @@ def _onto_crossings(mono, starts, cell, clip):
 
 
 def _newton(mono, p, starts, cell, clip):
-    """Newton's steps across the curve (singular.newton_across) from p; (the points, whether each
-    is a crossing's point (singular.crossings) within SNAP_CELLS cells of its start and inside
-    the volume)."""
-    p, done = newton_across(mono, p, ITERATIONS, CONVERGED)
-    near = np.linalg.norm(p - starts, axis=1) <= SNAP_CELLS * cell
-    return p, done & crossings(mono, p) & near & inside(p, clip)
+    """Newton's steps across the curve from p (singular.reach_crossings); (the points, whether each
+    is a crossing's point within SNAP_CELLS cells of its start and inside the volume)."""
+    p, ok = reach_crossings(mono, p, starts, SNAP_CELLS * cell, ITERATIONS, CONVERGED)
+    return p, ok & inside(p, clip)
 
 
 def _beside_a_crossing(g, w, v):

@@ -21,10 +21,10 @@ from .loops import closed_loops
 from .project import distance
 from .rims import chained, group_edges, loop_order, once_in_group
 from .singular import (
-    crossings,
+    crossed,
     distinct,
-    newton_across,
     pseudo_solve,
+    reach_crossings,
     refine,
     term_size,
     value_gradient_hessian,
@@ -592,8 +592,9 @@ def kinds(mono, points, cell):
     curve)."""
     if not len(points):
         return np.zeros(0, bool), np.zeros(0, bool)
-    w, v = eigh(value_gradient_hessian(mono, points)[2])
-    w = np.abs(w)
+    f, g, h = value_gradient_hessian(mono, points)
+    signed, v = eigh(h)
+    w = np.abs(signed)
     degenerate = w.min(axis=1) <= DEGENERATE * w.max(axis=1)
     curve = np.zeros(len(points), bool)
     reach = CURVE_REACH * _seed_side(cell)
@@ -605,7 +606,7 @@ def kinds(mono, points, cell):
         curve[n] = np.any(np.linalg.norm(d[near] @ null, axis=1) > CURVE_ALIGNED * far[near])
     lone = np.flatnonzero(degenerate & ~curve)
     if len(lone):
-        lone = lone[crossings(mono, points[lone])]
+        lone = lone[crossed(f[lone], g[lone], signed[lone])]
         least = np.argmin(w[lone], axis=1)
         curve[lone] = _crossing_either_side(mono, points[lone], v[lone, :, least], cell)
     return degenerate & ~curve, curve
@@ -617,13 +618,12 @@ def _crossing_either_side(mono, points, null, cell):
     curve of a crossing runs on (Steiner's axes, found at one point at N = 64, 65 and 97 and
     joined as a node once), where an isolated point whose Hessian is the same, as
     x^2 - y^2 + z^3's origin, has none (there f = z^3 and grad f = (0, 0, 3 z^2) off it).
-    Newton across the curve (singular.newton_across) from either side must land within
+    Newton across the curve (singular.reach_crossings) from either side must land within
     PROBE_CELLS of where it starts."""
     step = PROBE_CELLS * cell * null
     starts = np.concatenate([points + step, points - step])
-    reached, done = newton_across(mono, starts.copy(), PROBE_ITERATIONS, PROBE_CONVERGED)
-    near = np.linalg.norm(reached - starts, axis=1) <= PROBE_CELLS * cell
-    ok = done & near & crossings(mono, reached)
+    reach = PROBE_CELLS * cell
+    ok = reach_crossings(mono, starts.copy(), starts, reach, PROBE_ITERATIONS, PROBE_CONVERGED)[1]
     return ok[: len(points)] | ok[len(points) :]
 
 

@@ -208,11 +208,17 @@ def newton_across(c, p, iterations, converged):
 
 
 def crossings(c, p):
-    """(N,) bool: the points where two sheets cross: f and grad f vanish there, as far as the
-    Hessian's size tells, and the Hessian has one null direction and two eigenvalues of
-    opposite signs (f ~ a quadratic form of two signs across a curve, constant along it)."""
+    """(N,) bool: the points where two sheets cross (crossed, from f, grad f and the Hessian
+    there)."""
     f, g, h = value_gradient_hessian(c, p)
-    w = eigh(h)[0]
+    return crossed(f, g, eigh(h)[0])
+
+
+def crossed(f, g, w):
+    """(N,) bool: where f, grad f and the Hessian's eigenvalues w say two sheets cross: f and grad
+    f vanish, as far as the Hessian's size tells, and the Hessian has one null direction and two
+    eigenvalues of opposite signs (f ~ a quadratic form of two signs across a curve, constant
+    along it)."""
     big = np.max(np.abs(w), axis=1)
     null = np.abs(w) <= NULL * big[:, None]
     crossing = (null.sum(axis=1) == 1) & (np.min(w, axis=1) < 0) & (np.max(w, axis=1) > 0)
@@ -220,6 +226,14 @@ def crossings(c, p):
     # the curve, so elsewhere grad f is left along it)
     singular = (np.linalg.norm(g, axis=1) <= SINGULAR * big) & (np.abs(f) <= SINGULAR**2 * big)
     return crossing & singular
+
+
+def reach_crossings(c, p, starts, reach, iterations, converged):
+    """Newton across (newton_across) from the points p: (the points reached, whether each is
+    where two sheets cross (crossings), converged within `reach` of its start)."""
+    p, done = newton_across(c, p, iterations, converged)
+    near = np.linalg.norm(p - starts, axis=1) <= reach
+    return p, done & near & crossings(c, p)
 
 
 SAME_BASIN = 1e-6  # of the radius: points this near each other, stepping less than this, meet

@@ -93,11 +93,11 @@ def _least_in_each_box(q, values, side):
     first of equals), boxes in _box_keys' order: by a minimum into a dense table of the boxes
     (at most 97^3: side >= SEED_CELL), not a sort of the points (Sarti's 520 000 vertices at
     N = 256: 0.08 s by an argsort and np.unique, 0.016 s so; a scratch run)."""
-    least, most = _bounds(q)
-    lo = np.floor(least / side).astype(np.int64)
-    shape = np.floor(most / side).astype(np.int64) - lo + 1
+    lowest, highest = _bounds(q)
+    lo = np.floor(lowest / side).astype(np.int64)
+    shape = np.floor(highest / side).astype(np.int64) - lo + 1
     flat = _flat_boxes(q, side, lo, shape)
-    least = np.full(int(np.prod(shape)), np.inf)
+    least = np.full(int(np.prod(shape)), np.inf)  # per box, its least value
     np.minimum.at(least, flat, values)
     winners = np.flatnonzero(values == least.take(flat))[::-1]
     chosen = np.full(len(least), -1)
@@ -259,9 +259,7 @@ class _VertexGrid:
 
     def near(self, p, radius):
         """Indices of the vertices within radius (<= r) of p."""
-        lo, count = self.boxes(np.floor(p / self.r).astype(np.int64) + NEIGHBOURS)
-        idx = self.order[ranges(lo, count)]
-        return idx[np.sum((self.q[idx] - p) ** 2, axis=1) <= radius**2]
+        return self.near_many(np.reshape(p, (1, 3)), np.array([radius], float))[1]
 
     def near_many(self, points, radii):
         """near for each of points (K, 3) at radii (K,) at once: (owner, index) pairs, owner
@@ -330,8 +328,7 @@ class _Around:
     def star(self, verts):
         """The triangles around the vertices."""
         verts = np.asarray(verts, int)
-        lo = self.starts[verts]
-        return _sorted_unique(self.tri_of[ranges(lo, self.starts[verts + 1] - lo)])
+        return self.star_many(np.zeros(len(verts), np.int64), verts)[1]
 
     def star_many(self, owner, verts):
         """star for groups of vertices (owner ascending) at once: (owner, triangle) pairs, each

@@ -15,6 +15,7 @@ from pathlib import Path
 from .core import jsurf, presets
 from .core.camera import Camera
 from .core.parser import EquationError
+from .core.polynomial import parameters
 from .core.surface import Surface
 from .shadergen import effects, generator
 
@@ -197,6 +198,7 @@ class Scene:
             radius, clip = self.jsurf.radius, "sphere"
         else:
             equation, values, radius, clip = args.equation, {}, 1.0, "sphere"
+        _check_params(params, equation)
         values.update(params)
         radius = getattr(args, "radius", None) or radius
         clip = getattr(args, "clip", None) or clip
@@ -243,6 +245,15 @@ class Scene:
         except ValueError as exc:
             raise BadInput(f"camera: {exc}") from None
         return cam
+
+
+def _check_params(params, equation):
+    """A --param the equation does not use is a typo, not a value to ignore."""
+    unknown = sorted(set(params) - set(parameters(equation)))
+    if unknown:
+        used = ", ".join(parameters(equation)) or "none"
+        names = ", ".join(unknown)
+        raise BadInput(f"--param {names}: not a parameter of the equation (its parameters: {used})")
 
 
 def _load_jsurf(path):

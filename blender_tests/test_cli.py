@@ -84,6 +84,8 @@ def test_equation_starting_with_minus_is_accepted(tmp_path):
     [
         (["render", "--equation", "x^2+", "--out", "x.png"], "equation: column"),
         (["render", "--equation", "x^2+a", "--out", "x.png"], "unknown parameter"),
+        (["render", "--equation", "x^2-a", "--param", "b=1", "--out", "x.png"], "--param b: not a parameter"),
+        (["render", "--preset", "kummer", "--param", "nu=1", "--out", "x.png"], "(its parameters: mu)"),
         (["render", "--preset", "nope", "--out", "x.png"], "unknown preset"),
         (["render", "--equation", "x^2-1", "--size", "0x3", "--out", "x.png"], "size"),
         (["render", "--equation", "x^2-1", "--eye", "1,2", "--out", "x.png"], "X,Y,Z"),
@@ -209,6 +211,10 @@ def test_bake_writes_a_binary_stl_with_the_stats_it_reports(tmp_path):
         ),
         (["--equation", "(x^2+y^2-0.2)^2", "--resolution", "16", "--out", "x.obj"], "repeated factor"),
         (["--preset", "kummer", "--resolution", "16", "--out", "/no/such/dir/x.obj"], "no such folder"),
+        (
+            ["--equation", "x^2+y^2+z^2-1", "--param", "q=1", "--resolution", "16", "--out", "x.obj"],
+            "(its parameters: none)",
+        ),
     ],
 )
 def test_bake_refuses_bad_requests_with_one_error_line(tmp_path, args, message):

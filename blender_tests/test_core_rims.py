@@ -129,11 +129,81 @@ def _join_inputs(name, n):
     return caught["args"]
 
 
+def _cut_alone(s, r, m, cusp, avoid):
+    """A cut made on its own, by brute force and walks, as the joins made them one at a time
+    (nodes.py before session 22): the triangles with a corner within r of s (avoid left out);
+    None with none, on the cap, or where the rims are no cone's even once mended (the kept
+    triangles a rim loop of three surrounds added, then only the pieces holding the two most
+    opposite rims kept); with whether it was mended."""
+    within = np.sum((m.q - s) ** 2, axis=1) <= r * r
+    tris = np.flatnonzero(within[m.triangles].any(axis=1))
+    if avoid is not None:
+        tris = tris[~avoid[tris]]
+    if not len(tris) or m.cap[tris].any():
+        return None
+    rim, loops = _walk(m.triangles[tris])
+    mended = not _a_cone(loops, rim, m, s, cusp)
+    if mended:
+        holes = [
+            t
+            for loop in loops or ()
+            if len(loop) == 3
+            for t in np.flatnonzero(np.isin(m.triangles, loop).all(axis=1))
+            if not m.cap[t] and (avoid is None or not avoid[t])
+        ]
+        tris = _two_nappes(np.union1d(tris, np.array(holes, int)), m, s)
+        rim, loops = _walk(m.triangles[tris])
+        if not _a_cone(loops, rim, m, s, cusp):
+            return None
+    return tris, np.array(rim).reshape(-1, 2), loops, mended
+
+
+def _a_cone(loops, rim, m, s, cusp):
+    """Closed loops of three or more: one or two along the volume's boundary, one at a cusp, or
+    two on opposite sides of s."""
+    if not loops or any(len(loop) < 3 for loop in loops):
+        return False
+    if m.border[np.array(rim)].any():
+        return len(loops) <= 2
+    if cusp and len(loops) == 1:
+        return True
+    sides = [np.mean(m.q[loop], axis=0) - s for loop in loops]
+    return len(loops) == 2 and float(np.dot(*sides)) < 0.0
+
+
+def _two_nappes(tris, m, s):
+    """Of the cut's pieces (triangles joined by edges, found by a flood fill), those holding the
+    two rims whose directions from s are the most opposite, where there are more than two."""
+    by_edge = {}
+    for t in tris.tolist():
+        a, b, c = m.triangles[t].tolist()
+        for edge in ((a, b), (b, c), (c, a)):
+            by_edge.setdefault(frozenset(edge), []).append(t)
+    pieces, left = [], set(tris.tolist())
+    while left:
+        piece, front = set(), [min(left)]
+        while front:
+            t = front.pop()
+            if t in left:
+                left.discard(t)
+                piece.add(t)
+                a, b, c = m.triangles[t].tolist()
+                front += [u for edge in ((a, b), (b, c), (c, a)) for u in by_edge[frozenset(edge)]]
+        pieces.append(np.array(sorted(piece)))
+    rims = [(k, loop) for k, p in enumerate(pieces) for loop in (_walk(m.triangles[p])[1] or [])]
+    if len(pieces) == 1 or len(rims) <= 2:
+        return tris
+    sides = np.array([np.mean(m.q[loop], axis=0) - s for _, loop in rims])
+    sides /= np.linalg.norm(sides, axis=1, keepdims=True)
+    i, j = np.unravel_index(np.argmin(sides @ sides.T), (len(rims), len(rims)))
+    return np.sort(np.concatenate([pieces[k] for k in sorted({rims[i][0], rims[j][0]})]))
+
+
 @pytest.mark.parametrize(
-    "name, n",
-    [("sarti_dodecic", 64), ("endrass_octic", 64), ("barth_sextic_cusps", 48)],
+    "name, n, mends",
+    [("sarti_dodecic", 64, 20), ("endrass_octic", 64, 20), ("barth_sextic_cusps", 48, 0)],
 )
-def test_cuts_made_at_once_are_the_cuts_made_one_by_one(name, n):
+def test_cuts_made_at_once_are_the_cuts_made_one_by_one(name, n, mends):
     _, q, triangles, cap, points, cusps, cell, clip = _join_inputs(name, n)
     border = nodes.on_border(q, clip)
     m = nodes._around(q, triangles, cap, points, nodes.WIDE_RIM_CELLS * cell, border)
@@ -145,15 +215,29 @@ def test_cuts_made_at_once_are_the_cuts_made_one_by_one(name, n):
     for taken in (None, avoid):
         at_once = dict(nodes._cut_geometries(points, range(len(points)), radii, m, cusps, taken))
         assert sorted(at_once) == [n for n in range(len(points)) if radii[n] > 0]
+        # each point twice in one batch: the two cuts share every edge, and are each the same cut
+        twice = nodes._cut_geometries(np.repeat(points, 2, axis=0), range(2 * len(points)),
+                                      np.repeat(radii, 2), m, np.repeat(cusps, 2), taken)  # fmt: skip
+        for (n, cut), (_, again) in zip(twice[::2], twice[1::2], strict=True):
+            for copy in (cut, again):
+                assert (copy is None) == (at_once[n // 2] is None)
+                assert copy is None or np.array_equal(copy[0], at_once[n // 2][0])
         for n, cut in at_once.items():
-            alone = nodes._cut_geometry(points[n], radii[n], m, cusps[n], taken)
+            alone = _cut_alone(points[n], radii[n], m, cusps[n], taken)
+            if n % 7 == 0:  # a point tried on its own (the joins' retries) is cut as among the others
+                single = dict(nodes._cut_geometries(points, [n], radii, m, cusps, taken))[n]
+                assert (single is None) == (cut is None) and (
+                    cut is None or np.array_equal(single[0], cut[0])
+                )
             assert (cut is None) == (alone is None), n
             kinds["none" if cut is None else f"{len(cut[2])} loops"] += 1
             if cut is None:
                 continue
+            kinds["mended"] += alone[3]
             assert np.array_equal(cut[0], alone[0]) and np.array_equal(cut[1], alone[1])
             assert [list(loop) for loop in cut[2]] == [list(loop) for loop in alone[2]]
     assert kinds["none"] >= 5 and kinds["1 loops"] + kinds["2 loops"] >= 40, kinds
+    assert kinds["mended"] >= mends, kinds
 
 
 @pytest.mark.parametrize("offset", [0, 2**31])  # the second past one int64 key per edge and group

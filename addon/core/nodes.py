@@ -17,7 +17,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from .incidence import incidence, ranges
-from .loops import closed_loops
 from .project import distance
 from .rims import chained, group_edges, loop_order, once_in_group
 from .singular import (
@@ -272,44 +271,9 @@ class _VertexGrid:
         return owner[keep], idx[keep]
 
 
-def _edges(tris):
-    """The triangles' directed edges (3T, 2), triangle t's at rows t, T + t and 2T + t, and one
-    int64 key per edge that its reverse shares."""
-    edges = np.concatenate([tris[:, [0, 1]], tris[:, [1, 2]], tris[:, [2, 0]]])
-    undirected = np.sort(edges, axis=1).astype(np.int64)
-    return edges, undirected[:, 0] << 32 | undirected[:, 1]
-
-
-def _once(keys):
-    """(K,) bool: the keys that occur once (by a sort: for the few hundred of a cut, several
-    times np.unique's speed)."""
-    order = np.argsort(keys, kind="stable")
-    ordered = keys[order]
-    repeated = np.zeros(len(keys), bool)
-    same = ordered[1:] == ordered[:-1]
-    repeated[1:] |= same
-    repeated[:-1] |= same
-    once = np.empty(len(keys), bool)
-    once[order] = ~repeated
-    return once
-
-
 def _sorted_unique(values):
     ordered = np.sort(values)
     return ordered[np.concatenate([[True], ordered[1:] != ordered[:-1]])] if len(ordered) else ordered
-
-
-def _rims(removed):
-    """Closed loops of the directed edges that the removed triangles share with kept ones (edges
-    used once among the removed), or None where they do not chain into simple loops."""
-    edges, keys = _edges(removed)
-    rim = edges[_once(keys)]
-    nxt = {}
-    for a, b in rim.tolist():
-        if a in nxt:
-            return None, rim
-        nxt[a] = b
-    return closed_loops(nxt), rim
 
 
 @dataclass
@@ -467,107 +431,192 @@ def _late_round(mono, points, left, radii, m, taken, cuts, cusps, share=MIDPOINT
 
 
 def _cut_geometries(points, which, radii, m, cusps, avoid=None):
-    """[(n, _cut_geometry of point n at radii[n])] for the points `which` with radii[n] > 0, in
-    that order: their vertices, stars, rims and whether those are a cone's found for all at
-    once (rims.py), the points whose rims are to be mended (and a point on its own) through
-    _cut_geometry. Made one by one, the cuts took 0.12 s of the joins' 0.29 for Sarti's dodecic's
-    440 nodes at N = 256 (a scratch run)."""
+    """[(n, (triangles, rim, loops) or None)] for the points `which` with radii[n] > 0, in that
+    order: the part of a cut that needs no f, for every point at once. A cut is the triangles
+    around the vertices within radii[n] of point n (avoid: triangles left out); None where it has
+    no vertex, touches the cap, or its rims are not a cone's (_Groups.cones) even once mended
+    (_mended: the kept triangles it surrounds taken too, and of pieces beyond a cone's two nappes
+    the two opposite ones kept). Made one by one, the cuts took 0.12 s of the joins' 0.29 for
+    Sarti's dodecic's 440 nodes at N = 256, and the mends 0.23 s of Endrass's 0.30 at N = 64
+    (scratch runs)."""
     which = [n for n in which if radii[n] > 0]
-    if len(which) < 2:
-        return [(n, _cut_geometry(points[n], radii[n], m, cusps[n], avoid)) for n in which]
     k = len(which)
-    owner, verts = m.grid.near_many(points[which], np.array([radii[n] for n in which], float))
+    if not k:
+        return []
+    s, cusp = points[which], cusps[which]
+    owner, verts = m.grid.near_many(s, np.array([radii[n] for n in which], float))
     owner, tris = m.star_many(owner, verts)
     if avoid is not None:
         keep = ~avoid[tris]
         owner, tris = owner[keep], tris[keep]
     none = (np.bincount(owner, minlength=k) == 0) | (np.bincount(owner, weights=m.cap[tris], minlength=k) > 0)
     keep = ~none[owner]
-    owner, tris = owner[keep], tris[keep]
-    edges, edge_owner = group_edges(m.triangles[tris], owner)
-    once = once_in_group(edges, edge_owner)
-    rim, rim_owner = edges[once], edge_owner[once]
-    good, successor = chained(rim, rim_owner, k)
-    label, rank = loop_order(successor, good[rim_owner])
-    order = np.lexsort((rank, label, rim_owner))  # each group's loops in turn, each from its start
-    loop_vertices, loop_label = rim[order, 0], label[order]
-    loop_starts = np.flatnonzero(np.diff(loop_label, prepend=-1))  # each loop's first row
-    cone = _cones_at_once(points[which], cusps[which], m, rim, rim_owner, good, loop_vertices, loop_starts,
-                          rim_owner[order][loop_starts])  # fmt: skip
-    tri_at, rim_at = _offsets(owner, k), _offsets(rim_owner, k)
-    loop_at = np.searchsorted(loop_starts, rim_at)  # each group's first loop
-    bounds = np.append(loop_starts, len(order))
-    out = []
-    for j, n in enumerate(which):
-        if none[j]:
-            out.append((n, None))
-        elif cone[j]:
-            loops = [loop_vertices[bounds[i] : bounds[i + 1]] for i in range(loop_at[j], loop_at[j + 1])]
-            out.append((n, (tris[tri_at[j] : tri_at[j + 1]], rim[rim_at[j] : rim_at[j + 1]], loops)))
-        else:
-            out.append((n, _cut_geometry(points[n], radii[n], m, cusps[n], avoid)))
-    return out
+    first = _Groups.of(m, owner[keep], tris[keep], k)
+    cone = first.cones(s, cusp, m)
+    mend = ~none & ~cone
+    again, cone_again = first, np.zeros(k, bool)
+    if mend.any():
+        again = _Groups.of(m, *_mended(m, s, first, mend, avoid), k)
+        cone_again = again.cones(s, cusp, m)  # only the mended groups have triangles in again
+    return [
+        (n, first.cut(j) if cone[j] else again.cut(j) if cone_again[j] else None) for j, n in enumerate(which)
+    ]
 
 
-def _offsets(owner, k):
-    """Where each of the k groups of an owner-sorted array starts, and its end: (k + 1,)."""
-    return np.concatenate([[0], np.cumsum(np.bincount(owner, minlength=k))])
+@dataclass
+class _Groups:
+    """Cuts of k groups at once: their triangles (owner ascending, each group's ascending), the
+    rims (each group's edges used once) and, where a group's rim chains (good), its loops: their
+    vertices in order (loop_vertices), each loop from loop_starts, of group loop_owner (rims.py:
+    in the order a walk along one group's rim gives them)."""
+
+    k: int
+    owner: np.ndarray
+    tris: np.ndarray
+    rim: np.ndarray
+    rim_owner: np.ndarray
+    good: np.ndarray
+    loop_vertices: np.ndarray
+    loop_starts: np.ndarray
+    loop_owner: np.ndarray
+
+    @classmethod
+    def of(cls, m, owner, tris, k):
+        edges, edge_owner = group_edges(m.triangles[tris], owner)
+        once = once_in_group(edges, edge_owner)
+        rim, rim_owner = edges[once], edge_owner[once]
+        good, successor = chained(rim, rim_owner, k)
+        label, rank = loop_order(successor, good[rim_owner])
+        order = np.lexsort((rank, label, rim_owner))  # each group's loops in turn, each from its start
+        loop_starts = np.flatnonzero(np.diff(label[order], prepend=-1))  # each loop's first row
+        return cls(
+            k, owner, tris, rim, rim_owner, good, rim[order, 0], loop_starts, rim_owner[order][loop_starts]
+        )
+
+    def lengths(self):
+        return np.diff(np.append(self.loop_starts, len(self.loop_vertices)))
+
+    def cones(self, s, cusp, m):
+        """(k,) bool: whether each group's rims are a cone's at s: closed loops of three or more,
+        two on opposite sides of s (their vertices' means), or one or two where they run along the
+        surface's border (the volume's boundary); at a cusp (an isolated point whose Hessian is
+        degenerate, kinds) one rim, its one sheet's, does too: x^2 + y^2 = z^3 is a spike, not
+        two nappes."""
+        k, length = self.k, self.lengths()
+        loops = np.bincount(self.loop_owner, minlength=k)
+        short = np.bincount(self.loop_owner, weights=length < 3, minlength=k) > 0
+        border = np.bincount(self.rim_owner, weights=m.border[self.rim].any(axis=1), minlength=k) > 0
+        opposite = np.zeros(k, bool)
+        pairs = np.flatnonzero(loops == 2)
+        if len(pairs):
+            centre = _loop_means(m.q, self.loop_vertices, self.loop_starts, length)
+            first = np.searchsorted(self.loop_owner, pairs)  # each pair's two loops: rows first, first + 1
+            side = np.einsum("ij,ij->i", centre[first] - s[pairs], centre[first + 1] - s[pairs])
+            opposite[pairs] = side < 0.0
+        cone = np.where(border, loops <= 2, (cusp & (loops == 1)) | opposite)
+        return self.good & ~short & (loops > 0) & cone
+
+    def cut(self, j):
+        """Group j's (triangles, rim, loops)."""
+        if not hasattr(self, "_at"):  # where each group's triangles, rim and loops start, and their ends
+            k = self.k
+            self._at = [
+                np.searchsorted(o, np.arange(k + 1)).tolist()
+                for o in (self.owner, self.rim_owner, self.loop_owner)
+            ]
+            self._bounds = np.append(self.loop_starts, len(self.loop_vertices)).tolist()
+        (tri_at, rim_at, loop_at), bounds = self._at, self._bounds
+        loops = [self.loop_vertices[bounds[i] : bounds[i + 1]] for i in range(loop_at[j], loop_at[j + 1])]
+        return self.tris[tri_at[j] : tri_at[j + 1]], self.rim[rim_at[j] : rim_at[j + 1]], loops
 
 
-def _cones_at_once(s, cusp, m, rim, rim_owner, good, loop_vertices, loop_starts, loop_owner):
-    """(K,) bool: _a_cone of each group's rims (rims.chained's good groups; their loops' vertices
-    in order, loop_vertices, each loop starting at loop_starts, of group loop_owner), at once."""
-    k = len(s)
-    length = np.diff(np.append(loop_starts, len(loop_vertices)))
-    loops = np.bincount(loop_owner, minlength=k)
-    short = np.bincount(loop_owner, weights=length < 3, minlength=k) > 0
-    border = np.bincount(rim_owner, weights=m.border[rim].any(axis=1), minlength=k) > 0
-    opposite = np.zeros(k, bool)
-    pairs = np.flatnonzero(loops == 2)
-    if len(pairs):  # the means of the loops' vertices, as np.mean adds them (row by row)
-        centre = np.add.reduceat(m.q[loop_vertices], loop_starts, axis=0) / length[:, None]
-        first = np.searchsorted(loop_owner, pairs)  # each pair's two loops: rows first, first + 1
-        side = np.einsum("ij,ij->i", centre[first] - s[pairs], centre[first + 1] - s[pairs])
-        opposite[pairs] = side < 0.0
-    cone = np.where(border, loops <= 2, (cusp & (loops == 1)) | opposite)
-    return good & ~short & (loops > 0) & cone
+def _loop_means(q, loop_vertices, loop_starts, length):
+    """The mean of each loop's vertices, added row by row as np.mean adds them."""
+    return np.add.reduceat(q[loop_vertices], loop_starts, axis=0) / length[:, None]
 
 
-def _cut_geometry(s, r, m, cusp, avoid=None):
-    """_cut's part that needs no f: (triangles, rim, loops), or None (no vertex, the cap, or a rim
-    that is not a cone's: two closed loops on opposite sides of s, or one or two where the cut
-    reaches the volume's boundary, or one for a cusp); avoid: triangles left out. A kept triangle
-    the cut surrounds is cut too (_holes), and of pieces beyond a cone's two nappes the two
-    opposite ones are kept (_nappes)."""
-    verts = m.grid.near(s, r)
-    if not len(verts):
-        return None
-    tris = m.star(verts)
-    if avoid is not None:
-        tris = tris[~avoid[tris]]
-    if not len(tris) or m.cap[tris].any():
-        return None
-    loops, rim = _rims(m.triangles[tris])
-    if not _a_cone(loops, rim, m, s, cusp):  # mended, where it can be, then judged again
-        tris = _nappes(np.union1d(tris, _holes(loops, m, tris, avoid)), m, s)
-        loops, rim = _rims(m.triangles[tris])
-        if not _a_cone(loops, rim, m, s, cusp):
-            return None
-    return tris, rim, loops
+def _mended(m, s, groups, mend, avoid):
+    """(owner, triangles) of the groups where mend is set, mended: with the kept triangles the
+    cut surrounds (_holes), then only the pieces holding its cone's nappes (_nappes)."""
+    keep = mend[groups.owner]
+    owner, tris = _holes(m, groups, mend, avoid, groups.owner[keep], groups.tris[keep])
+    return _nappes(m, s, owner, tris)
 
 
-def _a_cone(loops, rim, m, s, cusp=False):
-    """Whether a cut's rims are a cone's: closed loops of three or more, two on opposite sides of
-    s, or one or two where they run along the surface's border (the volume's boundary); at a cusp
-    (an isolated point whose Hessian is degenerate, kinds) one rim, its one sheet's, does too:
-    x^2 + y^2 = z^3 is a spike, not two nappes."""
-    if not loops or any(len(loop) < 3 for loop in loops):
-        return False
-    if m.border[rim].any():
-        return len(loops) <= 2
-    if cusp and len(loops) == 1:
-        return True
-    return len(loops) == 2 and _opposite(m.q, s, *loops)
+def _holes(m, groups, mend, avoid, owner, tris):
+    """The groups' triangles with those added that a cut surrounds: a kept triangle whose three
+    corners are a rim loop of three on their own (all just outside r), or its fan would be a
+    third small cone. The cap and the triangles to avoid (avoid, or None) are not taken."""
+    three = np.flatnonzero((groups.lengths() == 3) & mend[groups.loop_owner] & groups.good[groups.loop_owner])
+    if not len(three):
+        return owner, tris
+    corners = groups.loop_vertices[groups.loop_starts[three, None] + np.arange(3)]  # (L, 3)
+    loop, around = m.star_many(np.arange(len(three)), corners[:, 0])
+    inside = (m.triangles[around][:, :, None] == corners[loop][:, None, :]).any(axis=2).all(axis=1)
+    free = ~m.cap[around] if avoid is None else ~(m.cap[around] | avoid[around])
+    take = inside & free
+    count = len(m.triangles)
+    keys = np.concatenate([owner * count + tris, groups.loop_owner[three][loop[take]] * count + around[take]])
+    keys = _sorted_unique(keys)
+    return keys // count, keys % count
+
+
+def _nappes(m, s, owner, tris):
+    """Of the pieces (joined by edges) each group's cut would take, those holding the two most
+    opposite rims: a node's cone has two nappes, each cut across at r, and a piece beyond them
+    is another sheet passing within r (Endrass's close sheets: the star of one vertex just
+    inside r, whose fan to s would be a spike). A group of one piece, or with two rims or fewer,
+    is kept whole."""
+    piece = _pieces(m.triangles[tris], owner)  # ascending: a group's pieces in turn
+    piece_owner = np.zeros(piece.max() + 1 if len(piece) else 0, np.int64)
+    piece_owner[piece] = owner
+    many = np.flatnonzero(np.bincount(piece_owner, minlength=int(owner.max(initial=-1)) + 1) > 1)
+    if not len(many):
+        return owner, tris
+    split = np.isin(owner, many)
+    order = np.flatnonzero(split)[np.argsort(piece[split], kind="stable")]  # by piece, each in order
+    pieces = _Groups.of(m, piece[order], tris[order], len(piece_owner))
+    good = pieces.good[pieces.loop_owner]  # loops of the pieces whose rims chain
+    starts, ends = pieces.loop_starts[good], pieces.loop_starts[good] + pieces.lengths()[good]
+    loop_piece = pieces.loop_owner[good]
+    drop = np.zeros(len(tris), bool)
+    for g in many:
+        rows = np.flatnonzero(piece_owner[loop_piece] == g)
+        if len(rows) <= 2:
+            continue
+        # np.mean's own sums: symmetric surfaces tie here up to the last bit (Endrass), and the
+        # one-by-one cuts broke such ties by them
+        loops = [pieces.loop_vertices[starts[i] : ends[i]] for i in rows]
+        sides = np.array([np.mean(m.q[loop], axis=0) for loop in loops]) - s[g]
+        sides /= np.maximum(np.linalg.norm(sides, axis=1, keepdims=True), 1e-300)
+        cosine = sides @ sides.T
+        i, j = np.unravel_index(np.argmin(cosine), cosine.shape)
+        drop |= (owner == g) & ~np.isin(piece, loop_piece[rows[[i, j]]])
+    return owner[~drop], tris[~drop]
+
+
+def _pieces(tris, owner):
+    """Each triangle's piece (T,): the triangles of a group (owner) joined by shared edges, the
+    pieces numbered in the order of their first triangles (labels spread along the shared
+    edges, each to the least, until they settle)."""
+    count = len(tris)
+    edges = np.concatenate([tris[:, [0, 1]], tris[:, [1, 2]], tris[:, [2, 0]]])
+    lo, hi = np.minimum(edges[:, 0], edges[:, 1]), np.maximum(edges[:, 0], edges[:, 1])
+    order = np.lexsort((hi, lo, np.tile(owner, 3)))
+    same = (lo[order[1:]] == lo[order[:-1]]) & (hi[order[1:]] == hi[order[:-1]])
+    same &= np.tile(owner, 3)[order[1:]] == np.tile(owner, 3)[order[:-1]]
+    a, b = order[:-1][same] % count, order[1:][same] % count
+    labels = np.arange(count)
+    while True:
+        low = np.minimum(labels[a], labels[b])
+        new = labels.copy()
+        np.minimum.at(new, a, low)
+        np.minimum.at(new, b, low)
+        new = new[new]
+        if np.array_equal(new, labels):
+            break
+        labels = new
+    return np.unique(labels, return_inverse=True)[1]
 
 
 def on_curves(mono, points, cell):
@@ -622,66 +671,6 @@ def _crossing_either_side(mono, points, null, cell):
     reach = PROBE_CELLS * cell
     ok = reach_crossings(mono, starts.copy(), starts, reach, PROBE_ITERATIONS, PROBE_CONVERGED)[1]
     return ok[: len(points)] | ok[len(points) :]
-
-
-def _opposite(q, s, a, b):
-    """Whether two rims lie on opposite sides of s, as a cone's two nappes do."""
-    return float(np.dot(np.mean(q[a], axis=0) - s, np.mean(q[b], axis=0) - s)) < 0.0
-
-
-def _holes(loops, m, tris, avoid):
-    """The kept triangles that a cut surrounds, each a rim of three edges on its own (all its
-    corners just outside r): cut out with the rest, or its fan would be a third small cone. The
-    cap and the triangles to avoid (avoid, or None) are not taken."""
-    holes = []
-    for loop in loops or ():
-        if len(loop) != 3:
-            continue
-        around = m.star([loop[0]])
-        match = around[np.all(np.isin(m.triangles[around], loop), axis=1)]
-        free = ~m.cap[match] if avoid is None else ~(m.cap[match] | avoid[match])
-        holes += [t for t in match[free].tolist() if t not in tris]
-    return np.array(holes, int)
-
-
-def _nappes(tris, m, s):
-    """Of the pieces (joined by edges) the cut would take, those holding the two most opposite
-    rims: a node's cone has two nappes, each cut across at r, and a piece beyond them is another
-    sheet passing within r (Endrass's close sheets: the star of one vertex just inside r, whose
-    fan to s would be a spike)."""
-    pieces = _pieces(m.triangles[tris])
-    if len(pieces) == 1:
-        return tris
-    rims = [(k, loop) for k, p in enumerate(pieces) for loop in (_rims(m.triangles[tris[p]])[0] or [])]
-    if len(rims) <= 2:
-        return tris
-    sides = np.array([np.mean(m.q[loop], axis=0) - s for _, loop in rims])
-    sides /= np.maximum(np.linalg.norm(sides, axis=1, keepdims=True), 1e-300)
-    cosine = sides @ sides.T
-    i, j = np.unravel_index(np.argmin(cosine), cosine.shape)
-    chosen = {rims[i][0], rims[j][0]}
-    return np.sort(tris[np.concatenate([pieces[k] for k in sorted(chosen)])])
-
-
-def _pieces(tris):
-    """The triangles (T, 3) grouped into pieces joined by shared edges: a list of index arrays
-    (labels spread along the shared edges, each to the least, until they settle)."""
-    _, keys = _edges(tris)
-    order = np.argsort(keys, kind="stable")
-    same = keys[order[1:]] == keys[order[:-1]]
-    owner = np.tile(np.arange(len(tris)), 3)
-    a, b = owner[order[:-1][same]], owner[order[1:][same]]
-    labels = np.arange(len(tris))
-    while True:
-        low = np.minimum(labels[a], labels[b])
-        new = labels.copy()
-        np.minimum.at(new, a, low)
-        np.minimum.at(new, b, low)
-        new = new[new]
-        if np.array_equal(new, labels):
-            break
-        labels = new
-    return [np.nonzero(labels == r)[0] for r in np.unique(labels)]
 
 
 def _rim_radius(points, apart, clip, cell, solid, cells=RIM_CELLS, share=APART_SHARE):

@@ -8,7 +8,7 @@ permutation of the rim's vertices, and its cycles are the loops. The loops are l
 pointer doubling (each edge takes the least label among the 2^k edges after it, k = 0, 1, ...,
 so a loop of L edges settles in log2 L rounds) and each edge ranked by its distance from its
 loop's first edge (list ranking, by doubling too), so that each group's loops and their
-vertices come in the order nodes._rims and loops.closed_loops give them, for one group at a
+vertices come in the order a walk along one group's rim (loops.closed_loops) gives them, one group at a
 time: loops by their first edge in the rim's order, each from that edge's tail on.
 """
 

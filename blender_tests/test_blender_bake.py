@@ -168,6 +168,29 @@ def test_an_animation_render_rebuilds_the_live_mesh_for_each_frame(clean_scene, 
     _assert_frames_as_ray_cast(bpy, cam, surface_obj, _render_frames(bpy, tmp_path))
 
 
+def test_an_animation_render_shows_no_mesh_while_the_surface_is_out_of_the_volume(clean_scene, tmp_path):
+    """A sphere keyed to grow out of the unit ball and back: the frame between has no surface,
+    in the ray caster's picture and in the render (not the last frame's mesh)."""
+    bpy = clean_scene
+    surface_obj = add_surface(bpy, equation="x^2+y^2+z^2-a^2")
+    cam = _scene_camera(bpy)
+    _key(surface_obj.algebraic_surface.params[0], ((1, 0.7), (12, 3.0), (23, 0.9)))
+    bpy.context.scene.frame_set(1)
+    _bake(bpy, resolution=32, live=True)
+    scene = bpy.context.scene
+    scene.frame_start, scene.frame_end, scene.frame_step = 1, 23, 11
+    scene.render.filepath = str(tmp_path / "frame_")
+    bpy.ops.render.render(animation=True)
+    for frame in (1, 12, 23):
+        rendered = _coverage(bpy, tmp_path / f"frame_{frame:04d}.png")
+        scene.frame_set(frame)
+        ray_cast = _ray_cast_coverage(bpy, cam, surface_obj)
+        if frame == 12:
+            assert not rendered.any() and not ray_cast.any()
+        else:
+            assert ray_cast.mean() > 0.02 and iou(rendered, ray_cast) >= 0.95, frame
+
+
 @pytest.mark.parametrize("engine", ["BLENDER_WORKBENCH", "CYCLES"])
 def test_an_animation_render_follows_a_driven_parameter(clean_scene, tmp_path, engine):
     """A driver (here on the frame) is evaluated by Blender for the frame being rendered."""

@@ -25,7 +25,9 @@ def live_objects(scene):
 
 def rebuild(obj, source, label):
     """Bake obj's surface as the object source (evaluated) describes it unless its mesh already
-    shows it; errors keep the last mesh. label names the frame in the message."""
+    shows it. A frame where the surface leaves the volume (core NothingToMesh) renders no mesh,
+    as the ray caster draws none; other errors keep the last mesh. label names the frame in the
+    message."""
     link = obj.algebraic_bake
     try:
         surface = build(source.algebraic_surface)
@@ -33,6 +35,10 @@ def rebuild(obj, source, label):
         if wanted == link.baked:
             return False
         mesh = core_mesh.bake(surface, link.resolution, link.solid)
+    except core_mesh.NothingToMesh:
+        obj.data.clear_geometry()
+        link.baked = wanted
+        return True
     except EquationError as exc:
         print(f"algebraic_surfaces: {obj.name}: {label}: {exc}; the last mesh is kept", file=sys.stderr)
         return False

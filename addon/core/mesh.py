@@ -34,6 +34,11 @@ MIN_RESOLUTION, MAX_RESOLUTION = 4, 1024
 PROJECT_CHUNK = 200_000
 
 
+class NothingToMesh(EquationError):
+    """f has one sign at every lattice point: the surface misses the volume, or is thinner than a
+    cell there. An error for a bake asked for; for a live mesh, a frame with no surface."""
+
+
 @dataclass
 class Mesh:
     """Vertices (V, 3) in world coordinates, triangles (T, 3) counter-clockwise seen from f > 0
@@ -73,7 +78,7 @@ def bake_steps(surface, resolution, solid=False, hull=True):
     raw, lattice, stats = yield from _scaled(polygonize_steps(mono, n, clip, solid, hull), 0.0, 0.6)
     clock("polygonize")
     if not len(raw.triangles):
-        raise EquationError(
+        raise NothingToMesh(
             "the surface does not meet the view volume, or is thinner there than the lattice's cells "
             f"(2R/N = {2 * surface.radius / n:.3g}: a curve, a point, or sheets closer than that): f has "
             "one sign at every lattice point, and there is nothing to mesh"

@@ -674,6 +674,35 @@ def test_the_singular_point_search_uses_the_derivatives_of_horner_s_f(name):
             assert np.allclose(h[:, a, b], fd2, rtol=0, atol=1e-5 * scale)
 
 
+def _greedy_distinct(points, tol):
+    """Of the points in order, those with no point kept before them within tol (all pairs)."""
+    kept = []
+    for p in points:
+        if all(np.linalg.norm(p - k) > tol for k in kept):
+            kept.append(p)
+    return np.array(kept).reshape(-1, 3)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_points_merged_within_a_tolerance_are_those_a_greedy_pass_over_all_pairs_keeps(seed):
+    """singular.distinct: clusters of Newton's arrivals (spread a tenth to three times tol) about
+    random centres, and points in the corners of grid cells, each kept unless a kept point before
+    it is within tol. The per-cell first pass keeps the first point of each cell of side tol, so
+    the reference runs over those."""
+    from addon.core.singular import distinct, first_per_cell
+
+    rng = np.random.default_rng(seed)
+    tol = 10.0 ** rng.uniform(-7, -2)
+    centres = rng.uniform(-1, 1, (40, 3))
+    points = centres[rng.integers(40, size=500)] + rng.normal(scale=tol * rng.uniform(0.1, 3), size=(500, 3))
+    corners = np.floor(centres / tol) * tol + tol * rng.choice([1e-9, 1 - 1e-9], size=(40, 3))
+    points = np.concatenate([points, corners, corners + tol * 0.9])
+    merged, one_per_cell = distinct(points, tol), points[first_per_cell(points, tol)]
+    assert np.array_equal(merged, _greedy_distinct(one_per_cell, tol))
+    assert 40 <= len(merged) < len(one_per_cell) - 10  # merges across cells were made
+    assert len(distinct(np.zeros((0, 3)), tol)) == 0 and len(distinct(points[:1], tol)) == 1
+
+
 def test_a_root_on_a_lattice_edge_is_at_the_end_where_f_vanishes_when_f_keeps_its_sign():
     """Unfolding puts a crossing at f's root on its lattice edge; where an end is on the surface
     (f = 0 to rounding, as at the cone's lattice points with y = z) f may keep one sign along the

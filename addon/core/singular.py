@@ -7,6 +7,7 @@ merged. This checks the facts the presets claim (node counts) instead of copying
 
 import numpy as np
 
+from .incidence import ranges
 from .polynomial import dense_derivatives
 from .symmetric3 import eigh
 from .threads import split_rows
@@ -300,26 +301,45 @@ def first_per_cell(points, side):
 
 
 def distinct(points, tol):
-    """Merge points closer than tol (grid cells of size tol, neighbours checked). Newton's many
-    arrivals at one point share a cell: one per cell is kept first (vectorized; points in one
-    cell are within sqrt(3) tol), then the greedy pass merges across neighbouring cells."""
+    """Merge points closer than tol: in order, each point is kept unless a point kept before it
+    lies within tol. Newton's many arrivals at one point share a grid cell of side tol: one per
+    cell is kept first (points in one cell are within sqrt(3) tol); the pairs within tol are
+    then found at once (_close_pairs), and only the points with such a pair before them are
+    decided one by one, in order."""
     points = np.asarray(points, float).reshape(-1, 3)
-    if len(points):
-        points = points[first_per_cell(points, tol)]
-    cells = {}
-    found = []
-    offsets = [(a, b, c) for a in (-1, 0, 1) for b in (-1, 0, 1) for c in (-1, 0, 1)]
-    for p in points:
-        key = tuple(np.floor(p / tol).astype(int))
-        near = any(
-            np.linalg.norm(p - found[idx]) <= tol
-            for o in offsets
-            for idx in cells.get((key[0] + o[0], key[1] + o[1], key[2] + o[2]), ())
-        )
-        if not near:
-            cells.setdefault(key, []).append(len(found))
-            found.append(p)
-    return np.array(found).reshape(-1, 3)
+    if not len(points):
+        return points
+    points = points[first_per_cell(points, tol)]
+    earlier, later = _close_pairs(points, tol)
+    keep = np.ones(len(points), bool)
+    order = np.lexsort((earlier, later))  # by the later point: the earlier is decided already
+    for a, b in zip(earlier[order].tolist(), later[order].tolist(), strict=True):
+        if keep[a]:
+            keep[b] = False
+    return points[keep]
+
+
+def _close_pairs(points, tol):
+    """(i, j), i < j, of the points within tol of each other: each point against those in the
+    27 boxes around its own, boxes of side tol or more (at most 2^20 a side across the points,
+    so that a box's key fits one int64)."""
+    extent = float(np.max(points.max(axis=0) - points.min(axis=0)))
+    side = max(tol, extent / 2**20)
+    boxes = np.floor((points - points.min(axis=0)) / side).astype(np.int64) + 1
+    span = int(boxes.max()) + 2
+    key = (boxes[:, 0] * span + boxes[:, 1]) * span + boxes[:, 2]
+    order = np.argsort(key, kind="stable")
+    sorted_key = key[order]
+    shifts = np.array(
+        [(dx * span + dy) * span + dz for dx in (-1, 0, 1) for dy in (-1, 0, 1) for dz in (-1, 0, 1)]
+    )
+    wanted = (key[:, None] + shifts).ravel()
+    lo = np.searchsorted(sorted_key, wanted)
+    count = np.searchsorted(sorted_key, wanted, side="right") - lo
+    i = np.repeat(np.arange(len(points)).repeat(27), count)
+    j = order[ranges(lo, count)]
+    near = (i < j) & (np.linalg.norm(points[i] - points[j], axis=1) <= tol)
+    return i[near], j[near]
 
 
 def points_at_infinity(c, starts=4000, iterations=80, seed=2):

@@ -403,6 +403,73 @@ def test_no_point_of_steiner_s_double_lines_is_joined_as_a_node(n):
     assert s["singular_points_joined"] == 0 and s["singular_points_on_curves"] == s["singular_points_found"]
 
 
+@pytest.mark.parametrize("clip", ["sphere", "box"])
+@pytest.mark.parametrize("n", [47, 48, 64, 65, 96])
+def test_a_cusp_at_the_origin_is_found_and_made_a_vertex(n, clip):
+    """x^2 + y^2 = z^3: every term of f vanishes at its cusp, so f and grad f there, where Newton
+    converges only linearly (halving its distance each step), were never small against the
+    terms' sizes at the point itself, and the search found no singular point at most N (its
+    spike stopped short of its tip). The terms' sizes are now taken within the search's own
+    basin of the point: the cusp is one vertex, at the origin (closed form), its one sheet
+    closing round it."""
+    surface = Surface("x^2+y^2-z^3", {}, 1.0, clip)
+    mesh = bake(surface, n)
+    assert len(mesh.nodes) == 1 and np.linalg.norm(mesh.vertices[mesh.nodes[0]]) < 1e-9
+    assert len(link_cycles(mesh.triangles, mesh.nodes[0])) == 1
+    assert_closed(surface, mesh, False)
+
+
+@pytest.mark.parametrize("n", [48, 64, 96, 128])
+def test_the_kiss_surfaces_point_where_its_nappes_touch_is_one_vertex_between_them(n):
+    """The kiss surface x^2 + y^2 = (1 - z) z^4 has at the origin an A3 point (x^2 + y^2 = z^4:
+    two nappes touching, the Hessian null along z): Newton converges to it only linearly, from
+    either nappe, and stopped 8e-7 R short on both sides, two points 1.7e-6 R apart that each
+    lay on the other's null line (so on a curve, never joined), or none at all (all of f's terms
+    vanish there, see the cusp above). Now it is one vertex, within 1e-6 R of the origin, where
+    the two nappes meet from opposite sides."""
+    surface = preset_surface("kiss")
+    mesh = bake(surface, n)
+    assert len(mesh.nodes) == 1 and np.linalg.norm(mesh.vertices[mesh.nodes[0]]) < 1e-6 * surface.radius
+    assert mesh.stats["singular_points_found"] == 1
+    assert_double_cone(mesh, mesh.nodes[0])
+    assert_closed(surface, mesh, False)
+
+
+def _turned(equation, seed):
+    """The equation in x, y, z turned by a random rotation (x -> row 0 of R . (x, y, z), ...)."""
+    rotation = np.linalg.qr(np.random.default_rng(seed).normal(size=(3, 3)))[0]
+    names = {}
+    for row, name in enumerate("XYZ"):
+        names[name] = "(" + "+".join(f"({rotation[row, j]:.17g})*{'xyz'[j]}" for j in range(3)) + ")"
+    return "".join(names.get(ch, ch) for ch in equation)
+
+
+@pytest.mark.parametrize(
+    "equation, params, radius, least",
+    [
+        ("X^2*Y^2+X^2*Z^2+Y^2*Z^2-r^2*X*Y*Z", {"r": 1.5}, 1.4, 6),  # Steiner's surface
+        ("4*X^2*(X^2+Y^2+Z^2+Z)+Y^2*(Y^2+Z^2-1)", {}, 1.1, 2),  # the cross cap
+    ],
+    ids=["steiner", "cross_cap"],
+)
+@pytest.mark.parametrize("n", [48, 64, 73, 97, 128])
+def test_pinch_points_and_triple_points_turned_anyhow_lie_on_the_curves_they_end(
+    n, equation, params, radius, least
+):
+    """Turned by a random rotation: Steiner's six pinch points (|p| = r^2 / 2, where a double line
+    ends) and its triple point (H = 0), the cross cap's two pinch points (z = 0 and 1) and its
+    z = -1, where its lone axis's quadratic form vanishes whole (H = 0, found 1e-7 R off it) have
+    two or three null directions, or none that rounding lets the eigenvalues' ratios tell; each
+    was joined as an isolated cusp or left as a node "finer than the lattice". They lie on the
+    curves of singular points they end or join, so no point is joined and the report counts
+    every one on a curve (the axis-aligned presets' terms all vanish along their axes, which
+    hid most of them from the search before)."""
+    surface = Surface(_turned(equation, 4 if "r" in params else 7), params, radius, "sphere")
+    s = bake(surface, n).stats
+    assert s["singular_points_found"] >= least
+    assert s["singular_points_joined"] == 0 and s["singular_points_on_curves"] == s["singular_points_found"]
+
+
 @pytest.mark.parametrize(
     "name, beside, taken",
     [
@@ -821,15 +888,16 @@ def on_the_heart_s_ellipse(p):
     return (np.abs(p[:, 0] ** 2 + 2.25 * p[:, 1] ** 2 - 1) < 1e-3) & (np.abs(p[:, 2]) < 1e-3)
 
 
-def on_the_cross_cap_s_lone_axis(p):
-    """The cross cap's axis x = y = 0 for -1 <= z <= 0, below its pinch point: a line of the real
-    surface standing alone in space (4 x^2 (z^2 + z) + y^2 (z^2 - 1) is of one sign across it),
-    where random starts find its points."""
-    return (np.abs(p[:, :2]) < 1e-6).all(axis=1) & (p[:, 2] < 1e-6) & (p[:, 2] > -1 - 1e-6)
+def on_the_cross_cap_s_axis(p):
+    """The cross cap's axis x = y = 0, singular all along (f and grad f are of degree 2 or more in
+    x and y): below its pinch point at the origin a line of the real surface standing alone in
+    space (4 x^2 (z^2 + z) + y^2 (z^2 - 1) of one sign across it, vanishing whole at z = -1,
+    H = 0), between it and the pinch point at z = 1 its double line, above a lone line again."""
+    return (np.abs(p[:, :2]) < 1e-6).all(axis=1)
 
 
 @pytest.mark.parametrize(
-    "name, on_curve", [("heart", on_the_heart_s_ellipse), ("cross_cap", on_the_cross_cap_s_lone_axis)]
+    "name, on_curve", [("heart", on_the_heart_s_ellipse), ("cross_cap", on_the_cross_cap_s_axis)]
 )
 def test_the_bake_report_tells_points_on_curves_of_singular_points_from_nodes_finer_than_the_lattice(
     name, on_curve

@@ -22,11 +22,13 @@ from .rims import chained, group_edges, loop_order, once_in_group
 from .singular import (
     crossed,
     distinct,
+    newton_across,
     pseudo_solve,
     reach_crossings,
     refine,
     term_size,
     value_gradient_hessian,
+    vanishes,
 )
 from .symmetric3 import eigh
 from .threads import split_rows
@@ -59,6 +61,8 @@ DEGENERATE = 1e-3  # a Hessian's eigenvalue ratio below which a point may be a c
 CURVE_REACH, CURVE_ALIGNED = 4.0, 0.8  # seed boxes, and the cosine with the Hessian's null space
 # _crossing_either_side: cells either way along the null direction, Newton's steps, its last step
 PROBE_CELLS, PROBE_ITERATIONS, PROBE_CONVERGED = 1.0, 12, 1e-12
+VANISHED = 0.01  # kinds: H this small against H a cell away vanishes at the point
+APART_CELLS = 0.25  # _singular_beside: a point Newton reached this far from the probed one is another
 NEIGHBOURS = np.stack(np.meshgrid([-1, 0, 1], [-1, 0, 1], [-1, 0, 1], indexing="ij"), -1).reshape(-1, 3)
 
 
@@ -83,8 +87,11 @@ def find_singular(mono, q, grad, clip, cell):
         more = more[_on_the_surface(mono, more, cell)]
         if len(found) and len(more):  # a degenerate point (a cusp) converges linearly: the same, less near
             more = more[~_any_within(more, found, SAME_POINT_CELLS * cell)]
-        points = distinct(np.concatenate([found, more]), 1e-6)
-    return points
+        points = np.concatenate([found, more])
+    # Newton's arrivals at a degenerate point stop a step short (linear convergence), and from
+    # either side of it: kiss's A3 point x^2 + y^2 = z^4 was found twice, 1.7e-6 R apart across
+    # a basin's grid line, and each then lay on the other's null line (kinds: a curve)
+    return distinct(points, BASIN_CELLS * cell)
 
 
 def _least_in_each_box(q, values, side):
@@ -641,21 +648,38 @@ def kinds(mono, points, cell):
     f, g, h = value_gradient_hessian(mono, points)
     signed, v = eigh(h)
     w = np.abs(signed)
-    degenerate = w.min(axis=1) <= DEGENERATE * w.max(axis=1)
+    # H itself vanishes (a triple point; the cross cap's z = -1, where it grows linearly off the
+    # point, and found 1e-7 to 1e-5 R off it: eigenvalues 1e-8 to 1e-4 against terms of 35):
+    # its eigenvalues are rounding's or the point's offset's, their ratios say nothing, and
+    # every direction is null. Told by H's size against the same a cell away (a node's changes
+    # by a fraction there), not against its terms' (Chmutov's 16 nodes: 4e-5 of theirs).
+    vanished = w.max(axis=1) <= VANISHED * _hessian_around(mono, points, cell)
+    degenerate = vanished | (w.min(axis=1) <= DEGENERATE * w.max(axis=1))
     curve = np.zeros(len(points), bool)
     reach = CURVE_REACH * _seed_side(cell)
     for n in np.nonzero(degenerate)[0]:
-        null = v[n][:, w[n] <= DEGENERATE * w[n].max()]  # the null space: a line, or a plane
+        null = v[n] if vanished[n] else v[n][:, w[n] <= DEGENERATE * w[n].max()]  # a line, a plane, all
         d = points - points[n]
         far = np.linalg.norm(d, axis=1)
         near = (far > 0) & (far < reach)
         curve[n] = np.any(np.linalg.norm(d[near] @ null, axis=1) > CURVE_ALIGNED * far[near])
     lone = np.flatnonzero(degenerate & ~curve)
     if len(lone):
-        lone = lone[crossed(f[lone], g[lone], signed[lone])]
-        least = np.argmin(w[lone], axis=1)
-        curve[lone] = _crossing_either_side(mono, points[lone], v[lone, :, least], cell)
+        crossing = crossed(f[lone], g[lone], signed[lone]) & ~vanished[lone]
+        least = np.argmin(w[lone[crossing]], axis=1)
+        curve[lone[crossing]] = _crossing_either_side(
+            mono, points[lone[crossing]], v[lone[crossing], :, least], cell
+        )
+        other = lone[~crossing]  # a cusp, or a pinch point, a triple point (not a crossing)
+        curve[other] = _singular_beside(mono, points[other], v[other], cell)
     return degenerate & ~curve, curve
+
+
+def _hessian_around(mono, points, cell):
+    """(M,) the least of the Hessian's largest |eigenvalue| a cell from each point along the axes."""
+    around = (points[:, None, :] + cell * np.concatenate([np.eye(3), -np.eye(3)])[None]).reshape(-1, 3)
+    w = np.abs(eigh(value_gradient_hessian(mono, around)[2])[0]).max(axis=1)
+    return w.reshape(len(points), 6).min(axis=1)
 
 
 def _crossing_either_side(mono, points, null, cell):
@@ -671,6 +695,38 @@ def _crossing_either_side(mono, points, null, cell):
     reach = PROBE_CELLS * cell
     ok = reach_crossings(mono, starts.copy(), starts, reach, PROBE_ITERATIONS, PROBE_CONVERGED)[1]
     return ok[: len(points)] | ok[len(points) :]
+
+
+def _singular_beside(mono, points, v, cell):
+    """(M,) bool: of degenerate points that are not crossings (v: their Hessians' eigenvectors),
+    those with other singular points beside them: Newton across (singular.newton_across) from
+    PROBE_CELLS along each eigenvector and halfway between each two, either way, lands within
+    PROBE_CELLS of its start where f and grad f vanish (singular.vanishes, as the search's own
+    points), at least
+    APART_CELLS from the point. Such points end curves of singular points or join them: a pinch
+    point, where a curve of crossing sheets goes on as a line of the surface standing alone
+    (Steiner's six; the cross cap's two), a triple point where three cross (Steiner's origin,
+    H = 0), a point where a lone line's quadratic form vanishes whole (the cross cap's z = -1).
+    All directions are tried, not only the null ones: where H is all rounding (H = 0) eigh's
+    basis and which of its values count as null are rounding's, and a pinch point's null plane
+    is turned in it as rounding has it, hence the diagonals too. Beside an isolated point
+    Newton lands back on it (a cusp, x^2 + y^2 = z^3, from beside its axis), comes back to it
+    (x^2 = y^4 + z^4's origin) or stays off the surface (on the cusp's axis)."""
+    if not len(points):
+        return np.zeros(0, bool)
+    basis = np.transpose(v, (0, 2, 1))  # (M, 3, 3): each point's eigenvectors as rows
+    diagonals = [
+        basis[:, i] + sign * basis[:, j] for i in range(3) for j in range(i + 1, 3) for sign in (1, -1)
+    ]
+    directions = np.concatenate([basis, np.stack(diagonals, axis=1) / np.sqrt(2.0)], axis=1)  # (M, 9, 3)
+    directions = np.concatenate([directions, -directions], axis=1).reshape(-1, 3)
+    owner = np.repeat(np.arange(len(points)), 18)
+    starts = points[owner] + PROBE_CELLS * cell * directions
+    p, _ = newton_across(mono, starts.copy(), PROBE_ITERATIONS, PROBE_CONVERGED)
+    near = np.linalg.norm(p - starts, axis=1) <= PROBE_CELLS * cell
+    apart = np.linalg.norm(p - points[owner], axis=1) >= APART_CELLS * cell
+    beside = vanishes(mono, p, NEAR_SINGULAR) & near & apart
+    return np.any(beside.reshape(len(points), 18), axis=1)
 
 
 def _rim_radius(points, apart, clip, cell, solid, cells=RIM_CELLS, share=APART_SHARE):

@@ -272,13 +272,18 @@ def _newton(c, radius, clip, starts, iterations, tolerance, reach, basin, first=
             break
     pts = pts[np.all(np.isfinite(pts), axis=1)]
     pts = pts[first_per_cell(pts, SAME_BASIN * radius)]
-    f, g, _ = value_gradient_hessian(c, pts)
-    size = term_size(c, pts)
-    tol = tolerance * np.maximum(size, 1e-300)
-    ok = (
-        (np.abs(f) <= tol) & (np.linalg.norm(g, axis=1) <= tol * (1 + 1 / radius)) & inside(pts, clip, radius)
-    )
-    return pts[ok]
+    return pts[vanishes(c, pts, tolerance, radius) & inside(pts, clip, radius)]
+
+
+def vanishes(c, points, tolerance, radius=1.0):
+    """(N,) bool: where f and grad f vanish to tolerance times the size of f's terms within
+    SAME_BASIN of the point (singular points, as Newton's arrivals are judged). Within, not at:
+    at a singular point where every term vanishes (x^2 + y^2 = z^3's cusp at the origin, the
+    Steiner surface's axes) Newton, converging linearly there, stops a step short, and f and
+    grad f were never small against terms smaller still."""
+    f, g, _ = value_gradient_hessian(c, points)
+    tol = tolerance * np.maximum(term_size(c, np.abs(points) + SAME_BASIN * radius), 1e-300)
+    return (np.abs(f) <= tol) & (np.linalg.norm(g, axis=1) <= tol * (1 + 1 / radius))
 
 
 def _one_per_basin(pts, active, size, near):

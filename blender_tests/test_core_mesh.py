@@ -249,7 +249,9 @@ def test_nodes_two_cells_apart_are_double_cones_at_n_64(name, least, solid):
 def test_every_cusp_is_a_vertex_where_its_one_sheet_comes_to_a_point(n, solid):
     """A cusp (x^2 + y^2 = z^3 up to coordinates: the Hessian degenerate) has one sheet, not a
     cone's two nappes: each of the quintic's 15 (the preset's own check) is a vertex whose
-    triangles close round it in one cycle, and the mesh stays closed. Before, 2 and 4 were."""
+    triangles close round it in one cycle, and the mesh stays closed. Before, 2 and 4 were.
+    Each is within 1e-6 R of where 200 more of Newton's steps on grad f = 0 take it (it
+    converges only linearly: one was 1.7e-6 R off at N = 128 before nodes.polished)."""
     surface, count = (
         preset_surface("quintic_15_cusps"),
         presets.get("quintic_15_cusps").facts["singular_points"],
@@ -263,6 +265,13 @@ def test_every_cusp_is_a_vertex_where_its_one_sheet_comes_to_a_point(n, solid):
                         for e in np.eye(3)], axis=1)  # fmt: skip
     w = np.sort(np.abs(np.linalg.eigvalsh(0.5 * (hessian + hessian.transpose(0, 2, 1)))), axis=1)
     assert np.all(w[:, 0] <= 1e-3 * w[:, 2])
+    from addon.core.singular import pseudo_solve, value_gradient_hessian
+
+    mono, limit = surface.normalized_monomials(), apexes / surface.radius
+    for _ in range(200):
+        _, g, h = value_gradient_hessian(mono, limit)
+        limit = limit - np.nan_to_num(pseudo_solve(h, g))
+    assert np.max(np.linalg.norm(limit - apexes / surface.radius, axis=1)) <= 1e-6
     for vertex in mesh.nodes:
         assert len(link_cycles(mesh.triangles, vertex)) == 1
     assert_closed(surface, mesh, solid)

@@ -61,6 +61,7 @@ DEGENERATE = 1e-3  # a Hessian's eigenvalue ratio below which a point may be a c
 CURVE_REACH, CURVE_ALIGNED = 4.0, 0.8  # seed boxes, and the cosine with the Hessian's null space
 # _crossing_either_side: cells either way along the null direction, Newton's steps, its last step
 PROBE_CELLS, PROBE_ITERATIONS, PROBE_CONVERGED = 1.0, 12, 1e-12
+POLISH_ITERATIONS = 40  # polished: a cusp's distance halves a step, an A3 point's falls by a third
 VANISHED = 0.01  # kinds: H this small against H a cell away vanishes at the point
 APART_CELLS = 0.25  # _singular_beside: a point Newton reached this far from the probed one is another
 NEIGHBOURS = np.stack(np.meshgrid([-1, 0, 1], [-1, 0, 1], [-1, 0, 1], indexing="ij"), -1).reshape(-1, 3)
@@ -673,6 +674,22 @@ def kinds(mono, points, cell):
         other = lone[~crossing]  # a cusp, or a pinch point, a triple point (not a crossing)
         curve[other] = _singular_beside(mono, points[other], v[other], cell)
     return degenerate & ~curve, curve
+
+
+def polished(mono, points, cell):
+    """Isolated degenerate points (cusps, kinds) taken nearer to where grad f = 0: Newton
+    converges only linearly there (a cusp halves its distance a step, kiss's A3 point keeps two
+    thirds), and the search's passes, 30 and AXIS_ITERATIONS steps, left them up to 1.7e-6 R
+    off (the 15-cusp quintic at N = 128). POLISH_ITERATIONS more steps; a point that would move
+    farther than SAME_POINT_CELLS, or end where f and grad f do not vanish, stays."""
+    p = points.copy()
+    for _ in range(POLISH_ITERATIONS if len(p) else 0):
+        _, g, h = value_gradient_hessian(mono, p)
+        with np.errstate(all="ignore"):
+            step = pseudo_solve(h, g)
+        p -= np.where(np.isfinite(step), step, 0.0)
+    keep = (np.linalg.norm(p - points, axis=1) <= SAME_POINT_CELLS * cell) & vanishes(mono, p, NEAR_SINGULAR)
+    return np.where(keep[:, None], p, points)
 
 
 def _hessian_around(mono, points, cell):

@@ -444,6 +444,21 @@ def test_the_kiss_surfaces_point_where_its_nappes_touch_is_one_vertex_between_th
     assert_closed(surface, mesh, False)
 
 
+@pytest.mark.parametrize("clip", ["sphere", "box"])
+@pytest.mark.parametrize("n", [48, 64, 97])
+def test_a_node_on_the_volume_s_boundary_is_a_vertex_where_its_inside_nappe_ends(n, clip):
+    """x^2 + y^2 = (z - 1)^2 in the unit ball or box: its apex (0, 0, 1) lies on the boundary,
+    one nappe inside, the other outside. The cut round it has one rim, not touching the
+    surface's border, which the joins took for no cone's: the report called the apex finer than
+    the lattice, which no resolution would cure. It is one vertex at the apex (closed form), its
+    one nappe closing round it."""
+    surface = Surface("x^2+y^2-(z-1)^2", {}, 1.0, clip)
+    mesh = bake(surface, n)
+    assert len(mesh.nodes) == 1 and np.linalg.norm(mesh.vertices[mesh.nodes[0]] - [0, 0, 1]) < 1e-9
+    assert len(link_cycles(mesh.triangles, mesh.nodes[0])) == 1
+    assert_closed(surface, mesh, False)
+
+
 def _turned(equation, seed):
     """The equation in x, y, z turned by a random rotation (x -> row 0 of R . (x, y, z), ...)."""
     rotation = np.linalg.qr(np.random.default_rng(seed).normal(size=(3, 3)))[0]

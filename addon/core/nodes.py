@@ -45,6 +45,7 @@ APART_SHARE = 0.4  # of the distance to the nearest other point (_rim_radius)
 WIDE_RIM_CELLS, WIDE_SHARE = 4.0, 0.6  # the last try's radius
 MIN_RIM_CELLS = 1.5
 CLOSE_RIM_CELLS = 0.5  # the last round's least radius, for points nearer each other (join)
+BOUNDARY_CELLS = 0.1  # join: a node this near the volume's boundary may have one nappe inside
 RETRY_SHARES = (1.0, 0.75, 0.55)  # of the largest radius: a smaller cut where a rim is pinched
 MIDPOINT_SHARE = 0.2  # _cones_hold: a segment's midpoint within this share of r of f = 0
 # join's last round: radii up to this share of the way to the nearest other point, these shares
@@ -326,7 +327,7 @@ def join(mono, q, triangles, cap, points, cusps, cell, clip):
     """Make each isolated singular point a vertex joined to its sheets (points: none of a curve
     of singular points; cusps: which are cusps, kinds). Returns the new vertices (q with the
     points appended), triangles, cap flags, the points' vertex indices, and the indices of the
-    points left alone (clustered, at the boundary, or rims that are not the node's cones)."""
+    points left alone (clustered, or rims that are not the node's cones)."""
     border = on_border(q, clip)
     m = _around(q, triangles, cap, points, RIM_CELLS * cell, border)
     drop, added, node_ids, node_points = [], [], [], []
@@ -338,7 +339,10 @@ def join(mono, q, triangles, cap, points, cusps, cell, clip):
     limits = _rim_radius(points, apart, clip, cell, solid)
     wide = _rim_radius(points, apart, clip, cell, solid, WIDE_RIM_CELLS, WIDE_SHARE)
     cuts, left = {}, []
-    tries = _tries(mono, points, limits, m, cell, cusps)
+    # a cut of one rim is a cone's at a cusp, and at a node on the volume's boundary (within
+    # BOUNDARY_CELLS), whose other nappe is outside: x^2 + y^2 = (z - 1)^2 in the unit ball
+    one_rim = cusps | (extent(points, clip) >= 1.0 - BOUNDARY_CELLS * cell)
+    tries = _tries(mono, points, limits, m, cell, one_rim)
     for n in range(len(points)):  # in order, each its largest cut that holds and is free
         cut = next((c for c in tries(n) if not taken[c[0]].any()), None)
         if cut is None:
@@ -351,12 +355,12 @@ def join(mono, q, triangles, cap, points, cusps, cell, clip):
     # CLOSE_RIM_CELLS (made after every other, so that none of them is lost to it).
     if left:
         m = _around(q, triangles, cap, points[left], WIDE_RIM_CELLS * cell, border)
-        left = _late_round(mono, points, left, np.where(wide > limits, wide, 0.0), m, taken, cuts, cusps)
+        left = _late_round(mono, points, left, np.where(wide > limits, wide, 0.0), m, taken, cuts, one_rim)
     for share in RETRY_SHARES:
         r = limits * share
         close = (r < MIN_RIM_CELLS * cell) & (r >= CLOSE_RIM_CELLS * cell)
         if left and close[left].any():
-            left = _late_round(mono, points, left, np.where(close, r, 0.0), m, taken, cuts, cusps)
+            left = _late_round(mono, points, left, np.where(close, r, 0.0), m, taken, cuts, one_rim)
     # Last of all, the points still left try radii up to LATE_APART_SHARE of the way to their
     # nearest neighbour, in finer steps (LATE_SHARES), with the segments' test looser
     # (LATE_MIDPOINT_SHARE): near another node the surface leaves its tangent cone within a
@@ -370,7 +374,7 @@ def join(mono, q, triangles, cap, points, cusps, cell, clip):
             break
         r = late * share
         radii = np.where(r >= CLOSE_RIM_CELLS * cell, r, 0.0)
-        left = _late_round(mono, points, left, radii, m, taken, cuts, cusps, LATE_MIDPOINT_SHARE)
+        left = _late_round(mono, points, left, radii, m, taken, cuts, one_rim, LATE_MIDPOINT_SHARE)
     for n, (tris, rim) in sorted(cuts.items()):
         node = len(q) + len(node_ids)
         drop.append(tris)
@@ -387,7 +391,7 @@ def join(mono, q, triangles, cap, points, cusps, cell, clip):
     return vertices, out_tris, out_cap, np.array(node_ids, int), np.array(left, int)
 
 
-def _tries(mono, points, limits, m, cell, cusps):
+def _tries(mono, points, limits, m, cell, one_rim):
     """tries(n): point n's cuts that hold, at the shares of its radius (RETRY_SHARES, down to
     MIN_RIM_CELLS), largest first, each (triangles, rim). A share is judged for every point that
     has no holding cut at a larger one in one evaluation of f; one whose holding cut is taken by
@@ -396,7 +400,7 @@ def _tries(mono, points, limits, m, cell, cusps):
     pending = list(range(len(points)))
     for k, share in enumerate(RETRY_SHARES):
         radii = np.where(limits * share >= MIN_RIM_CELLS * cell, limits * share, 0.0)
-        first |= {n: (k, cut) for n, cut in _judged(mono, points, pending, radii, m, cusps).items()}
+        first |= {n: (k, cut) for n, cut in _judged(mono, points, pending, radii, m, one_rim).items()}
         pending = [n for n in pending if n not in first]
 
     def tries(n):
@@ -407,38 +411,39 @@ def _tries(mono, points, limits, m, cell, cusps):
         for share in RETRY_SHARES[k + 1 :]:
             r = limits[n] * share
             if r >= MIN_RIM_CELLS * cell:
-                cut = _judged(mono, points, [n], {n: r}, m, cusps).get(n)
+                cut = _judged(mono, points, [n], {n: r}, m, one_rim).get(n)
                 if cut is not None:
                     yield cut
 
     return tries
 
 
-def _judged(mono, points, which, radii, m, cusps, avoid=None, share=MIDPOINT_SHARE):
+def _judged(mono, points, which, radii, m, one_rim, avoid=None, share=MIDPOINT_SHARE):
     """{n: (triangles, rim)} of the points `which` whose cut at radii[n] (0: none) is a cone's
-    (one rim may do for a cusp, cusps[n]) and holds (_cones_hold), judged in one evaluation of f."""
-    found = [(n, g) for n, g in _cut_geometries(points, which, radii, m, cusps, avoid) if g is not None]
+    (one rim may do where one_rim[n]: a cusp, or a point on the boundary, join) and holds
+    (_cones_hold), judged in one evaluation of f."""
+    found = [(n, g) for n, g in _cut_geometries(points, which, radii, m, one_rim, avoid) if g is not None]
     held = _cones_hold(mono, m.q, [(points[n], g[2], radii[n]) for n, g in found], share)
     return {n: (g[0], g[1]) for (n, g), ok in zip(found, held, strict=True) if ok}
 
 
-def _late_round(mono, points, left, radii, m, taken, cuts, cusps, share=MIDPOINT_SHARE):
+def _late_round(mono, points, left, radii, m, taken, cuts, one_rim, share=MIDPOINT_SHARE):
     """A round after the first (at radii, 0: none) for the points left, judged together
     (_judged) with the cuts already made left out, so two rims may share edges, each fanned from
     its own side; in the points' order each that takes no triangle another took is made
     (cuts[n], taken marked). Returns the points still left."""
-    found = _judged(mono, points, left, radii, m, cusps, taken, share)
+    found = _judged(mono, points, left, radii, m, one_rim, taken, share)
     for n in left:
         cut = found.get(n)
         if cut is not None and taken[cut[0]].any():  # judged again beside the cuts made since
-            cut = _judged(mono, points, [n], radii, m, cusps, taken, share).get(n)
+            cut = _judged(mono, points, [n], radii, m, one_rim, taken, share).get(n)
         if cut is not None and not taken[cut[0]].any():
             cuts[n] = cut
             taken[cut[0]] = True
     return [n for n in left if n not in cuts]
 
 
-def _cut_geometries(points, which, radii, m, cusps, avoid=None):
+def _cut_geometries(points, which, radii, m, one_rim, avoid=None):
     """[(n, (triangles, rim, loops) or None)] for the points `which` with radii[n] > 0, in that
     order: the part of a cut that needs no f, for every point at once. A cut is the triangles
     around the vertices within radii[n] of point n (avoid: triangles left out); None where it has
@@ -451,7 +456,7 @@ def _cut_geometries(points, which, radii, m, cusps, avoid=None):
     k = len(which)
     if not k:
         return []
-    s, cusp = points[which], cusps[which]
+    s, single = points[which], one_rim[which]
     owner, verts = m.grid.near_many(s, np.array([radii[n] for n in which], float))
     owner, tris = m.star_many(owner, verts)
     if avoid is not None:
@@ -460,12 +465,12 @@ def _cut_geometries(points, which, radii, m, cusps, avoid=None):
     none = (np.bincount(owner, minlength=k) == 0) | (np.bincount(owner, weights=m.cap[tris], minlength=k) > 0)
     keep = ~none[owner]
     first = _Groups.of(m, owner[keep], tris[keep], k)
-    cone = first.cones(s, cusp, m)
+    cone = first.cones(s, single, m)
     mend = ~none & ~cone
     again, cone_again = first, np.zeros(k, bool)
     if mend.any():
         again = _Groups.of(m, *_mended(m, s, first, mend, avoid), k)
-        cone_again = again.cones(s, cusp, m)  # only the mended groups have triangles in again
+        cone_again = again.cones(s, single, m)  # only the mended groups have triangles in again
     return [
         (n, first.cut(j) if cone[j] else again.cut(j) if cone_again[j] else None) for j, n in enumerate(which)
     ]
@@ -504,12 +509,12 @@ class _Groups:
     def lengths(self):
         return np.diff(np.append(self.loop_starts, len(self.loop_vertices)))
 
-    def cones(self, s, cusp, m):
+    def cones(self, s, one_rim, m):
         """(k,) bool: whether each group's rims are a cone's at s: closed loops of three or more,
         two on opposite sides of s (their vertices' means), or one or two where they run along the
-        surface's border (the volume's boundary); at a cusp (an isolated point whose Hessian is
-        degenerate, kinds) one rim, its one sheet's, does too: x^2 + y^2 = z^3 is a spike, not
-        two nappes."""
+        surface's border (the volume's boundary); where one_rim one rim does too: at a cusp (an
+        isolated point whose Hessian is degenerate, kinds) its one sheet's, x^2 + y^2 = z^3 being
+        a spike, not two nappes; at a node on the boundary the nappe inside (join)."""
         k, length = self.k, self.lengths()
         loops = np.bincount(self.loop_owner, minlength=k)
         short = np.bincount(self.loop_owner, weights=length < 3, minlength=k) > 0
@@ -521,7 +526,7 @@ class _Groups:
             first = np.searchsorted(self.loop_owner, pairs)  # each pair's two loops: rows first, first + 1
             side = np.einsum("ij,ij->i", centre[first] - s[pairs], centre[first + 1] - s[pairs])
             opposite[pairs] = side < 0.0
-        cone = np.where(border, loops <= 2, (cusp & (loops == 1)) | opposite)
+        cone = np.where(border, loops <= 2, (one_rim & (loops == 1)) | opposite)
         return self.good & ~short & (loops > 0) & cone
 
     def cut(self, j):

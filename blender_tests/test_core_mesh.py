@@ -459,6 +459,20 @@ def test_a_node_on_the_volume_s_boundary_is_a_vertex_where_its_inside_nappe_ends
     assert_closed(surface, mesh, False)
 
 
+@pytest.mark.parametrize("equation", ["x^2*y-y^3+z^2", "x*y*z+x^4+y^4+z^4"], ids=["D4", "xyz_quartic"])
+@pytest.mark.parametrize("n", [48, 64, 97])
+def test_a_higher_order_singular_point_at_the_origin_is_found_and_made_a_vertex(n, equation):
+    """x^2 y - y^3 + z^2 (a D4 point) and x y z + x^4 + y^4 + z^4 have their only singular point
+    at the origin, where Newton converges only linearly from vertices several cells out. Thirty
+    steps left it short of the tolerance at some sizes (D4 at N = 97, the other at every size);
+    Aitken's jump for arrivals still converging steadily (singular._jump) reaches it. It is one
+    vertex at the origin (closed form) and the mesh stays closed."""
+    surface = Surface(equation, {}, 1.0, "sphere")
+    mesh = bake(surface, n)
+    assert len(mesh.nodes) == 1 and np.linalg.norm(mesh.vertices[mesh.nodes[0]]) < 1e-6
+    assert_closed(surface, mesh, False)
+
+
 def _turned(equation, seed):
     """The equation in x, y, z turned by a random rotation (x -> row 0 of R . (x, y, z), ...)."""
     rotation = np.linalg.qr(np.random.default_rng(seed).normal(size=(3, 3)))[0]

@@ -238,6 +238,7 @@ def reach_crossings(c, p, starts, reach, iterations, converged):
 
 
 SAME_BASIN = 1e-6  # of the radius: points this near each other, stepping less than this, meet
+GEOMETRIC = (0.3, 0.95)  # _jump: a last step this share of the one before, steadily: linear convergence
 
 
 def _newton(c, radius, clip, starts, iterations, tolerance, reach, basin, first=None):
@@ -249,7 +250,8 @@ def _newton(c, radius, clip, starts, iterations, tolerance, reach, basin, first=
     Hessian) at the starts, or None."""
     pts = starts.copy()
     active = np.arange(len(pts))
-    previous = np.full(len(pts), np.inf)
+    previous, before = np.full(len(pts), np.inf), np.full(len(pts), np.inf)
+    last = np.zeros_like(pts)  # each point's last step
     for n in range(iterations):
         g, h = first if n == 0 and first is not None else value_gradient_hessian(c, pts[active])[1:]
         with np.errstate(all="ignore"):
@@ -258,21 +260,35 @@ def _newton(c, radius, clip, starts, iterations, tolerance, reach, basin, first=
         limit = 0.25 * radius
         size = np.linalg.norm(step, axis=1)
         scale = np.minimum(1.0, limit / np.maximum(size, 1e-300))
-        pts[active] -= step * scale[:, None]
+        last[active] = step * scale[:, None]
+        pts[active] -= last[active]
         moved = pts[active]
         lost = ~np.all(np.isfinite(moved), axis=1) | (np.linalg.norm(moved, axis=1) >= 4 * radius)
         if reach is not None:
             lost |= np.linalg.norm(moved - starts[active], axis=1) > reach
         pts[active[lost]] = np.nan
         noise = (size < 1e-12 * radius) & (size >= 0.5 * previous[active])
-        previous[active] = size
+        before[active], previous[active] = previous[active], size
         going = ~lost & (size > 1e-15 * radius) & ~noise
         active = _one_per_basin(pts, active[going], size[going], basin)
         if not len(active):
             break
+    else:
+        _jump(pts, active, last, previous / before)
     pts = pts[np.all(np.isfinite(pts), axis=1)]
     pts = pts[first_per_cell(pts, SAME_BASIN * radius)]
     return pts[vanishes(c, pts, tolerance, radius) & inside(pts, clip, radius)]
+
+
+def _jump(pts, active, last, ratio):
+    """Aitken's jump for the points still moving when Newton's steps run out whose steps shrink
+    by a steady ratio r (GEOMETRIC): at a degenerate singular point Newton converges only
+    linearly (r = (k - 1) / k at x^2 + y^2 = z^(k+1)), and the steps left would sum to
+    r / (1 - r) of the last, taken at once. In place on pts."""
+    r = ratio[active]
+    steady = (r >= GEOMETRIC[0]) & (r <= GEOMETRIC[1])
+    go = active[steady]
+    pts[go] -= last[go] * (r[steady] / (1.0 - r[steady]))[:, None]
 
 
 def vanishes(c, points, tolerance, radius=1.0):

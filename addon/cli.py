@@ -249,9 +249,10 @@ class Scene:
 
 def _check_params(params, equation):
     """A --param the equation does not use is a typo, not a value to ignore."""
-    unknown = sorted(set(params) - set(parameters(equation)))
+    known = parameters(equation)
+    unknown = sorted(set(params) - set(known))
     if unknown:
-        used = ", ".join(parameters(equation)) or "none"
+        used = ", ".join(known) or "none"
         names = ", ".join(unknown)
         raise BadInput(f"--param {names}: not a parameter of the equation (its parameters: {used})")
 

@@ -251,7 +251,7 @@ def test_every_cusp_is_a_vertex_where_its_one_sheet_comes_to_a_point(n, solid):
     cone's two nappes: each of the quintic's 15 (the preset's own check) is a vertex whose
     triangles close round it in one cycle, and the mesh stays closed. Before, 2 and 4 were.
     Each is within 1e-6 R of where 200 more of Newton's steps on grad f = 0 take it (it
-    converges only linearly: one was 1.7e-6 R off at N = 128 before nodes.polished)."""
+    converges only linearly: one was 1.7e-6 R off at N = 128 before singular._jump)."""
     surface, count = (
         preset_surface("quintic_15_cusps"),
         presets.get("quintic_15_cusps").facts["singular_points"],

@@ -21,7 +21,7 @@ import numpy as np
 
 from .curves import snap
 from .flips import unfold_by_flips
-from .nodes import find_singular, join, kinds, polished
+from .nodes import find_singular, join, kinds
 from .normals import corner_normals, no_tangent_plane
 from .parser import EquationError
 from .polygonize import polygonize_steps, run
@@ -96,7 +96,6 @@ def bake_steps(surface, resolution, solid=False, hull=True):
     yield 0.9
     # points of a curve of singular points are no nodes: the joins take the isolated ones
     cusps, on_curve = kinds(mono, points, cell)
-    points[cusps] = polished(mono, points[cusps], cell)
     isolated = points[~on_curve]
     q, triangles, cap, nodes, left = join(mono, q, triangles, cap, isolated, cusps[~on_curve], cell, clip)
     curves = len(points) - len(isolated)

@@ -13,6 +13,7 @@ left): the tangent cone at a node is made of lines through it, a sheet passing b
 """
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -62,7 +63,6 @@ DEGENERATE = 1e-3  # a Hessian's eigenvalue ratio below which a point may be a c
 CURVE_REACH, CURVE_ALIGNED = 4.0, 0.8  # seed boxes, and the cosine with the Hessian's null space
 # _crossing_either_side: cells either way along the null direction, Newton's steps, its last step
 PROBE_CELLS, PROBE_ITERATIONS, PROBE_CONVERGED = 1.0, 12, 1e-12
-POLISH_ITERATIONS = 40  # polished: a cusp's distance halves a step, an A3 point's falls by a third
 VANISHED = 0.01  # kinds: H this small against H a cell away vanishes at the point
 APART_CELLS = 0.25  # _singular_beside: a point Newton reached this far from the probed one is another
 NEIGHBOURS = np.stack(np.meshgrid([-1, 0, 1], [-1, 0, 1], [-1, 0, 1], indexing="ij"), -1).reshape(-1, 3)
@@ -265,13 +265,9 @@ class _VertexGrid:
         lo = np.searchsorted(self.sorted, keys)
         return lo, np.searchsorted(self.sorted, keys, side="right") - lo
 
-    def near(self, p, radius):
-        """Indices of the vertices within radius (<= r) of p."""
-        return self.near_many(np.reshape(p, (1, 3)), np.array([radius], float))[1]
-
     def near_many(self, points, radii):
-        """near for each of points (K, 3) at radii (K,) at once: (owner, index) pairs, owner
-        ascending and each owner's vertices in near's order."""
+        """The vertices within radii (K,) (each <= r) of points (K, 3): (owner, index) pairs, owner
+        ascending."""
         cells = np.floor(points / self.r).astype(np.int64)[:, None, :] + NEIGHBOURS
         lo, count = self.boxes(cells)
         idx = self.order[ranges(lo.ravel(), count.ravel())]
@@ -298,14 +294,9 @@ class _Around:
     starts: np.ndarray
     border: np.ndarray
 
-    def star(self, verts):
-        """The triangles around the vertices."""
-        verts = np.asarray(verts, int)
-        return self.star_many(np.zeros(len(verts), np.int64), verts)[1]
-
     def star_many(self, owner, verts):
-        """star for groups of vertices (owner ascending) at once: (owner, triangle) pairs, each
-        owner's triangles ascending."""
+        """The triangles around groups of vertices (owner ascending): (owner, triangle) pairs,
+        each owner's triangles ascending."""
         lo = self.starts[verts]
         count = self.starts[verts + 1] - lo
         keys = np.repeat(owner.astype(np.int64), count) * len(self.triangles) + self.tri_of[ranges(lo, count)]
@@ -529,22 +520,24 @@ class _Groups:
         cone = np.where(border, loops <= 2, (one_rim & (loops == 1)) | opposite)
         return self.good & ~short & (loops > 0) & cone
 
+    @cached_property
+    def _offsets(self):
+        """Where each group's triangles, rim and loops start, and their ends (k + 1 each), and
+        each loop's start and end in loop_vertices."""
+        groups = np.arange(self.k + 1)
+        at = [np.searchsorted(o, groups).tolist() for o in (self.owner, self.rim_owner, self.loop_owner)]
+        return at, np.append(self.loop_starts, len(self.loop_vertices)).tolist()
+
     def cut(self, j):
         """Group j's (triangles, rim, loops)."""
-        if not hasattr(self, "_at"):  # where each group's triangles, rim and loops start, and their ends
-            k = self.k
-            self._at = [
-                np.searchsorted(o, np.arange(k + 1)).tolist()
-                for o in (self.owner, self.rim_owner, self.loop_owner)
-            ]
-            self._bounds = np.append(self.loop_starts, len(self.loop_vertices)).tolist()
-        (tri_at, rim_at, loop_at), bounds = self._at, self._bounds
+        (tri_at, rim_at, loop_at), bounds = self._offsets
         loops = [self.loop_vertices[bounds[i] : bounds[i + 1]] for i in range(loop_at[j], loop_at[j + 1])]
         return self.tris[tri_at[j] : tri_at[j + 1]], self.rim[rim_at[j] : rim_at[j + 1]], loops
 
 
 def _loop_means(q, loop_vertices, loop_starts, length):
-    """The mean of each loop's vertices, added row by row as np.mean adds them."""
+    """The mean of each loop's vertices, added row by row (np.add.reduceat; np.mean may round
+    the last bit otherwise, which _nappes' ties tell)."""
     return np.add.reduceat(q[loop_vertices], loop_starts, axis=0) / length[:, None]
 
 
@@ -679,22 +672,6 @@ def kinds(mono, points, cell):
         other = lone[~crossing]  # a cusp, or a pinch point, a triple point (not a crossing)
         curve[other] = _singular_beside(mono, points[other], v[other], cell)
     return degenerate & ~curve, curve
-
-
-def polished(mono, points, cell):
-    """Isolated degenerate points (cusps, kinds) taken nearer to where grad f = 0: Newton
-    converges only linearly there (a cusp halves its distance a step, kiss's A3 point keeps two
-    thirds), and the search's passes, 30 and AXIS_ITERATIONS steps, left them up to 1.7e-6 R
-    off (the 15-cusp quintic at N = 128). POLISH_ITERATIONS more steps; a point that would move
-    farther than SAME_POINT_CELLS, or end where f and grad f do not vanish, stays."""
-    p = points.copy()
-    for _ in range(POLISH_ITERATIONS if len(p) else 0):
-        _, g, h = value_gradient_hessian(mono, p)
-        with np.errstate(all="ignore"):
-            step = pseudo_solve(h, g)
-        p -= np.where(np.isfinite(step), step, 0.0)
-    keep = (np.linalg.norm(p - points, axis=1) <= SAME_POINT_CELLS * cell) & vanishes(mono, p, NEAR_SINGULAR)
-    return np.where(keep[:, None], p, points)
 
 
 def _hessian_around(mono, points, cell):

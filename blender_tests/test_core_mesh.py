@@ -233,14 +233,20 @@ def test_nodes_two_cells_apart_are_double_cones_at_n_64(name, least, solid):
     clear of its neighbour's is under the cell and a half a first cut may be. At least `least`
     of the preset's own count (300, 440, 144: Newton from 60000 random starts) are singular
     vertices where a double cone meets (240, 314 and 92 were before the close round), and the
-    mesh is closed (solid) or closed up to the boundary."""
+    mesh is closed (solid) or closed up to the boundary. A node within half a cell of the
+    volume's boundary (Endrass's 16 at 0.21 cells, their outer nappes leaving the volume there)
+    may have its inner nappe alone in the open surface."""
     surface, count = preset_surface(name), presets.get(name).facts["singular_points"]
     mesh = bake(surface, 64, solid)
     assert least <= len(mesh.nodes) <= count
     assert_singular(surface, mesh)
     assert_apart(mesh)
+    cell = 2.0 * surface.radius / 64
     for vertex in mesh.nodes:
-        assert_double_cone(mesh, vertex)
+        if not solid and np.linalg.norm(mesh.vertices[vertex]) >= surface.radius - 0.5 * cell:
+            assert len(link_cycles(mesh.triangles, vertex)) in (1, 2)
+        else:
+            assert_double_cone(mesh, vertex)
     assert_closed(surface, mesh, solid)
 
 
@@ -456,6 +462,25 @@ def test_a_node_on_the_volume_s_boundary_is_a_vertex_where_its_inside_nappe_ends
     mesh = bake(surface, n)
     assert len(mesh.nodes) == 1 and np.linalg.norm(mesh.vertices[mesh.nodes[0]] - [0, 0, 1]) < 1e-9
     assert len(link_cycles(mesh.triangles, mesh.nodes[0])) == 1
+    assert_closed(surface, mesh, False)
+
+
+@pytest.mark.parametrize("clip", ["sphere", "box"])
+@pytest.mark.parametrize("depth", [0.15, 0.3, 0.45])
+@pytest.mark.parametrize("n", [64, 97])
+def test_a_node_a_fraction_of_a_cell_inside_the_boundary_is_a_vertex(n, depth, clip):
+    """x^2 + y^2 = (z - 1 + d)^2 with its apex d (a fraction of a lattice cell) inside the unit
+    ball or box: the outer nappe's part inside is a cap about d across, which the lattice does
+    see at every size, so the cut round the apex may have its inner nappe's rim alone. At N = 97
+    the joins took only an apex within a tenth of a cell of the boundary for a cone with one
+    nappe inside, and left these (Endrass's octic has 16 such nodes 0.21 cells inside at N = 64
+    and 96). It is one vertex at the apex (closed form), its inner nappe closing round it, and
+    the cap too where the lattice shows it."""
+    d = depth * 2.0 / n
+    surface = Surface(f"x^2+y^2-(z-1+{d!r})^2", {}, 1.0, clip)
+    mesh = bake(surface, n)
+    assert len(mesh.nodes) == 1 and np.linalg.norm(mesh.vertices[mesh.nodes[0]] - [0, 0, 1 - d]) < 1e-9
+    assert len(link_cycles(mesh.triangles, mesh.nodes[0])) in (1, 2)
     assert_closed(surface, mesh, False)
 
 

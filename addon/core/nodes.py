@@ -46,7 +46,11 @@ APART_SHARE = 0.4  # of the distance to the nearest other point (_rim_radius)
 WIDE_RIM_CELLS, WIDE_SHARE = 4.0, 0.6  # the last try's radius
 MIN_RIM_CELLS = 1.5
 CLOSE_RIM_CELLS = 0.5  # the last round's least radius, for points nearer each other (join)
-BOUNDARY_CELLS = 0.1  # join: a node this near the volume's boundary may have one nappe inside
+# join: a node this near the volume's boundary may have one nappe inside. Its other nappe's part
+# inside lies within about this of the node, under the lattice's sight: Endrass's octic has 16
+# nodes 0.21 cells inside at N = 64 (and at 96) with the cone's axis along the radius, which at
+# 0.1 were left unjoined at both sizes, 0.3 and 0.5 joining them
+BOUNDARY_CELLS = 0.5
 RETRY_SHARES = (1.0, 0.75, 0.55)  # of the largest radius: a smaller cut where a rim is pinched
 MIDPOINT_SHARE = 0.2  # _cones_hold: a segment's midpoint within this share of r of f = 0
 # join's last round: radii up to this share of the way to the nearest other point, these shares

@@ -226,7 +226,7 @@ def _nodes(name, row):
     return f"{row['nodes']} of {inside} ({row['found']} found)"
 
 
-STEPS = ["polygonize", "project", "singular points", "join", "double curves", "normals"]
+STEPS = ["polygonize", "project", "singular points", "join", "patches", "double curves", "normals"]
 
 
 def _steps_table(rows):
@@ -238,16 +238,17 @@ def _steps_table(rows):
         "",
         "The median run's steps (core/mesh.py's clock, seconds): marching is f at the lattice points",
         "and the triangles (polygonize.py), projection the crossings moved onto f = 0 and unfolded,",
-        "then the singular-point search, the joins, the double curves' vertices (curves.py), the corner",
+        "then the singular-point search, the joins, the patches (patches.py: regions meshed again",
+        "finer where the joins left points), the double curves' vertices (curves.py), the corner",
         "normals, and the write into Blender.",
         "",
-        "| surface | N | marching | projection | singular points | joins | double curves | normals |"
-        " into Blender | GN s |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "| surface | N | marching | projection | singular points | joins | patches | double curves |"
+        " normals | into Blender | GN s |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         o = r["ours"]
-        steps = [f"{o['steps'][k]:.3f}" for k in STEPS]
+        steps = [f"{o['steps'].get(k, 0.0):.3f}" for k in STEPS]
         steps += [f"{o['write_seconds']:.3f}", f"{r['gn']['seconds']:.3f}"]
         lines.append(f"| {r['name']} | {r['n']} | " + " | ".join(steps) + " |")
     return lines

@@ -226,14 +226,16 @@ def test_every_node_inside_is_a_double_cone_at_lattice_sizes_that_are_not_powers
 
 @pytest.mark.parametrize("solid", [False, True], ids=["open", "solid"])
 @pytest.mark.parametrize(
-    "name, least", [("barth_decic", 300), ("sarti_dodecic", 410), ("endrass_octic", 110)]
+    "name, least", [("barth_decic", 300), ("sarti_dodecic", 440), ("endrass_octic", 110)]
 )
 def test_nodes_two_cells_apart_are_double_cones_at_n_64(name, least, solid):
     """At N = 64 Sarti's nearest nodes are two cells apart and Endrass's three: a cut that keeps
     clear of its neighbour's is under the cell and a half a first cut may be. At least `least`
     of the preset's own count (300, 440, 144: Newton from 60000 random starts) are singular
-    vertices where a double cone meets (240, 314 and 92 were before the close round), and the
-    mesh is closed (solid) or closed up to the boundary. A node within half a cell of the
+    vertices where a double cone meets (240, 314 and 92 were before the close round; Sarti's 24
+    round its centre, which the search's full steps never reached and no cut of the lattice's
+    mesh joined, before the held steps and the patch), and the mesh is closed (solid) or closed
+    up to the boundary. A node within half a cell of the
     volume's boundary (Endrass's 16 at 0.21 cells, their outer nappes leaving the volume there)
     may have its inner nappe alone in the open surface."""
     surface, count = preset_surface(name), presets.get(name).facts["singular_points"]

@@ -72,3 +72,22 @@ def test_the_singular_point_search_s_f_gradient_and_hessian_match_exact_rational
         values, sizes = exact(c, points[row], SECOND)
         for n in range(len(values)):
             assert abs(got[row, n] - float(values[n])) <= 1e-13 * float(sizes[n]) + 1e-300
+
+
+@pytest.mark.parametrize("name", ["kummer", "sarti_dodecic"])
+def test_the_taylor_form_at_a_point_is_f_there_in_exact_rational_arithmetic(name):
+    """polynomial.translated(c, a, s) are the monomials of g(t) = f(a + s t) (the patches' own
+    polynomial, patches.py): with a, s and t binary fractions, g(t) is within float64's rounding
+    of f(a + s t) computed exactly (1e-12 of the sum of f's terms' sizes there)."""
+    from addon.core.polynomial import evaluate, translated
+
+    c = presets.get(name).surface().normalized_monomials()
+    rng = np.random.default_rng(3)
+    for _ in range(3):
+        a, s = rng.integers(-40, 41, 3) / 64.0, 5 / 64.0
+        g = translated(c, a, s)
+        t = rng.integers(-60, 61, (6, 3)) / 64.0
+        got = evaluate(g, t)
+        for row in range(len(t)):
+            values, sizes = exact(c, a + s * t[row])
+            assert abs(got[row] - float(values[0])) <= 1e-12 * float(sizes[0]) + 1e-300

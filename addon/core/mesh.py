@@ -8,8 +8,10 @@ Steps (``bake_steps`` yields its progress, so a host can show it and cancel betw
    it (project.py), so every vertex is on f = 0 or on the boundary; where that folded triangles
    over (close sheets), their crossings put at f's root on their own lattice edge instead, and
    where a fold is left, its diagonal with a neighbour swapped if that unfolds both (flips.py);
-3. each isolated singular point made a vertex where its sheets meet (nodes.py), and where two
-   sheets cross along a curve the vertices beside it moved onto it (curves.py);
+3. each isolated singular point made a vertex where its sheets meet (nodes.py); round the points
+   left, where the lattice is too coarse for their cones, the mesh made again finer and zipped in
+   (patches.py); and where two sheets cross along a curve the vertices beside it moved onto it
+   (curves.py);
 4. normals from the exact gradient (surface) and the boundary's normal (cap), per corner; where
    grad f gives none (nodes, singular curves) from the faces of the corner's own sheet (normals.py).
 """
@@ -24,6 +26,7 @@ from .flips import unfold_by_flips
 from .nodes import find_singular, join, kinds
 from .normals import corner_normals, no_tangent_plane
 from .parser import EquationError
+from .patches import patch
 from .polygonize import polygonize_steps, run
 from .polynomial import value_and_gradient
 from .project import UNFOLD_ROUNDS, folded, hold, onto_edges, project_free
@@ -73,16 +76,34 @@ def _scaled(steps, lo, hi):
 def bake_steps(surface, resolution, solid=False, hull=True):
     """Generator: yields progress in [0, 1], returns the Mesh of the surface in its volume."""
     n = check_resolution(resolution)
-    mono, clip, cell = surface.normalized_monomials(), surface.clip, 2.0 / n
+    mono, clip = surface.normalized_monomials(), surface.clip
     clock = _Clock()
-    raw, lattice, stats = yield from _scaled(polygonize_steps(mono, n, clip, solid, hull), 0.0, 0.6)
-    clock("polygonize")
-    if not len(raw.triangles):
+    try:
+        q, grad, triangles, cap, nodes, stats = yield from surface_steps(mono, n, clip, solid, hull, clock)
+    except NothingToMesh:
         raise NothingToMesh(
             "the surface does not meet the view volume, or is thinner there than the lattice's cells "
             f"(2R/N = {2 * surface.radius / n:.3g}: a curve, a point, or sheets closer than that): f has "
             "one sign at every lattice point, and there is nothing to mesh"
-        )
+        ) from None
+    normals = corner_normals(q, grad, triangles, cap, nodes, clip)
+    clock("normals")
+    stats.update(seconds=clock.total(), seconds_by_step=clock.seconds)
+    yield 1.0
+    return Mesh(q * surface.radius, triangles.astype(np.int32), normals, cap, nodes, stats)
+
+
+def surface_steps(mono, n, clip, solid=False, hull=True, clock=None, patched=True):
+    """Generator: yields progress in [0, 0.97], returns (q, grad f at q, triangles, cap flags, the
+    singular points' vertices, stats) of f = 0 (monomials in q) in the unit volume on an n-cell
+    lattice, before the corner normals; patched: regions the lattice is too coarse for meshed
+    again finer (patches.py; not within a patch itself)."""
+    clock = clock or _Clock()
+    cell = 2.0 / n
+    raw, lattice, stats = yield from _scaled(polygonize_steps(mono, n, clip, solid, hull), 0.0, 0.6)
+    clock("polygonize")
+    if not len(raw.triangles):
+        raise NothingToMesh("f has one sign at every lattice point")
     q, grad, moving = yield from _scaled(_project_crossings(mono, raw, clip, cell), 0.6, 0.85)
     still_folded, q_rows, grad_rows = _unfold(mono, raw, lattice, q, grad)
     triangles, flips = unfold_by_flips(q_rows, grad_rows, raw.triangles, raw.cap, still_folded)
@@ -99,9 +120,18 @@ def bake_steps(surface, resolution, solid=False, hull=True):
     isolated = points[~on_curve]
     q, triangles, cap, nodes, left = join(mono, q, triangles, cap, isolated, cusps[~on_curve], cell, clip)
     curves = len(points) - len(isolated)
-    clock("join")
-    yield 0.95
     grad = np.concatenate([grad, np.zeros((len(q) - len(grad), 3))])
+    clock("join")
+    yield 0.93
+    found, patches = len(points), 0
+    if patched and len(left):
+        mesh, left, more, patches = patch(
+            mono, (q, grad, triangles, cap, nodes), isolated[left], cell, clip, _patch_bake
+        )
+        q, grad, triangles, cap, nodes = mesh
+        found += more
+    clock("patches")
+    yield 0.95
     fixed = np.zeros(len(q), bool)
     fixed[nodes] = True
     fixed |= on_border(q, clip)
@@ -109,17 +139,18 @@ def bake_steps(surface, resolution, solid=False, hull=True):
     clock("double curves")
     triangles, cap = _drop_degenerate(triangles, cap)
     q, triangles, nodes, grad = _compact(q, triangles, nodes, grad)
-    normals = corner_normals(q, grad, triangles, cap, nodes, clip)
-    clock("normals")
     stats.update(
         resolution=n, solid=bool(solid), hull=bool(hull), vertices=int(len(q)), faces=int(len(triangles)),
-        singular_points_found=int(len(points)), singular_points_joined=int(len(nodes)),
+        singular_points_found=int(found), singular_points_joined=int(len(nodes)),
         singular_points_left=int(len(left) + curves), singular_points_on_curves=curves, flips=int(flips),
-        double_curve_vertices=on_double_curves,
-        seconds=clock.total(), seconds_by_step=clock.seconds,
+        double_curve_vertices=on_double_curves, patches=patches,
     )  # fmt: skip
-    yield 1.0
-    return Mesh(q * surface.radius, triangles.astype(np.int32), normals, cap, nodes, stats)
+    return q, grad, triangles, cap, nodes, stats
+
+
+def _patch_bake(mono, n):
+    """A patch's own mesh (patches.patch): the open surface in the unit ball, not patched again."""
+    return run(surface_steps(mono, n, "sphere", patched=False))[:5]
 
 
 def _project_crossings(mono, raw, clip, cell):

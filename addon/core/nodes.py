@@ -35,6 +35,7 @@ from .symmetric3 import eigh
 from .threads import split_rows
 from .volume_map import extent, on_border
 
+STEP_CELLS, DAMPED_SEED_CELLS, EXPLAINED_SHARE, DAMPED_ITERATIONS = 0.5, 0.5, 0.5, 10  # _damped_starts
 SEED_CELL = 1 / 48  # one seed per box of this side (in R), whatever the resolution
 # f and grad f below this share of their terms' sizes: a node, also where a parameter is a
 # float32 (Blender's properties) away from the record value and the node has opened into a neck
@@ -86,6 +87,20 @@ def find_singular(mono, q, grad, clip, cell):
     # A node's seeds lie in its box or the next: one that leaves for farther is given up.
     found = refine(mono, 1.0, clip, seeds, 30, NEAR_SINGULAR, reach=3 * side, basin=basin, first=(g, h))
     found = found[_on_the_surface(mono, found, cell)]
+    damped = _damped_starts(seeds, g, h, found, side, cell)
+    if len(damped):
+        more = refine(
+            mono,
+            1.0,
+            clip,
+            damped,
+            DAMPED_ITERATIONS,
+            NEAR_SINGULAR,
+            reach=3 * side,
+            basin=basin,
+            step=STEP_CELLS * cell,
+        )
+        found = np.concatenate([found, more[_on_the_surface(mono, more, cell)]])
     starts = _axis_starts(seeds, g, h, found, side, cell)
     points = found
     if len(starts):
@@ -140,6 +155,46 @@ def _on_the_surface(mono, points, cell):
         critical = np.linalg.norm(pseudo_solve(h, g), axis=1) <= CRITICAL_CELLS * cell
         neck = np.sqrt(2.0 * np.abs(f) / np.linalg.norm(h, axis=(1, 2)))
     return critical & (((neck <= NECK_CELLS * cell) & ~flat) | (np.abs(f) <= ROUNDING * size))
+
+
+def _damped_starts(seeds, g, h, found, side, cell):
+    """The seeds where a singular point may be within a cell or so (|grad f| under
+    DAMPED_SEED_CELLS cells times the Hessian's size, as near a node grad f ~ H (p - s)) that no
+    found point explains (_explained): Newton from them again, its steps held to STEP_CELLS.
+    Where f's higher terms bend grad f within a cell of a node, Newton's later steps from a seed
+    a cell off leave for another point: Sarti's dodecic at N = 64 has 24 nodes two cells apart,
+    3.2 cells from its centre, that the full steps found none of and the held ones 16 (a scratch
+    run)."""
+    size = np.linalg.norm(h, axis=(1, 2))  # between the largest |eigenvalue| and sqrt(3) times it
+    with np.errstate(all="ignore"):
+        step = np.linalg.norm(pseudo_solve(h, g), axis=1)
+    near = np.linalg.norm(g, axis=1) <= DAMPED_SEED_CELLS * cell * size
+    pick = np.flatnonzero(near & ~(step <= cell))
+    if len(found) and len(pick):
+        pick = pick[~_explained(seeds[pick], g[pick], h[pick], found, side)]
+    return seeds[pick]
+
+
+def _explained(s, g, h, found, r):
+    """(N,) bool: whether a found point p within r of each seed s explains its gradient g as
+    the Hessian h there says a critical point at p would: |g - h (s - p)| <= EXPLAINED_SHARE |g|
+    (near a node grad f ~ H (s - p)). Nearness alone would not do: Sarti's nodes two cells
+    apart lie within a seed box's side of each other."""
+    out = np.zeros(len(s), bool)
+    grid = _VertexGrid(found, r)
+    cells = np.floor(s / r).astype(np.int64)
+    for offset in NEIGHBOURS:
+        lo, count = grid.boxes(cells + offset)
+        rows = np.flatnonzero(count)
+        if not len(rows):
+            continue
+        pairs = np.repeat(rows, count[rows])
+        other = grid.order[ranges(lo[rows], count[rows])]
+        d = s[pairs] - found[other]
+        miss = g[pairs] - np.einsum("nij,nj->ni", h[pairs], d)
+        fits = np.linalg.norm(miss, axis=1) <= EXPLAINED_SHARE * np.linalg.norm(g[pairs], axis=1)
+        out[pairs[fits & (np.linalg.norm(d, axis=1) <= r)]] = True
+    return out
 
 
 def _seed_side(cell):

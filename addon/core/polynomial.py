@@ -337,6 +337,19 @@ def evaluate(poly_array, points):
     return result
 
 
+def translated(poly_array, centre, scale):
+    """Dense monomials of g(t) = f(centre + scale t) (f's Taylor form at centre, scaled): per
+    axis (a + s t)^i = sum_k C(i, k) a^(i - k) s^k t^k (the binomial theorem), one matrix an axis,
+    contracted with f's coefficients c[i, j, k]."""
+    n = poly_array.shape[0]
+    i, k = np.indices((n, n))
+    binomial = np.vectorize(math.comb)(i, k) * (k <= i)
+    mats = [
+        binomial * np.where(k <= i, float(a) ** np.maximum(i - k, 0), 0.0) * float(scale) ** k for a in centre
+    ]
+    return np.einsum("ijk,ia,jb,kc->abc", poly_array, *mats, optimize=True)
+
+
 VALUE_CHUNK = 32768  # points per pass: the pass's arrays stay in the CPU's cache
 # At most this many points, f and grad f come from dense contractions (_few_points): a handful of
 # numpy calls, where the sums over the terms make several per term. Measured (a scratch run): at

@@ -123,7 +123,9 @@ def singular_points(c, radius, clip="sphere", starts=20000, iterations=60, seed=
     return refine(c, radius, clip, _random_points(starts, radius, clip, rng), iterations)
 
 
-def refine(c, radius, clip, starts, iterations=60, tolerance=1e-9, reach=None, basin=None, first=None):
+def refine(
+    c, radius, clip, starts, iterations=60, tolerance=1e-9, reach=None, basin=None, first=None, step=None
+):
     """Singular points (M, 3) that Newton on grad f = 0 reaches from the starts (N, 3), the
     starts shared among the CPU's cores where there are many (split_rows' default: Newton's loop
     is many small numpy calls, and with fewer starts two threads waiting for Python's lock ran it
@@ -136,7 +138,7 @@ def refine(c, radius, clip, starts, iterations=60, tolerance=1e-9, reach=None, b
     starts = np.asarray(starts, float).reshape(-1, 3)
     basin = SAME_BASIN * radius if basin is None else basin
     reached = split_rows(
-        lambda s, *gh: _newton(c, radius, clip, s, iterations, tolerance, reach, basin, gh or None),
+        lambda s, *gh: _newton(c, radius, clip, s, iterations, tolerance, reach, basin, gh or None, step),
         starts, *(first or ()),
     )  # fmt: skip
     return distinct(reached, 1e-6 * radius)
@@ -241,7 +243,7 @@ SAME_BASIN = 1e-6  # of the radius: points this near each other, stepping less t
 GEOMETRIC = (0.3, 0.95)  # _jump: a last step this share of the one before, steadily: linear convergence
 
 
-def _newton(c, radius, clip, starts, iterations, tolerance, reach, basin, first=None):
+def _newton(c, radius, clip, starts, iterations, tolerance, reach, basin, first=None, step_limit=None):
     """The points Newton on grad f = 0 converges to where f vanishes too (with repeats); points
     stop moving once their step is below 1e-15 radius, or below 1e-12 and no smaller than half
     the one before (float64's noise about the point: it converges quadratically until then).
@@ -257,7 +259,7 @@ def _newton(c, radius, clip, starts, iterations, tolerance, reach, basin, first=
         with np.errstate(all="ignore"):
             step = pseudo_solve(h, g)
         step = np.where(np.isfinite(step), step, 0.0)
-        limit = 0.25 * radius
+        limit = 0.25 * radius if step_limit is None else step_limit
         size = np.linalg.norm(step, axis=1)
         scale = np.minimum(1.0, limit / np.maximum(size, 1e-300))
         last[active] = step * scale[:, None]

@@ -35,7 +35,7 @@ from .symmetric3 import eigh
 from .threads import split_rows
 from .volume_map import extent, on_border
 
-STEP_CELLS, DAMPED_SEED_CELLS, EXPLAINED_SHARE, DAMPED_ITERATIONS = 0.5, 0.5, 0.5, 10  # _damped_starts
+STEP_CELLS, DAMPED_SEED_CELLS, EXPLAINED_SHARE, DAMPED_ITERATIONS = 0.5, 0.5, 0.5, 30  # _damped_starts
 SEED_CELL = 1 / 48  # one seed per box of this side (in R), whatever the resolution
 # f and grad f below this share of their terms' sizes: a node, also where a parameter is a
 # float32 (Blender's properties) away from the record value and the node has opened into a neck

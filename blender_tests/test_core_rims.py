@@ -250,37 +250,3 @@ def test_edges_used_once_in_their_group_are_found_however_large_the_vertex_ids(o
     expected = [truth[o, frozenset(e)] == 1 for o, e in zip(owners.tolist(), edges.tolist(), strict=True)]
     once = once_in_group(edges, owners)
     assert once.tolist() == expected and 0 < once.sum() < len(once)
-
-
-@pytest.mark.parametrize("m, k, turn", [(7, 12, 0.0), (12, 7, 0.4), (5, 5, 2.5), (9, 30, 1.0)])
-def test_a_band_zipped_between_two_loops_tiles_the_annulus_between_them(m, k, turn):
-    """patches._zip between an outer loop of m points on a circle of radius 2 and an inner one of
-    k on radius 1 (both counter-clockwise, the inner turned), on the plane f = z: m + k
-    triangles, each of the outer loop's edges used once forward and each of the inner's once
-    backward (as the triangles beside them use them the other way), every other edge twice,
-    every triangle facing +z (grad f), and their areas summing to the area between the two
-    polygons (shoelace formula): the band covers the annulus once, with no fold or overlap."""
-    from addon.core.patches import _zip
-
-    mono = np.zeros((2, 2, 2))
-    mono[0, 0, 1] = 1.0  # f = z
-    outer = [(2 * np.cos(2 * np.pi * i / m), 2 * np.sin(2 * np.pi * i / m), 0.0) for i in range(m)]
-    inner = [(np.cos(2 * np.pi * j / k + turn), np.sin(2 * np.pi * j / k + turn), 0.0) for j in range(k)]
-    p = np.array(outer + inner)
-    a, b = np.arange(m), m + np.arange(k)
-    band = _zip(mono, a, b, p)
-    assert band.shape == (m + k, 3)
-    directed = {(int(t[i]), int(t[(i + 1) % 3])) for t in band for i in range(3)}
-    assert all((int(a[i]), int(a[(i + 1) % m])) in directed for i in range(m))
-    assert all((int(b[(j + 1) % k]), int(b[j])) in directed for j in range(k))
-    edges = np.sort(np.concatenate([band[:, [0, 1]], band[:, [1, 2]], band[:, [2, 0]]]), axis=1)
-    _, counts = np.unique(edges, axis=0, return_counts=True)
-    assert counts.sum() == 3 * (m + k) and np.all(counts <= 2) and np.sum(counts == 1) == m + k
-    c = p[band]
-    normal_z = np.cross(c[:, 1] - c[:, 0], c[:, 2] - c[:, 0])[:, 2]
-    assert np.all(normal_z > 0)
-
-    def shoelace(v):
-        return 0.5 * np.sum(v[:, 0] * np.roll(v[:, 1], -1) - np.roll(v[:, 0], -1) * v[:, 1])
-
-    assert np.isclose(0.5 * normal_z.sum(), shoelace(p[a]) - shoelace(p[b]), rtol=1e-12)

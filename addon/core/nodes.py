@@ -181,15 +181,7 @@ def _explained(s, g, h, found, r):
     (near a node grad f ~ H (s - p)). Nearness alone would not do: Sarti's nodes two cells
     apart lie within a seed box's side of each other."""
     out = np.zeros(len(s), bool)
-    grid = _VertexGrid(found, r)
-    cells = np.floor(s / r).astype(np.int64)
-    for offset in NEIGHBOURS:
-        lo, count = grid.boxes(cells + offset)
-        rows = np.flatnonzero(count)
-        if not len(rows):
-            continue
-        pairs = np.repeat(rows, count[rows])
-        other = grid.order[ranges(lo[rows], count[rows])]
+    for pairs, other in _box_pairs(s, found, r):
         d = s[pairs] - found[other]
         miss = g[pairs] - np.einsum("nij,nj->ni", h[pairs], d)
         fits = np.linalg.norm(miss, axis=1) <= EXPLAINED_SHARE * np.linalg.norm(g[pairs], axis=1)
@@ -234,21 +226,25 @@ def _nearest_within(q, points, r, same=False):
     out = np.full(len(q), np.inf)
     if not len(q) or not len(points):
         return out
-    grid = _VertexGrid(points, r)
-    cells = np.floor(q / r).astype(np.int64)
-    for offset in NEIGHBOURS:
-        lo, count = grid.boxes(cells + offset)
-        rows = np.flatnonzero(count)
-        if not len(rows):
-            continue
-        pairs = np.repeat(rows, count[rows])
-        other = grid.order[ranges(lo[rows], count[rows])]
+    for pairs, other in _box_pairs(q, points, r):
         if same:
             pairs, other = pairs[pairs != other], other[pairs != other]
         d = np.linalg.norm(q[pairs] - points[other], axis=1)
         d = np.where(d <= r, d, np.inf)
         np.minimum.at(out, pairs, d)
     return out
+
+
+def _box_pairs(q, points, r):
+    """(i, j) index arrays, one pair of them for each of the 27 boxes around q's own (boxes of
+    side r): q[i] and points[j] in boxes that touch, so every pair within r is among them."""
+    grid = _VertexGrid(points, r)
+    cells = np.floor(q / r).astype(np.int64)
+    for offset in NEIGHBOURS:
+        lo, count = grid.boxes(cells + offset)
+        rows = np.flatnonzero(count)
+        if len(rows):
+            yield np.repeat(rows, count[rows]), grid.order[ranges(lo[rows], count[rows])]
 
 
 def _any_within(q, points, r):

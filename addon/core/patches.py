@@ -95,6 +95,8 @@ def _patched(mono, mesh, centre, radius, members, cell, bake):
     if rims is None:
         return None
     rho = radius - BAND_CELLS * cell
+    if _sphere_loops(mono, centre, rho, cell / FINER) != len(rims):  # the patch's border would not pair
+        return None
     n = int(np.ceil(2 * rho * FINER / cell))
     try:
         x, x_grad, x_tris, _, x_nodes = bake(translated(mono, centre, rho), n)
@@ -131,6 +133,45 @@ def _patched(mono, mesh, centre, radius, members, cell, bake):
         np.concatenate([nodes[~within[nodes]], base + x_nodes]),
     )
     return out, np.flatnonzero(joined), found
+
+
+def _sphere_loops(mono, centre, rho, spacing):
+    """How many closed curves f = 0 meets the sphere of radius rho about centre in, as f's signs
+    at points about `spacing` apart on it tell (a grid in latitude and longitude, each pole one
+    point joined to its row): on a sphere k disjoint closed curves leave k + 1 regions, so k is
+    the count of regions of one sign, joined through neighbours of that sign, less one. The
+    patch's border has a loop for each, so where the cut's rim has not as many the patch's
+    bake, a few hundredths of a second, is spared (Endrass's ten at N = 64)."""
+    rows = max(4, int(np.ceil(np.pi * rho / spacing)))
+    cols = 2 * rows
+    theta = (np.arange(rows) + 0.5) * np.pi / rows
+    phi = np.arange(cols) * 2 * np.pi / cols
+    t, p = np.meshgrid(theta, phi, indexing="ij")
+    ring = np.stack([np.sin(t) * np.cos(p), np.sin(t) * np.sin(p), np.cos(t)], axis=-1).reshape(-1, 3)
+    points = np.concatenate([ring, [[0.0, 0.0, 1.0], [0.0, 0.0, -1.0]]])
+    positive = value_and_gradient(mono, centre + rho * points, gradient=False)[0] > 0
+    index = np.arange(rows * cols).reshape(rows, cols)
+    north, south = rows * cols, rows * cols + 1
+    pairs = np.concatenate(
+        [
+            np.stack([index.ravel(), np.roll(index, -1, axis=1).ravel()], axis=1),  # along a row
+            np.stack([index[:-1].ravel(), index[1:].ravel()], axis=1),  # down a column
+            np.stack([np.full(cols, north), index[0]], axis=1),
+            np.stack([np.full(cols, south), index[-1]], axis=1),
+        ]
+    )
+    pairs = pairs[positive[pairs[:, 0]] == positive[pairs[:, 1]]]
+    label = np.arange(len(points))
+    while True:  # each point takes the least label across its pairs, until they settle
+        low = np.minimum(label[pairs[:, 0]], label[pairs[:, 1]])
+        new = label.copy()
+        np.minimum.at(new, pairs[:, 0], low)
+        np.minimum.at(new, pairs[:, 1], low)
+        new = new[new]
+        if np.array_equal(new, label):
+            break
+        label = new
+    return len(np.unique(label)) - 1
 
 
 def _near(p, points, tol):

@@ -71,3 +71,16 @@ def test_the_loops_a_surface_meets_a_sphere_in_are_counted(surface, loops, spaci
     shifted = translated(mono, np.array([-0.3, 0.2, 0.1]), 1.0)  # f(p - c) about c, radius 2
     scaled = translated(shifted, np.zeros(3), 0.5)
     assert _sphere_loops(scaled, np.array([0.6, -0.4, -0.2]), 2.0, 2 * spacing) == loops
+
+
+def test_a_bake_yields_after_each_patch_so_that_a_host_may_cancel_there():
+    """Sarti's dodecic at N = 64 patches one region, round its centre (its 24 nodes two cells
+    apart there): the bake's generator yields after it, between the joins' 0.93 and the
+    patches' end at 0.95 (so a host's Esc stops the bake between regions), its progress never
+    going back."""
+    from addon.core import presets
+    from addon.core.mesh import bake_steps
+
+    seen = list(bake_steps(presets.get("sarti_dodecic").surface(), 64))
+    assert all(b >= a for a, b in zip(seen, seen[1:], strict=False))
+    assert sum(0.93 < p <= 0.95 for p in seen) == 2  # one region, and the step's own end

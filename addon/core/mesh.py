@@ -26,7 +26,7 @@ from .flips import unfold_by_flips
 from .nodes import find_singular, join, kinds
 from .normals import corner_normals, no_tangent_plane
 from .parser import EquationError
-from .patches import patch
+from .patches import patch_steps
 from .polygonize import polygonize_steps, run
 from .polynomial import value_and_gradient
 from .project import UNFOLD_ROUNDS, folded, hold, onto_edges, project_free
@@ -125,9 +125,8 @@ def surface_steps(mono, n, clip, solid=False, hull=True, clock=None, patched=Tru
     yield 0.93
     found, patches = len(points), 0
     if patched and len(left):
-        mesh, left, more, patches = patch(
-            mono, (q, grad, triangles, cap, nodes), isolated[left], cell, clip, _patch_bake
-        )
+        steps = patch_steps(mono, (q, grad, triangles, cap, nodes), isolated[left], cell, clip, _patch_bake)
+        mesh, left, more, patches = yield from _scaled(steps, 0.93, 0.95)
         q, grad, triangles, cap, nodes = mesh
         found += more
     clock("patches")

@@ -38,25 +38,26 @@ SAME_POINT = 1e-7  # of R: a joined point the patch joins again
 MAX_POINTS = 2000  # more points left than this are left as they are
 
 
-def patch(mono, mesh, points, cell, clip, bake):
-    """Patch the regions about the points left (their positions (P, 3)). mesh: (q, grad, triangles,
-    cap, nodes) with nodes the joined points' vertices; bake(mono, n): (q, grad, triangles, cap,
-    nodes) of the open surface in the unit ball. Returns the mesh, the points still left
-    (positions), how many singular points the patches found that were not among them or the
-    joined, and how many regions were patched."""
-    q, grad, triangles, cap, nodes = mesh
+def patch_steps(mono, mesh, points, cell, clip, bake):
+    """Generator: patch the regions about the points left (their positions (P, 3)), yielding
+    progress in [0, 1] after each region (a host may cancel between them). mesh: (q, grad,
+    triangles, cap, nodes) with nodes the joined points' vertices; bake(mono, n): (q, grad,
+    triangles, cap, nodes) of the open surface in the unit ball. Returns the mesh, the points
+    still left (positions), how many singular points the patches found that were not among them
+    or the joined, and how many regions were patched."""
     left = np.ones(len(points), bool)
     more = patched = 0
     if len(points) > MAX_POINTS:  # _regions measures every pair
         return mesh, points, 0, 0
-    for centre, radius, members in _regions(points, cell, clip):
-        out = _patched(mono, (q, grad, triangles, cap, nodes), centre, radius, points[members], cell, bake)
-        if out is None:
-            continue
-        (q, grad, triangles, cap, nodes), joined, new = out
-        left[members[joined]] = False
-        more, patched = more + new, patched + 1
-    return (q, grad, triangles, cap, nodes), points[left], more, patched
+    regions = list(_regions(points, cell, clip))
+    for done, (centre, radius, members) in enumerate(regions):
+        out = _patched(mono, mesh, centre, radius, points[members], cell, bake)
+        if out is not None:
+            mesh, joined, new = out
+            left[members[joined]] = False
+            more, patched = more + new, patched + 1
+        yield (done + 1) / len(regions)
+    return mesh, points[left], more, patched
 
 
 def _regions(points, cell, clip):

@@ -36,6 +36,7 @@ CLEAR_CELLS = 1.0  # the ball this far inside the volume's boundary
 BAND_SHARE = 0.45
 SAME_POINT = 1e-7  # of R: a joined point the patch joins again
 MAX_POINTS = 2000  # more points left than this are left as they are
+MAX_LOOPS = 64  # a cut whose rim has more loops is left (_matched measures every pair)
 
 
 def patch_steps(mono, mesh, points, cell, clip, bake):
@@ -93,7 +94,7 @@ def _patched(mono, mesh, centre, radius, members, cell, bake):
     if cap[cut].any():
         return None
     rims = _loops(triangles[cut])
-    if rims is None:
+    if rims is None or len(rims) > MAX_LOOPS:
         return None
     rho = radius - BAND_CELLS * cell
     if _sphere_loops(mono, centre, rho, cell / FINER) != len(rims):  # the patch's border would not pair

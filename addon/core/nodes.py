@@ -36,6 +36,7 @@ from .threads import split_rows
 from .volume_map import extent, on_border
 
 STEP_CELLS, DAMPED_SEED_CELLS, EXPLAINED_SHARE, DAMPED_ITERATIONS = 0.5, 0.5, 0.5, 30  # _damped_starts
+DAMPED_REACH_CELLS = 3.0
 SEED_CELL = 1 / 48  # one seed per box of this side (in R), whatever the resolution
 # f and grad f below this share of their terms' sizes: a node, also where a parameter is a
 # float32 (Blender's properties) away from the record value and the node has opened into a neck
@@ -159,7 +160,10 @@ def _on_the_surface(mono, points, cell):
 
 def _damped_starts(seeds, g, h, found, side, cell):
     """The seeds where a singular point may be within a cell or so (|grad f| under
-    DAMPED_SEED_CELLS cells times the Hessian's size, as near a node grad f ~ H (p - s)) that no
+    DAMPED_SEED_CELLS cells times the Hessian's size, as near a node grad f ~ H (p - s)), whose
+    own Newton step (H^-1 grad f) is more than a cell (a shorter one the full steps took) but
+    under DAMPED_REACH_CELLS (beside a flat cone |grad f| is small against |H| cells off: at
+    N = 256 Endrass's octic had 2800 such seeds, none near a point not found, 96 so), and that no
     found point explains (_explained): Newton from them again, its steps held to STEP_CELLS.
     Where f's higher terms bend grad f within a cell of a node, Newton's later steps from a seed
     a cell off leave for another point: Sarti's dodecic at N = 64 has 24 nodes two cells apart,
@@ -169,7 +173,7 @@ def _damped_starts(seeds, g, h, found, side, cell):
     with np.errstate(all="ignore"):
         step = np.linalg.norm(pseudo_solve(h, g), axis=1)
     near = np.linalg.norm(g, axis=1) <= DAMPED_SEED_CELLS * cell * size
-    pick = np.flatnonzero(near & ~(step <= cell))
+    pick = np.flatnonzero(near & (step > cell) & (step <= DAMPED_REACH_CELLS * cell))
     if len(found) and len(pick):
         pick = pick[~_explained(seeds[pick], g[pick], h[pick], found, side)]
     return seeds[pick]

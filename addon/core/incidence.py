@@ -1,4 +1,5 @@
-"""Which triangles meet at each vertex of a triangle list, and the index ranges that read them."""
+"""Which triangles meet at each vertex of a triangle list, the index ranges that read them, and
+the connected parts of a graph given by its pairs."""
 
 import numpy as np
 
@@ -15,3 +16,18 @@ def incidence(triangles, count):
     order = np.argsort(corners, kind="stable")
     starts = np.concatenate([[0], np.cumsum(np.bincount(corners, minlength=count))])
     return order // 3, starts
+
+
+def components(count, a, b):
+    """Each of count nodes' label (count,): the least node of its connected part, nodes a[i] and
+    b[i] joined (labels spread along the pairs, each to the least, until they settle)."""
+    labels = np.arange(count)
+    while True:
+        low = np.minimum(labels[a], labels[b])
+        new = labels.copy()
+        np.minimum.at(new, a, low)
+        np.minimum.at(new, b, low)
+        new = new[new]
+        if np.array_equal(new, labels):
+            return labels
+        labels = new

@@ -17,7 +17,7 @@ from functools import cached_property
 
 import numpy as np
 
-from .incidence import incidence, ranges
+from .incidence import components, incidence, ranges
 from .project import distance
 from .rims import chained, group_edges, loop_order, once_in_group
 from .singular import (
@@ -671,17 +671,7 @@ def _pieces(tris, owner):
     same = (lo[order[1:]] == lo[order[:-1]]) & (hi[order[1:]] == hi[order[:-1]])
     same &= np.tile(owner, 3)[order[1:]] == np.tile(owner, 3)[order[:-1]]
     a, b = order[:-1][same] % count, order[1:][same] % count
-    labels = np.arange(count)
-    while True:
-        low = np.minimum(labels[a], labels[b])
-        new = labels.copy()
-        np.minimum.at(new, a, low)
-        np.minimum.at(new, b, low)
-        new = new[new]
-        if np.array_equal(new, labels):
-            break
-        labels = new
-    return np.unique(labels, return_inverse=True)[1]
+    return np.unique(components(count, a, b), return_inverse=True)[1]
 
 
 def on_curves(mono, points, cell):

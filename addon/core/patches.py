@@ -20,6 +20,7 @@ lattice's rims there are not the patch's borders (two loops against three), and 
 
 import numpy as np
 
+from .incidence import components
 from .parser import EquationError
 from .polynomial import translated, value_and_gradient
 from .project import distance
@@ -66,14 +67,8 @@ def _regions(points, cell, clip):
     meet share one, about the centre of their bounding box; those too wide, or not well inside
     the volume, are left out."""
     r0 = PATCH_CELLS * cell
-    label = np.arange(len(points))
-    close = np.linalg.norm(points[:, None] - points[None], axis=2) < 2 * r0
-    while True:  # each point takes the least label of those it meets, until they settle
-        new = np.min(np.where(close, label[None, :], len(points)), axis=1)
-        new = new[new]
-        if np.array_equal(new, label):
-            break
-        label = new
+    a, b = np.nonzero(np.linalg.norm(points[:, None] - points[None], axis=2) < 2 * r0)
+    label = components(len(points), a, b)
     for group in np.unique(label):
         members = np.flatnonzero(label == group)
         p = points[members]
@@ -163,17 +158,7 @@ def _sphere_loops(mono, centre, rho, spacing):
         ]
     )
     pairs = pairs[positive[pairs[:, 0]] == positive[pairs[:, 1]]]
-    label = np.arange(len(points))
-    while True:  # each point takes the least label across its pairs, until they settle
-        low = np.minimum(label[pairs[:, 0]], label[pairs[:, 1]])
-        new = label.copy()
-        np.minimum.at(new, pairs[:, 0], low)
-        np.minimum.at(new, pairs[:, 1], low)
-        new = new[new]
-        if np.array_equal(new, label):
-            break
-        label = new
-    return len(np.unique(label)) - 1
+    return len(np.unique(components(len(points), pairs[:, 0], pairs[:, 1]))) - 1
 
 
 def _near(p, points, tol):

@@ -19,7 +19,7 @@ import numpy as np
 
 from .incidence import components, incidence, ranges
 from .project import distance
-from .rims import chained, group_edges, loop_order, once_in_group
+from .rims import group_loops
 from .singular import (
     crossed,
     distinct,
@@ -545,16 +545,7 @@ class _Groups:
 
     @classmethod
     def of(cls, m, owner, tris, k):
-        edges, edge_owner = group_edges(m.triangles[tris], owner)
-        once = once_in_group(edges, edge_owner)
-        rim, rim_owner = edges[once], edge_owner[once]
-        good, successor = chained(rim, rim_owner, k)
-        label, rank = loop_order(successor, good[rim_owner])
-        order = np.lexsort((rank, label, rim_owner))  # each group's loops in turn, each from its start
-        loop_starts = np.flatnonzero(np.diff(label[order], prepend=-1))  # each loop's first row
-        return cls(
-            k, owner, tris, rim, rim_owner, good, rim[order, 0], loop_starts, rim_owner[order][loop_starts]
-        )
+        return cls(k, owner, tris, *group_loops(m.triangles[tris], owner, k))
 
     def lengths(self):
         return np.diff(np.append(self.loop_starts, len(self.loop_vertices)))

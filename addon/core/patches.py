@@ -24,7 +24,7 @@ from .incidence import components
 from .parser import EquationError
 from .polynomial import translated, value_and_gradient
 from .project import distance
-from .rims import chained, group_edges, loop_order, once_in_group
+from .rims import group_loops
 from .volume_map import extent
 
 PATCH_CELLS = 2.5  # R about each point left, in lattice cells
@@ -168,18 +168,8 @@ def _near(p, points, tol):
 def _loops(tris):
     """The closed loops (lists of vertex arrays, each along its directed edges) of the edges the
     triangles use once; None where they do not chain, or there are none."""
-    owner = np.zeros(len(tris), np.int64)
-    edges, edge_owner = group_edges(tris, owner)
-    once = once_in_group(edges, edge_owner)
-    rim = edges[once]
-    good, successor = chained(rim, edge_owner[once], 1)
-    if not good[0]:
-        return None
-    label, rank = loop_order(successor, np.ones(len(rim), bool))
-    order = np.lexsort((rank, label))
-    starts = np.flatnonzero(np.diff(label[order], prepend=-1))
-    vertices = rim[order, 0]
-    return np.split(vertices, starts[1:])
+    _, _, good, vertices, starts, _ = group_loops(tris, np.zeros(len(tris), np.int64), 1)
+    return np.split(vertices, starts[1:]) if good[0] else None
 
 
 def _matched(q, rims, v, border):

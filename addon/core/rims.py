@@ -92,3 +92,18 @@ def loop_order(successor, good):
         rank = rank + rank[pred]
         pred = pred[pred]
     return label, rank
+
+
+def group_loops(tris, owner, groups):
+    """The rims and loops of groups of triangles (tris (P, 3), owner (P,) ascending, of groups
+    groups): (rim edges, each one's group, whether each group's rim chains, the loops' vertices
+    in order, each loop's first row in them, each loop's group), the groups' loops in turn, each
+    from its first edge's tail, as a walk along one group's rim gives them."""
+    edges, edge_owner = group_edges(tris, owner)
+    once = once_in_group(edges, edge_owner)
+    rim, rim_owner = edges[once], edge_owner[once]
+    good, successor = chained(rim, rim_owner, groups)
+    label, rank = loop_order(successor, good[rim_owner])
+    order = np.lexsort((rank, label, rim_owner))  # each group's loops in turn, each from its start
+    loop_starts = np.flatnonzero(np.diff(label[order], prepend=-1))  # each loop's first row
+    return rim, rim_owner, good, rim[order, 0], loop_starts, rim_owner[order][loop_starts]

@@ -343,10 +343,8 @@ def translated(poly_array, centre, scale):
     contracted with f's coefficients c[i, j, k]."""
     n = poly_array.shape[0]
     i, k = np.indices((n, n))
-    binomial = np.vectorize(math.comb)(i, k) * (k <= i)
-    mats = [
-        binomial * np.where(k <= i, float(a) ** np.maximum(i - k, 0), 0.0) * float(scale) ** k for a in centre
-    ]
+    binomial = np.vectorize(math.comb)(i, k)  # 0 where k > i
+    mats = [binomial * float(a) ** np.maximum(i - k, 0) * float(scale) ** k for a in centre]
     return np.einsum("ijk,ia,jb,kc->abc", poly_array, *mats, optimize=True)
 
 

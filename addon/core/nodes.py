@@ -17,6 +17,7 @@ from functools import cached_property
 
 import numpy as np
 
+from .boxes import NEIGHBOURS, Grid, box_pairs, cell_keys
 from .incidence import components, incidence, ranges
 from .project import distance
 from .rims import group_loops
@@ -71,7 +72,6 @@ CURVE_REACH, CURVE_ALIGNED = 4.0, 0.8  # seed boxes, and the cosine with the Hes
 PROBE_CELLS, PROBE_ITERATIONS, PROBE_CONVERGED = 1.0, 12, 1e-12
 VANISHED = 0.01  # kinds: H this small against H a cell away vanishes at the point
 APART_CELLS = 0.25  # _singular_beside: a point Newton reached this far from the probed one is another
-NEIGHBOURS = np.stack(np.meshgrid([-1, 0, 1], [-1, 0, 1], [-1, 0, 1], indexing="ij"), -1).reshape(-1, 3)
 
 
 def find_singular(mono, q, grad, clip, cell):
@@ -185,7 +185,7 @@ def _explained(s, g, h, found, r):
     (near a node grad f ~ H (s - p)). Nearness alone would not do: Sarti's nodes two cells
     apart lie within a seed box's side of each other."""
     out = np.zeros(len(s), bool)
-    for pairs, other in _box_pairs(s, found, r):
+    for pairs, other in box_pairs(s, found, r):
         d = s[pairs] - found[other]
         miss = g[pairs] - np.einsum("nij,nj->ni", h[pairs], d)
         fits = np.linalg.norm(miss, axis=1) <= EXPLAINED_SHARE * np.linalg.norm(g[pairs], axis=1)
@@ -230,7 +230,7 @@ def _nearest_within(q, points, r, same=False):
     out = np.full(len(q), np.inf)
     if not len(q) or not len(points):
         return out
-    for pairs, other in _box_pairs(q, points, r):
+    for pairs, other in box_pairs(q, points, r):
         if same:
             pairs, other = pairs[pairs != other], other[pairs != other]
         d = np.linalg.norm(q[pairs] - points[other], axis=1)
@@ -239,32 +239,14 @@ def _nearest_within(q, points, r, same=False):
     return out
 
 
-def _box_pairs(q, points, r):
-    """(i, j) index arrays, one pair of them for each of the 27 boxes around q's own (boxes of
-    side r): q[i] and points[j] in boxes that touch, so every pair within r is among them."""
-    grid = _VertexGrid(points, r)
-    cells = np.floor(q / r).astype(np.int64)
-    for offset in NEIGHBOURS:
-        lo, count = grid.boxes(cells + offset)
-        rows = np.flatnonzero(count)
-        if len(rows):
-            yield np.repeat(rows, count[rows]), grid.order[ranges(lo[rows], count[rows])]
-
-
 def _any_within(q, points, r):
     """(N,) bool: whether one of the points lies within r of each of q."""
     return _nearest_within(q, points, r) <= r
 
 
-def _cell_keys(cells):
-    """One int64 per integer box index (..., 3), |index| < 2^20."""
-    c = cells + (1 << 20)
-    return (c[..., 0] << 42) | (c[..., 1] << 21) | c[..., 2]
-
-
 def _box_keys(q, side):
-    """The key of the box of the given side holding each point."""
-    return _cell_keys(np.floor(q / side).astype(np.int64))
+    """The key of the box of the given side holding each point (boxes counted from the origin)."""
+    return cell_keys(np.floor(q / side).astype(np.int64))
 
 
 def _near_any(q, points, r):
@@ -307,34 +289,6 @@ def _flat_boxes(q, side, lo, shape):
     return flat
 
 
-class _VertexGrid:
-    """Vertices (of those listed, default all) bucketed in cubes of side r, for the ones within r
-    of a point."""
-
-    def __init__(self, q, r, listed=None):
-        self.q, self.r = q, r
-        listed = np.arange(len(q)) if listed is None else listed
-        keys = _box_keys(q[listed], r)
-        order = np.argsort(keys)
-        self.order, self.sorted = listed[order], keys[order]
-
-    def boxes(self, cells):
-        """Where the vertices of each box (integer indices (..., 3)) lie in order: (first, count)."""
-        keys = _cell_keys(cells)
-        lo = np.searchsorted(self.sorted, keys)
-        return lo, np.searchsorted(self.sorted, keys, side="right") - lo
-
-    def near_many(self, points, radii):
-        """The vertices within radii (K,) (each <= r) of points (K, 3): (owner, index) pairs, owner
-        ascending."""
-        cells = np.floor(points / self.r).astype(np.int64)[:, None, :] + NEIGHBOURS
-        lo, count = self.boxes(cells)
-        idx = self.order[ranges(lo.ravel(), count.ravel())]
-        owner = np.repeat(np.arange(len(points)), count.sum(axis=1))
-        keep = np.sum((self.q[idx] - points[owner]) ** 2, axis=1) <= radii[owner] ** 2
-        return owner[keep], idx[keep]
-
-
 def _sorted_unique(values):
     ordered = np.sort(values)
     return ordered[np.concatenate([[True], ordered[1:] != ordered[:-1]])] if len(ordered) else ordered
@@ -348,7 +302,7 @@ class _Around:
     q: np.ndarray
     triangles: np.ndarray
     cap: np.ndarray
-    grid: _VertexGrid
+    grid: Grid
     tri_of: np.ndarray
     starts: np.ndarray
     border: np.ndarray
@@ -369,7 +323,7 @@ def _around(q, triangles, cap, points, reach, border):
     nearby = np.flatnonzero(near[triangles[:, 0]] | near[triangles[:, 1]] | near[triangles[:, 2]])
     corners = triangles[nearby]
     tri_of, starts = incidence(corners, len(q))
-    grid = _VertexGrid(q, reach, np.flatnonzero(np.diff(starts)))  # the vertices of those triangles
+    grid = Grid(q, reach, np.flatnonzero(np.diff(starts)))  # the vertices of those triangles
     return _Around(q, triangles, cap, grid, nearby[tri_of], starts, border)
 
 

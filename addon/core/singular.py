@@ -7,7 +7,7 @@ merged. This checks the facts the presets claim (node counts) instead of copying
 
 import numpy as np
 
-from .incidence import ranges
+from .boxes import box_pairs
 from .polynomial import dense_derivatives
 from .symmetric3 import eigh
 from .threads import split_rows
@@ -343,24 +343,8 @@ def distinct(points, tol):
 
 
 def _close_pairs(points, tol):
-    """(i, j), i < j, of the points within tol of each other: each point against those in the
-    27 boxes around its own, boxes of side tol or more (at most 2^20 a side across the points,
-    so that a box's key fits one int64)."""
-    extent = float(np.max(points.max(axis=0) - points.min(axis=0)))
-    side = max(tol, extent / 2**20)
-    boxes = np.floor((points - points.min(axis=0)) / side).astype(np.int64) + 1
-    span = int(boxes.max()) + 2
-    key = (boxes[:, 0] * span + boxes[:, 1]) * span + boxes[:, 2]
-    order = np.argsort(key, kind="stable")
-    sorted_key = key[order]
-    shifts = np.array(
-        [(dx * span + dy) * span + dz for dx in (-1, 0, 1) for dy in (-1, 0, 1) for dz in (-1, 0, 1)]
-    )
-    wanted = (key[:, None] + shifts).ravel()
-    lo = np.searchsorted(sorted_key, wanted)
-    count = np.searchsorted(sorted_key, wanted, side="right") - lo
-    i = np.repeat(np.arange(len(points)).repeat(27), count)
-    j = order[ranges(lo, count)]
+    """(i, j), i < j, of the points within tol of each other (boxes.box_pairs)."""
+    i, j = (np.concatenate(side) for side in zip(*box_pairs(points, points, tol), strict=True))
     near = (i < j) & (np.linalg.norm(points[i] - points[j], axis=1) <= tol)
     return i[near], j[near]
 

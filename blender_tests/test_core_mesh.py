@@ -699,9 +699,19 @@ def test_the_hull_test_skips_cells_but_no_crossing():
     assert np.array_equal(np.sort(pruned.vertices, axis=0), np.sort(exhaustive.vertices, axis=0))
 
 
-def test_bad_requests_are_refused_with_a_clear_error():
+@pytest.mark.parametrize("clip", ["sphere", "box"])
+@pytest.mark.parametrize("solid", [False, True], ids=["open", "solid"])
+def test_a_surface_that_misses_the_volume_is_refused_in_either_mode(clip, solid):
+    """f < 0 all over the volume (the sphere of radius 10 about the unit volume): the solid
+    {f <= 0} is then the volume itself, its cap with no surface, and the bake is refused as the
+    open surface's is, not made into a plain ball or cube (nor crash on no crossings)."""
     with pytest.raises(EquationError, match="does not meet the view volume"):
-        bake(Surface("x^2+y^2+z^2-100", {}, 1.0, "sphere"), 16)
+        bake(Surface("x^2+y^2+z^2-100", {}, 1.0, clip), 16, solid)
+    with pytest.raises(EquationError, match="does not meet the view volume"):
+        bake(Surface("100-x^2-y^2-z^2", {}, 1.0, clip), 16, solid)
+
+
+def test_bad_requests_are_refused_with_a_clear_error():
     with pytest.raises(ValueError, match="resolution"):
         bake(Surface("x^2+y^2+z^2-0.5", {}, 1.0, "sphere"), 2)
     with pytest.raises(EquationError, match="repeated factor"):

@@ -102,7 +102,7 @@ def surface_steps(mono, n, clip, solid=False, hull=True, clock=None, patched=Tru
     cell = 2.0 / n
     raw, lattice, stats = yield from _scaled(polygonize_steps(mono, n, clip, solid, hull), 0.0, 0.6)
     clock("polygonize")
-    if not len(raw.triangles):
+    if raw.cap.all():  # no triangles, or the solid's cap alone: f < 0 all over the volume
         raise NothingToMesh("f has one sign at every lattice point")
     q, grad, moving = yield from _scaled(_project_crossings(mono, raw, clip, cell), 0.6, 0.85)
     still_folded, q_rows, grad_rows = _unfold(mono, raw, lattice, q, grad)

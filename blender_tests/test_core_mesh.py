@@ -179,7 +179,9 @@ def test_every_node_of_a_record_surface_is_a_double_cone_at_n_128(name, solid):
     ones: Endrass's flat cones (Hessian eigenvalues -8686, -511, 248), whose nappes' tips the
     lattice misses for about three cells, close sheets passing within a cut's radius of a node,
     and the Labs septic's two nodes 2.5 cells from others, where the surface leaves its tangent
-    cone within a cell."""
+    cone within a cell. The solid left Endrass's 16 nodes 0.005 R inside the ball at every N:
+    its cuts were kept off the cap, nearer than any cut's radius; they now leave the cap's
+    triangles alone and reach the boundary as the open surface's do."""
     surface, count = preset_surface(name), presets.get(name).facts["singular_points"]
     cell = 2 * surface.radius / 128
     open_mesh = bake(surface, 128)
@@ -188,12 +190,14 @@ def test_every_node_of_a_record_surface_is_a_double_cone_at_n_128(name, solid):
     inner = np.linalg.norm(nodes, axis=1) < surface.radius - 3 * cell  # cones the ball does not cut
     assert np.sum(inner) >= 0.85 * count
     mesh = bake(surface, 128, True) if solid else open_mesh
+    assert len(mesh.nodes) == count  # the solid too: Endrass's 16 nodes 0.005 R inside its cap
     assert_singular(surface, mesh)
-    for node in nodes[inner]:  # the solid leaves only a node nearer its cap than its cut
+    for node, double in zip(nodes, inner, strict=True):
         nearest = np.argmin(np.linalg.norm(mesh.vertices - node, axis=1))
         assert np.linalg.norm(mesh.vertices[nearest] - node) <= 1e-9 * surface.radius
         assert nearest in mesh.nodes
-        assert_double_cone(mesh, nearest)
+        if double:
+            assert_double_cone(mesh, nearest)
     assert_closed(surface, mesh, solid)
 
 
@@ -235,9 +239,9 @@ def test_nodes_two_cells_apart_are_double_cones_at_n_64(name, least, solid):
     vertices where a double cone meets (240, 314 and 92 were before the close round; Sarti's 24
     round its centre, which the search's full steps never reached and no cut of the lattice's
     mesh joined, before the held steps and the patch), and the mesh is closed (solid) or closed
-    up to the boundary. A node within half a cell of the
-    volume's boundary (Endrass's 16 at 0.21 cells, their outer nappes leaving the volume there)
-    may have its inner nappe alone in the open surface."""
+    up to the boundary. A node within half a cell of the volume's boundary (Endrass's 16 at 0.21
+    cells, their outer nappes leaving the volume there) may have its inner nappe alone, in the
+    open surface and in the solid alike."""
     surface, count = preset_surface(name), presets.get(name).facts["singular_points"]
     mesh = bake(surface, 64, solid)
     assert least <= len(mesh.nodes) <= count
@@ -245,7 +249,7 @@ def test_nodes_two_cells_apart_are_double_cones_at_n_64(name, least, solid):
     assert_apart(mesh)
     cell = 2.0 * surface.radius / 64
     for vertex in mesh.nodes:
-        if not solid and np.linalg.norm(mesh.vertices[vertex]) >= surface.radius - 0.5 * cell:
+        if np.linalg.norm(mesh.vertices[vertex]) >= surface.radius - 0.5 * cell:
             assert len(link_cycles(mesh.triangles, vertex)) in (1, 2)
         else:
             assert_double_cone(mesh, vertex)
@@ -452,25 +456,27 @@ def test_the_kiss_surfaces_point_where_its_nappes_touch_is_one_vertex_between_th
     assert_closed(surface, mesh, False)
 
 
+@pytest.mark.parametrize("solid", [False, True], ids=["open", "solid"])
 @pytest.mark.parametrize("clip", ["sphere", "box"])
 @pytest.mark.parametrize("n", [48, 64, 97])
-def test_a_node_on_the_volume_s_boundary_is_a_vertex_where_its_inside_nappe_ends(n, clip):
+def test_a_node_on_the_volume_s_boundary_is_a_vertex_where_its_inside_nappe_ends(n, clip, solid):
     """x^2 + y^2 = (z - 1)^2 in the unit ball or box: its apex (0, 0, 1) lies on the boundary,
     one nappe inside, the other outside. The cut round it has one rim, not touching the
     surface's border, which the joins took for no cone's: the report called the apex finer than
     the lattice, which no resolution would cure. It is one vertex at the apex (closed form), its
     one nappe closing round it."""
     surface = Surface("x^2+y^2-(z-1)^2", {}, 1.0, clip)
-    mesh = bake(surface, n)
+    mesh = bake(surface, n, solid)
     assert len(mesh.nodes) == 1 and np.linalg.norm(mesh.vertices[mesh.nodes[0]] - [0, 0, 1]) < 1e-9
     assert len(link_cycles(mesh.triangles, mesh.nodes[0])) == 1
-    assert_closed(surface, mesh, False)
+    assert_closed(surface, mesh, solid)
 
 
+@pytest.mark.parametrize("solid", [False, True], ids=["open", "solid"])
 @pytest.mark.parametrize("clip", ["sphere", "box"])
 @pytest.mark.parametrize("depth", [0.15, 0.3, 0.45])
 @pytest.mark.parametrize("n", [64, 97])
-def test_a_node_a_fraction_of_a_cell_inside_the_boundary_is_a_vertex(n, depth, clip):
+def test_a_node_a_fraction_of_a_cell_inside_the_boundary_is_a_vertex(n, depth, clip, solid):
     """x^2 + y^2 = (z - 1 + d)^2 with its apex d (a fraction of a lattice cell) inside the unit
     ball or box: the outer nappe's part inside is a cap about d across, which the lattice does
     see at every size, so the cut round the apex may have its inner nappe's rim alone. At N = 97
@@ -480,10 +486,10 @@ def test_a_node_a_fraction_of_a_cell_inside_the_boundary_is_a_vertex(n, depth, c
     the cap too where the lattice shows it."""
     d = depth * 2.0 / n
     surface = Surface(f"x^2+y^2-(z-1+{d!r})^2", {}, 1.0, clip)
-    mesh = bake(surface, n)
+    mesh = bake(surface, n, solid)
     assert len(mesh.nodes) == 1 and np.linalg.norm(mesh.vertices[mesh.nodes[0]] - [0, 0, 1 - d]) < 1e-9
     assert len(link_cycles(mesh.triangles, mesh.nodes[0])) in (1, 2)
-    assert_closed(surface, mesh, False)
+    assert_closed(surface, mesh, solid)
 
 
 @pytest.mark.parametrize("equation", ["x^2*y-y^3+z^2", "x*y*z+x^4+y^4+z^4"], ids=["D4", "xyz_quartic"])

@@ -112,7 +112,7 @@ def test_a_rim_chains_into_loops_exactly_where_a_walk_along_it_closes(rim):
             assert [v.tolist() for v in np.split(edges[rows, 0], starts[1:])] == loops
 
 
-def _join_inputs(name, n):
+def _join_inputs(name, n, solid=False):
     """What join is handed in a bake of the preset at N = n, caught on its way in (its first
     call: a patch's own bake joins its points too, patches.py)."""
     caught = {}
@@ -124,23 +124,23 @@ def _join_inputs(name, n):
     original = mesh.join
     mesh.join = catch
     try:
-        mesh.bake(presets.get(name).surface(), n)
+        mesh.bake(presets.get(name).surface(), n, solid)
     finally:
         mesh.join = original
     return caught["args"]
 
 
-def _cut_alone(s, r, m, cusp, avoid):
+def _cut_alone(s, r, m, cusp, avoid, cap):
     """A cut made on its own, by brute force and walks, as the joins made them one at a time
-    (nodes.py before session 22): the triangles with a corner within r of s (avoid left out);
-    None with none, on the cap, or where the rims are no cone's even once mended (the kept
-    triangles a rim loop of three surrounds added, then only the pieces holding the two most
-    opposite rims kept); with whether it was mended."""
+    (nodes.py before session 22): the surface triangles (not the cap's) with a corner within r
+    of s (avoid left out); None with none, or where the rims are no cone's even once mended (the
+    kept triangles a rim loop of three surrounds added, then only the pieces holding the two
+    most opposite rims kept); with whether it was mended."""
     within = np.sum((m.q - s) ** 2, axis=1) <= r * r
-    tris = np.flatnonzero(within[m.triangles].any(axis=1))
+    tris = np.flatnonzero(within[m.triangles].any(axis=1) & ~cap)
     if avoid is not None:
         tris = tris[~avoid[tris]]
-    if not len(tris) or m.cap[tris].any():
+    if not len(tris):
         return None
     rim, loops = _walk(m.triangles[tris])
     mended = not _a_cone(loops, rim, m, s, cusp)
@@ -150,7 +150,7 @@ def _cut_alone(s, r, m, cusp, avoid):
             for loop in loops or ()
             if len(loop) == 3
             for t in np.flatnonzero(np.isin(m.triangles, loop).all(axis=1))
-            if not m.cap[t] and (avoid is None or not avoid[t])
+            if not cap[t] and (avoid is None or not avoid[t])
         ]
         tris = _two_nappes(np.union1d(tris, np.array(holes, int)), m, s)
         rim, loops = _walk(m.triangles[tris])
@@ -201,11 +201,17 @@ def _two_nappes(tris, m, s):
 
 
 @pytest.mark.parametrize(
-    "name, n, mends",
-    [("sarti_dodecic", 64, 20), ("endrass_octic", 64, 20), ("barth_sextic_cusps", 48, 0)],
+    "name, n, mends, solid",
+    [
+        ("sarti_dodecic", 64, 20, False),
+        ("endrass_octic", 64, 20, False),
+        ("endrass_octic", 64, 20, True),  # 16 nodes 0.005 R inside the cap, whose triangles stay
+        ("barth_sextic_cusps", 48, 0, False),
+    ],
 )
-def test_cuts_made_at_once_are_the_cuts_made_one_by_one(name, n, mends):
-    _, q, triangles, cap, points, cusps, cell, clip = _join_inputs(name, n)
+def test_cuts_made_at_once_are_the_cuts_made_one_by_one(name, n, mends, solid):
+    _, q, triangles, cap, points, cusps, cell, clip = _join_inputs(name, n, solid)
+    assert cap.any() == solid
     border = nodes.on_border(q, clip)
     m = nodes._around(q, triangles, cap, points, nodes.WIDE_RIM_CELLS * cell, border)
     rng = np.random.default_rng(3)
@@ -224,7 +230,7 @@ def test_cuts_made_at_once_are_the_cuts_made_one_by_one(name, n, mends):
                 assert (copy is None) == (at_once[n // 2] is None)
                 assert copy is None or np.array_equal(copy[0], at_once[n // 2][0])
         for n, cut in at_once.items():
-            alone = _cut_alone(points[n], radii[n], m, cusps[n], taken)
+            alone = _cut_alone(points[n], radii[n], m, cusps[n], taken, cap)
             if n % 7 == 0:  # a point tried on its own (the joins' retries) is cut as among the others
                 single = dict(nodes._cut_geometries(points, [n], radii, m, cusps, taken))[n]
                 assert (single is None) == (cut is None) and (

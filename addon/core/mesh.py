@@ -221,8 +221,8 @@ def nodes_made_vertices(stats):
     """The bake's count of singular points made vertices, and of vertices put on double curves,
     as the command line and Blender's report both say it: of the points left, how many lie on
     curves of singular points (nodes.kinds: not isolated, so no single vertex is theirs)
-    and how many are isolated points whose cones are finer than the lattice (or nearer the cap
-    than a cut), which a higher resolution may join."""
+    and how many are isolated points whose cones are finer than the lattice, which a higher
+    resolution may join."""
     joined, found = stats["singular_points_joined"], stats["singular_points_found"]
     line = f"{joined} of {found} singular points made vertices"
     curves = stats.get("singular_points_on_curves", 0)

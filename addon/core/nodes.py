@@ -296,12 +296,12 @@ def _sorted_unique(values):
 
 @dataclass
 class _Around:
-    """What the cuts read of the mesh: vertices q, triangles, cap flags, the vertex grid, each
-    vertex's triangles (tri_of[starts[v]:starts[v + 1]]) and the vertices on the volume's boundary."""
+    """What the cuts read of the mesh: vertices q, triangles, the vertex grid, each vertex's
+    surface triangles (tri_of[starts[v]:starts[v + 1]]: never the solid's cap) and the vertices
+    on the volume's boundary."""
 
     q: np.ndarray
     triangles: np.ndarray
-    cap: np.ndarray
     grid: Grid
     tri_of: np.ndarray
     starts: np.ndarray
@@ -318,13 +318,16 @@ class _Around:
 
 
 def _around(q, triangles, cap, points, reach, border):
-    """The _Around of the triangles within reach of the points (the cuts' candidates)."""
+    """The _Around of the surface triangles within reach of the points (the cuts' candidates).
+    The solid's cap is never cut: a cut that reaches the boundary has its rim along the
+    surface's border there, as in the open surface, and the cap's triangles on those edges
+    stay, each then beside a fan triangle (watertight)."""
     near = _near_any(q, points, reach)
-    nearby = np.flatnonzero(near[triangles[:, 0]] | near[triangles[:, 1]] | near[triangles[:, 2]])
+    nearby = np.flatnonzero((near[triangles[:, 0]] | near[triangles[:, 1]] | near[triangles[:, 2]]) & ~cap)
     corners = triangles[nearby]
     tri_of, starts = incidence(corners, len(q))
     grid = Grid(q, reach, np.flatnonzero(np.diff(starts)))  # the vertices of those triangles
-    return _Around(q, triangles, cap, grid, nearby[tri_of], starts, border)
+    return _Around(q, triangles, grid, nearby[tri_of], starts, border)
 
 
 def join(mono, q, triangles, cap, points, cusps, cell, clip):
@@ -336,12 +339,11 @@ def join(mono, q, triangles, cap, points, cusps, cell, clip):
     m = _around(q, triangles, cap, points, RIM_CELLS * cell, border)
     drop, added, node_ids, node_points = [], [], [], []
     taken = np.zeros(len(triangles), bool)  # cut out for a node already: balls' triangles may touch
-    solid = bool(cap.any())
     reaches = (RIM_CELLS / APART_SHARE, WIDE_RIM_CELLS / WIDE_SHARE, RIM_CELLS / LATE_APART_SHARE)
     reach = max(reaches) * cell  # a farther point bounds no radius
     apart = _nearest_within(points, points, reach, same=True)  # each point's nearest other (_rim_radius)
-    limits = _rim_radius(points, apart, clip, cell, solid)
-    wide = _rim_radius(points, apart, clip, cell, solid, WIDE_RIM_CELLS, WIDE_SHARE)
+    limits = _rim_radius(apart, cell)
+    wide = _rim_radius(apart, cell, WIDE_RIM_CELLS, WIDE_SHARE)
     cuts, left = {}, []
     # a cut of one rim is a cone's at a cusp, and at a node on the volume's boundary (within
     # BOUNDARY_CELLS), whose other nappe is outside: x^2 + y^2 = (z - 1)^2 in the unit ball
@@ -372,7 +374,7 @@ def join(mono, q, triangles, cap, points, cusps, cell, clip):
     # has two nodes 2.5 cells from others: the segments to their rim vertices near the cone's
     # axis have midpoints 0.23 to 0.43 r off f = 0 at r = 0.75 to 1.5 cells (the others' 0.01 r).
     # Balls may overlap now: no cut takes a triangle another took, and r stays below the way.
-    late = _rim_radius(points, apart, clip, cell, solid, RIM_CELLS, LATE_APART_SHARE)
+    late = _rim_radius(apart, cell, RIM_CELLS, LATE_APART_SHARE)
     for share in LATE_SHARES:
         if not left:
             break
@@ -451,7 +453,7 @@ def _cut_geometries(points, which, radii, m, one_rim, avoid=None):
     """[(n, (triangles, rim, loops) or None)] for the points `which` with radii[n] > 0, in that
     order: the part of a cut that needs no f, for every point at once. A cut is the triangles
     around the vertices within radii[n] of point n (avoid: triangles left out); None where it has
-    no vertex, touches the cap, or its rims are not a cone's (_Groups.cones) even once mended
+    no vertex, or its rims are not a cone's (_Groups.cones) even once mended
     (_mended: the kept triangles it surrounds taken too, and of pieces beyond a cone's two nappes
     the two opposite ones kept). Made one by one, the cuts took 0.12 s of the joins' 0.29 for
     Sarti's dodecic's 440 nodes at N = 256, and the mends 0.23 s of Endrass's 0.30 at N = 64
@@ -466,7 +468,7 @@ def _cut_geometries(points, which, radii, m, one_rim, avoid=None):
     if avoid is not None:
         keep = ~avoid[tris]
         owner, tris = owner[keep], tris[keep]
-    none = (np.bincount(owner, minlength=k) == 0) | (np.bincount(owner, weights=m.cap[tris], minlength=k) > 0)
+    none = np.bincount(owner, minlength=k) == 0
     keep = ~none[owner]
     first = _Groups.of(m, owner[keep], tris[keep], k)
     cone = first.cones(s, single, m)
@@ -556,14 +558,14 @@ def _mended(m, s, groups, mend, avoid):
 def _holes(m, groups, mend, avoid, owner, tris):
     """The groups' triangles with those added that a cut surrounds: a kept triangle whose three
     corners are a rim loop of three on their own (all just outside r), or its fan would be a
-    third small cone. The cap and the triangles to avoid (avoid, or None) are not taken."""
+    third small cone. The triangles to avoid (avoid, or None) are not taken."""
     three = np.flatnonzero((groups.lengths() == 3) & mend[groups.loop_owner] & groups.good[groups.loop_owner])
     if not len(three):
         return owner, tris
     corners = groups.loop_vertices[groups.loop_starts[three, None] + np.arange(3)]  # (L, 3)
     loop, around = m.star_many(np.arange(len(three)), corners[:, 0])
     inside = (m.triangles[around][:, :, None] == corners[loop][:, None, :]).any(axis=2).all(axis=1)
-    free = ~m.cap[around] if avoid is None else ~(m.cap[around] | avoid[around])
+    free = np.ones(len(around), bool) if avoid is None else ~avoid[around]
     take = inside & free
     count = len(m.triangles)
     keys = np.concatenate([owner * count + tris, groups.loop_owner[three][loop[take]] * count + around[take]])
@@ -722,21 +724,18 @@ def _singular_beside(mono, points, v, cell):
     return np.any(beside.reshape(len(points), 18), axis=1)
 
 
-def _rim_radius(points, apart, clip, cell, solid, cells=RIM_CELLS, share=APART_SHARE):
+def _rim_radius(apart, cell, cells=RIM_CELLS, share=APART_SHARE):
     """Per point: `cells` cells, less where another singular point is nearer (`share` of the
     way; apart: each point's distance to the nearest other, so the first round's cut-out balls
-    stay apart) and, for the solid, where the boundary is (its cap is not cut); under
-    MIN_RIM_CELLS the point waits for the close round, which cuts down to CLOSE_RIM_CELLS (join).
-    In the open surface a cut may reach the boundary: its rim then runs along the surface's own
-    border there, and the fan closes it just the same. The later rounds, made once the first
+    stay apart); under MIN_RIM_CELLS the point waits for the close round, which cuts down to
+    CLOSE_RIM_CELLS (join). A cut may reach the boundary: its rim then runs along the surface's
+    own border there, and the fan closes it just the same (the solid's cap, never cut, _around,
+    keeps its side of those edges). The later rounds, made once the first
     round's cuts are (a cut never takes a triangle another took), ask for more: a point whose
     cuts found no rim of its cones tries WIDE_RIM_CELLS cells or WIDE_SHARE of the way (where the
     lattice lost a flat cone's tips, find_singular's _axis_starts, no vertex lies within the
     first radius), and the last round LATE_APART_SHARE of the way."""
-    r = np.minimum(cells * cell, share * apart)
-    if solid:
-        r = np.minimum(r, (1.0 - extent(points, clip)) / 1.25)
-    return r
+    return np.minimum(cells * cell, share * apart)
 
 
 def _cones_hold(mono, q, cuts, share=MIDPOINT_SHARE):

@@ -134,6 +134,29 @@ def test_every_vertex_lies_on_the_surface_or_on_the_volume_boundary(surface, sol
         assert not mesh.cap.any()
 
 
+@pytest.mark.parametrize("n", [48, 50, 64, 96])
+def test_vertices_where_f_is_a_cube_along_the_gradient_reach_the_surface(n):
+    """The Taubin heart (x^2 + 9/4 y^2 + z^2 - 1)^3 = x^2 z^3 + 9/80 y^2 z^3 is f = u^3 on the
+    plane z = 0 (u = x^2 + 9/4 y^2 - 1), whose lattice points at even N stay on it under Newton:
+    along grad f there f has a triple root, which Newton only crawls to (a third of the way a
+    step). Twelve steps left such vertices 0.9e-4 to 1.8e-4 off the ellipse x^2 + 9/4 y^2 = 1
+    (closed form), 2.4e-5 R by |f| / |grad f| at N = 48 and 50 and hidden at 64 and 96. On the
+    plane every surface vertex lies on the ellipse within 1e-5 R: float64 places a triple root
+    no closer than the cube root of its rounding (f's terms there are ~1, so ~5e-6). And every
+    vertex within 1e-6 R of f = 0 to first order."""
+    surface = preset_surface("heart")
+    mesh = bake(surface, n)
+    on_surface = np.zeros(len(mesh.vertices), bool)
+    on_surface[mesh.triangles[~mesh.cap].ravel()] = True
+    on_surface[mesh.nodes] = False
+    x, y, z = mesh.vertices[on_surface].T
+    plane = np.abs(z) <= 1e-12 * surface.radius
+    assert plane.sum() >= 100
+    ellipse = np.sqrt(x[plane] ** 2 + 2.25 * y[plane] ** 2)  # 1 on the surface
+    assert np.max(np.abs(ellipse - 1.0)) <= 1e-5 * surface.radius
+    assert max_distance(surface, mesh) <= 1e-6 * surface.radius
+
+
 def test_the_open_surface_is_closed_except_along_the_volume_boundary():
     surface = preset_surface("barth_sextic")
     mesh = bake(surface, 48)

@@ -46,7 +46,8 @@ CHORD_STEP = 1e-6  # a Newton step below this (in R) is followed by a chord step
 # Two steps running each within this of half the one before: a double root along grad f. Only
 # double: taking m steps where they run at 1 - 1/m for m = 3 too sent the Taubin heart's vertices
 # beside its curve z = 0, x^2 + 9/4 y^2 = 1, where f ~ (u - k z)(u^2 + k u z + k^2 z^2) has a
-# simple root that looks triple from afar, across (folded, 0.007 R off after unfolding).
+# simple root that looks triple from afar, across (folded, 0.007 R off after unfolding), also
+# where kept only if it left |f| below one step's; a triple root is bracketed instead (_bracketed).
 HALVING = 0.03
 
 
@@ -70,9 +71,11 @@ def project_free(mono, q, limit):
     vertices 1e-5 R off. So the next step is taken twice (Schroeder's step for a root of
     multiplicity 2) where that leaves |f| below one step's, and the prediction starts again.
 
-    Only the vertices still moving are evaluated (kept packed, written back as they stop).
-    Returns the points and grad f from the last evaluation of it, at most two steps away (the
-    second below CHORD_STEP^2 K)."""
+    Those still moving after ITERATIONS passes crawl to a root of odd multiplicity (the step
+    shrinking by 1 - 1/m: m = 3 gives 2/3) and are put at f's sign change along grad f
+    (_bracketed). Only the vertices still moving are evaluated (kept packed, written back as
+    they stop). Returns the points and grad f from the last evaluation of it, at most two steps
+    away (the second below CHORD_STEP^2 K), at the bracketed ones themselves."""
     q = q.copy()
     grad = np.zeros_like(q)
     active = np.arange(len(q))
@@ -109,8 +112,40 @@ def project_free(mono, q, limit):
         pts, g = np.compress(moving, pts, axis=0), np.compress(moving, g, axis=0)
         if not len(active):
             break
-    q[active], grad[active] = pts, g  # those still moving after ITERATIONS
+    if len(active):  # still moving after ITERATIONS: Newton crawling to a root of odd multiplicity
+        pts, g = _bracketed(mono, pts, limit)
+    q[active], grad[active] = pts, g
     return q, grad
+
+
+def _bracketed(mono, pts, limit):
+    """The points Newton left still moving, each put at f's root on the line along grad f
+    through it, where f changes sign within `limit` of it (steps doubling from CONVERGED), by
+    false position on that bracket (onto_edges); the others stay. Newton only crawls to a root
+    of multiplicity m (its steps shrinking by 1 - 1/m), and a step m times Newton's may cross a
+    simple root that looks multiple from afar (project_free): the Taubin heart's vertices on its
+    plane z = 0, where f = (x^2 + 9/4 y^2 - 1)^3 along grad f, were left 2e-5 R off at N = 48.
+    Returns the points and grad f there."""
+    f, g = value_and_gradient(mono, pts)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        toward = -(np.sign(f) / row_norm(g))[:, None] * g  # along grad f, the way |f| falls
+    ok = np.all(np.isfinite(toward), axis=1) & (f != 0)
+    reach = np.full(len(pts), CONVERGED)
+    found = np.zeros(len(pts), bool)
+    while True:
+        rows = np.flatnonzero(ok & ~found & (reach <= limit))
+        if not len(rows):
+            break
+        ends = pts[rows] + reach[rows, None] * toward[rows]
+        crossed = np.sign(value_and_gradient(mono, ends, False)[0]) != np.sign(f[rows])
+        found[rows[crossed]] = True
+        reach[rows[~crossed]] *= 2.0
+    rows = np.flatnonzero(found)
+    out, grad = pts.copy(), g.copy()
+    if len(rows):  # the volume's own coordinates: the box's map is the identity
+        ends = pts[rows] + reach[rows, None] * toward[rows]
+        out[rows], grad[rows] = onto_edges(mono, pts[rows], ends, "box")
+    return out, grad
 
 
 def _double_step_kept(mono, pts, step, again, limit):

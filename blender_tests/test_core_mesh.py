@@ -401,7 +401,7 @@ def test_the_sheets_meet_along_a_double_line(surface, line, on_line, n):
     # without the step, the line stays a slit (the test can fail)
     kept = core_mesh.snap
     try:
-        core_mesh.snap = lambda mono, q, grad, *rest: (q, grad, 0)
+        core_mesh.snap = lambda mono, q, grad, *rest: (q, grad, np.zeros(0, int))
         before = bake(surface, n)
     finally:
         core_mesh.snap = kept

@@ -49,13 +49,14 @@ RESTING = 1e-6  # |grad f| under this share of its median: a vertex on a singula
 
 def snap(mono, q, grad, triangles, cap, fixed, points, cell, clip):
     """(q, grad) with the vertices on double curves' reach moved onto them (module docstring),
-    and how many were moved. fixed (V,) bool: vertices that stay (the boundary's, the nodes');
+    and the moved vertices' indices. fixed (V,) bool: vertices that stay (the boundary's, the nodes');
     points: the singular points the search found, near which (POINT_CELLS) nothing is tried: the
     joins have seen to them, and Newton from beside a node goes to the node."""
     length = row_norm(grad)  # 0 at the cap's lattice points (not computed)
     computed = length > 0
+    none = np.zeros(0, int)
     if not computed.any():
-        return q, grad, 0
+        return q, grad, none
     small = computed & ~fixed & (length < CANDIDATE * np.median(length[computed]))
     surface = triangles[~cap] if cap.any() else triangles
     touching = small[surface[:, 0]] | small[surface[:, 1]] | small[surface[:, 2]]
@@ -63,11 +64,11 @@ def snap(mono, q, grad, triangles, cap, fixed, points, cell, clip):
     if len(rows) and len(points):
         rows = rows[~_any_within(q[rows], points, POINT_CELLS * cell)]
     if not len(rows):
-        return q, grad, 0
+        return q, grad, none
     target, ok = _onto_crossings(mono, q[rows], cell, clip)
     rows, target = rows[ok], target[ok]
     if not len(rows):
-        return q, grad, 0
+        return q, grad, none
     # on a singular curve already: a lattice point on it (f = 0 there to the bit), or a node
     resting = length < RESTING * np.median(length[computed])
     resting[fixed & ~computed] = True
@@ -76,7 +77,7 @@ def snap(mono, q, grad, triangles, cap, fixed, points, cell, clip):
     grad = grad.copy()
     q[rows[moved]] = target[moved]
     grad[rows[moved]] = value_and_gradient(mono, target[moved])[1]
-    return q, grad, int(moved.sum())
+    return q, grad, rows[moved]
 
 
 def _folding(grad, length, triangles, count):

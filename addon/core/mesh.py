@@ -10,8 +10,9 @@ Steps (``bake_steps`` yields its progress, so a host can show it and cancel betw
    where a fold is left, its diagonal with a neighbour swapped if that unfolds both (flips.py);
 3. each isolated singular point made a vertex where its sheets meet (nodes.py); round the points
    left, where the lattice is too coarse for their cones, the mesh made again finer and zipped in
-   (patches.py); and where two sheets cross along a curve the vertices beside it moved onto it
-   (curves.py);
+   (patches.py); where two sheets cross along a curve the vertices beside it moved onto it
+   (curves.py); and a triangle's two corners at one point (to 1e-12 R) made one vertex where
+   the mesh stays a manifold (weld.py);
 4. normals from the exact gradient (surface) and the boundary's normal (cap), per corner; where
    grad f gives none (nodes, singular curves) from the faces of the corner's own sheet (normals.py).
 """
@@ -32,6 +33,7 @@ from .polynomial import value_and_gradient
 from .project import UNFOLD_ROUNDS, folded, hold, onto_edges, project_free
 from .threads import split_rows
 from .volume_map import on_border, to_volume
+from .weld import survivors
 
 MIN_RESOLUTION, MAX_RESOLUTION = 4, 1024
 PROJECT_CHUNK = 200_000
@@ -135,6 +137,8 @@ def surface_steps(mono, n, clip, solid=False, hull=True, clock=None, patched=Tru
     fixed[nodes] = True
     fixed |= on_border(q, clip)
     q, grad, on_double_curves = snap(mono, q, grad, triangles, cap, fixed, isolated, cell, clip)
+    label = survivors(q, triangles, nodes)
+    triangles, nodes, on_double_curves = label[triangles], label[nodes], np.unique(label[on_double_curves])
     clock("double curves")
     triangles, cap = _drop_degenerate(triangles, cap)
     q, triangles, nodes, grad = _compact(q, triangles, nodes, grad)
@@ -142,7 +146,7 @@ def surface_steps(mono, n, clip, solid=False, hull=True, clock=None, patched=Tru
         resolution=n, solid=bool(solid), hull=bool(hull), vertices=int(len(q)), faces=int(len(triangles)),
         singular_points_found=int(found), singular_points_joined=int(len(nodes)),
         singular_points_left=int(len(left) + curves), singular_points_on_curves=curves, flips=int(flips),
-        double_curve_vertices=on_double_curves, patches=patches,
+        double_curve_vertices=len(on_double_curves), patches=patches,
     )  # fmt: skip
     return q, grad, triangles, cap, nodes, stats
 
@@ -276,7 +280,8 @@ def bake(surface, resolution, solid=False, hull=True):
 
 
 def _drop_degenerate(triangles, cap):
-    """Triangles with a repeated vertex (a crossing exactly at a lattice point) carry no area."""
+    """Triangles with a repeated vertex (a crossing exactly at a lattice point, or a short edge
+    welded) carry no area."""
     ok = (
         (triangles[:, 0] != triangles[:, 1])
         & (triangles[:, 1] != triangles[:, 2])

@@ -733,11 +733,16 @@ def test_the_hull_test_skips_cells_but_no_crossing():
 def test_a_surface_that_misses_the_volume_is_refused_in_either_mode(clip, solid):
     """f < 0 all over the volume (the sphere of radius 10 about the unit volume): the solid
     {f <= 0} is then the volume itself, its cap with no surface, and the bake is refused as the
-    open surface's is, not made into a plain ball or cube (nor crash on no crossings)."""
+    open surface's is, not made into a plain ball or cube (nor crash on no crossings). So is a
+    plane touching the box at a corner only, whose three crossings there are one vertex (an
+    empty mesh before the refusal; one triangle with no area before the weld)."""
     with pytest.raises(EquationError, match="does not meet the view volume"):
         bake(Surface("x^2+y^2+z^2-100", {}, 1.0, clip), 16, solid)
     with pytest.raises(EquationError, match="does not meet the view volume"):
         bake(Surface("100-x^2-y^2-z^2", {}, 1.0, clip), 16, solid)
+    # touching it at one point only, the box's corner: three crossings there, one vertex
+    with pytest.raises(EquationError, match="does not meet the view volume"):
+        bake(Surface("x+y+z-3", {}, 1.0, "box"), 16, solid)
 
 
 def test_bad_requests_are_refused_with_a_clear_error():

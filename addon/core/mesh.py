@@ -141,6 +141,8 @@ def surface_steps(mono, n, clip, solid=False, hull=True, clock=None, patched=Tru
     triangles, nodes, on_double_curves = label[triangles], label[nodes], np.unique(label[on_double_curves])
     clock("double curves")
     triangles, cap = _drop_degenerate(triangles, cap)
+    if cap.all():  # the surface only touched the volume, at a point its crossings all went to
+        raise NothingToMesh("no surface triangle has any area")
     q, triangles, nodes, grad = _compact(q, triangles, nodes, grad)
     stats.update(
         resolution=n, solid=bool(solid), hull=bool(hull), vertices=int(len(q)), faces=int(len(triangles)),

@@ -54,7 +54,7 @@ def _split_pole_octahedron(gap):
 
 def test_a_short_edge_is_collapsed_and_its_two_triangles_dropped():
     q, tris = _split_pole_octahedron(1e-14)
-    label = weld.survivors(q, tris, np.array([1]))  # the pole's second vertex a node: it stays
+    label = weld.survivors(q, tris, np.array([1]), np.zeros(len(q), bool))  # a node's vertex stays
     assert label.tolist() == [1, 1, 2, 3, 4, 5, 6]
     out = label[tris]
     kept = out[(out[:, 0] != out[:, 1]) & (out[:, 1] != out[:, 2]) & (out[:, 0] != out[:, 2])]
@@ -64,7 +64,8 @@ def test_a_short_edge_is_collapsed_and_its_two_triangles_dropped():
 
 def test_an_edge_longer_than_the_weld_stays():
     q, tris = _split_pole_octahedron(1e-9)
-    assert np.array_equal(weld.survivors(q, tris, np.zeros(0, int)), np.arange(len(q)))
+    label = weld.survivors(q, tris, np.zeros(0, int), np.zeros(len(q), bool))
+    assert np.array_equal(label, np.arange(len(q)))
 
 
 def _around(tris):
@@ -87,3 +88,20 @@ def test_an_edge_whose_collapse_would_pinch_the_mesh_is_not_collapsed():
     _, pole = _split_pole_octahedron(1e-14)
     pole = pole.tolist()
     assert weld._link_holds(pole, _around(pole), 0, 1)
+
+
+def test_a_cap_triangle_with_a_welded_corner_keeps_the_face_s_normal():
+    """2yz + 2y + xz = 5 in the box of radius 2 at N = 48, solid (found by a fuzz of random
+    polynomials): a surface vertex 1e-13 R inside the face z = 2 was welded into the cap's corner
+    beside it, and the cap triangle, whose corners no longer all held z at 1, got a normal of
+    length 0. Every corner normal is a unit vector, each cap triangle's the outward axis of the
+    face it lies on (closed form)."""
+    surface = Surface("2*y*z+2*y+x*z-5", {}, 2.0, "box")
+    mesh = bake(surface, 48, True)
+    assert np.allclose(np.linalg.norm(mesh.normals, axis=-1), 1.0, atol=1e-6)
+    corners = mesh.vertices[mesh.triangles[mesh.cap]] / surface.radius
+    axis = np.argmax(np.abs(corners.mean(axis=1)), axis=1)
+    expected = np.zeros((len(axis), 3))
+    expected[np.arange(len(axis)), axis] = np.sign(corners.mean(axis=1)[np.arange(len(axis)), axis])
+    assert np.allclose(np.abs(corners[np.arange(len(axis)), :, axis]), 1.0, atol=1e-12)
+    assert np.array_equal(mesh.normals[mesh.cap], np.broadcast_to(expected[:, None], (len(axis), 3, 3)))

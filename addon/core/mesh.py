@@ -137,7 +137,7 @@ def surface_steps(mono, n, clip, solid=False, hull=True, clock=None, patched=Tru
     fixed[nodes] = True
     fixed |= on_border(q, clip)
     q, grad, on_double_curves = snap(mono, q, grad, triangles, cap, fixed, isolated, cell, clip)
-    label = survivors(q, triangles, nodes)
+    label = survivors(q, triangles, nodes, on_border(q, clip))
     triangles, nodes, on_double_curves = label[triangles], label[nodes], np.unique(label[on_double_curves])
     clock("double curves")
     triangles, cap = _drop_degenerate(triangles, cap)

@@ -99,11 +99,13 @@ def _faces(q, triangles):
 
 def _cap_normals(corners, clip):
     """The outward normal at each corner (K, 3, 3) of the cap's triangles (K, 3 corners, 3)."""
-    if clip == "box":  # the face's outward axis: the coordinate all three corners hold at +-1
-        held = np.all(np.abs(corners) == 1.0, axis=1)
-        axis = np.argmax(held, axis=1)
+    if clip == "box":
+        # the face's outward axis: the coordinate the three corners hold at +-1, the largest in
+        # size on average (a corner may be a surface vertex welded there, 1e-12 off the face)
+        mean = corners.mean(axis=1)
+        axis = np.argmax(np.abs(mean), axis=1)
         outward = np.zeros((len(corners), 3))
-        outward[np.arange(len(axis)), axis] = np.sign(corners[np.arange(len(axis)), 0, axis])
+        outward[np.arange(len(axis)), axis] = np.sign(mean[np.arange(len(axis)), axis])
         return outward[:, None, :]
     return corners / np.linalg.norm(corners, axis=2, keepdims=True)
 

@@ -7,7 +7,8 @@ two corners within 1e-12 R of each other, the torus 888 at N = 128, Steiner's su
 its double lines. Such a triangle has no normal, and a 3D print's checks call it degenerate.
 
 An edge shorter than WELD (in R) is collapsed, its two ends made one vertex (a node's, if either
-is one), where that keeps the mesh a manifold (the link condition: the two ends share no
+is one, else one on the volume's boundary, whose cap triangles take their normal from it), where
+that keeps the mesh a manifold (the link condition: the two ends share no
 neighbour but the third corners of the edge's own triangles, and two ends on the surface's
 border only along a border edge); the triangles on the edge then have a repeated corner and
 are dropped (mesh._drop_degenerate).
@@ -18,9 +19,10 @@ import numpy as np
 WELD = 1e-12  # of R: an edge this short joins one point to itself (vertices lie on f = 0 to 1e-15)
 
 
-def survivors(q, triangles, nodes):
+def survivors(q, triangles, nodes, border):
     """(V,) each vertex's id once the short edges' ends are made one vertex (the module's
-    docstring): its own, or the one it went into (map triangles and nodes by it)."""
+    docstring): its own, or the one it went into (map triangles and nodes by it). border (V,)
+    bool: the vertices on the volume's boundary."""
     label = np.arange(len(q))
     edges = _short_edges(q, triangles)
     if not len(edges):
@@ -28,9 +30,9 @@ def survivors(q, triangles, nodes):
     touched = np.zeros(len(q), bool)
     touched[edges.ravel()] = True
     rows = np.flatnonzero(touched[triangles[:, 0]] | touched[triangles[:, 1]] | touched[triangles[:, 2]])
-    is_node = np.zeros(len(q), bool)
-    is_node[nodes] = True
-    into = _collapse(triangles[rows].tolist(), edges, is_node)
+    rank = border.astype(int)  # which end stays: a node's, then one on the boundary
+    rank[nodes] = 2
+    into = _collapse(triangles[rows].tolist(), edges, rank)
     for b, a in into.items():
         label[b] = _end(into, a)  # a survivor may itself have gone into another: its last
     return label
@@ -51,10 +53,11 @@ def _short_edges(q, triangles):
     return edges[np.argsort(np.linalg.norm(q[edges[:, 0]] - q[edges[:, 1]], axis=1), kind="stable")]
 
 
-def _collapse(tris, edges, is_node):
+def _collapse(tris, edges, rank):
     """{gone: survivor} collapsing the edges in turn on the triangles round them (tris: lists of
     three ids, every triangle with a corner on an edge), each where the link condition holds on
-    the mesh as the collapses before it left it."""
+    the mesh as the collapses before it left it; the end of higher rank stays (two nodes stay
+    two)."""
     around = {}  # vertex: indices into tris of its triangles
     for t, corners in enumerate(tris):
         for v in corners:
@@ -62,10 +65,10 @@ def _collapse(tris, edges, is_node):
     into = {}
     for a, b in edges.tolist():
         a, b = _end(into, a), _end(into, b)
-        if a == b or (is_node[a] and is_node[b]):
+        if a == b or rank[a] == rank[b] == 2:
             continue
-        if is_node[b]:
-            a, b = b, a  # the node stays where it is
+        if rank[b] > rank[a]:
+            a, b = b, a
         if not _link_holds(tris, around, a, b):
             continue
         for t in around.pop(b):

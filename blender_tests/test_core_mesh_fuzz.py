@@ -1,0 +1,90 @@
+"""Baking random polynomials: every mesh keeps the bake's promises, judged against f itself.
+
+Each case is drawn from its seed (numpy's generator, so the same every run): a sum of random
+monomials, a product of two quadrics (a double curve where they cross), a square less a product
+(nodes and worse), or a cubic times a plane nudged off it (close sheets); a random radius, clip,
+lattice size and mode. Among them the cases that found a bug: seeds 32, 55 and 142 (a solid with
+f < 0 all over the volume crashed on no crossings). A wider run of the same draw (sizes up to
+128) found the other, a cap corner welded 1e-13 R off the box's face with a normal of length 0
+(test_core_weld)."""
+
+import numpy as np
+import pytest
+from test_core_mesh import assert_closed
+
+from addon.core.mesh import NothingToMesh, bake, max_distance
+from addon.core.parser import EquationError
+from addon.core.polynomial import value_and_gradient
+from addon.core.surface import Surface
+
+FOUND_BUGS = [32, 55, 142]
+SEEDS = FOUND_BUGS + list(range(1000, 1040))
+
+
+def _polynomial(rng, degree, terms):
+    out = []
+    for _ in range(terms):
+        powers = rng.multinomial(rng.integers(0, degree + 1), [1 / 3] * 3)
+        factor = "*".join(f"{'xyz'[a]}^{powers[a]}" for a in range(3) if powers[a]) or "1"
+        out.append(f"({int(rng.integers(-5, 6)) or 1})*{factor}")
+    return "+".join(out)
+
+
+def _equation(rng):
+    kind = rng.integers(0, 4)
+    if kind == 0:
+        return _polynomial(rng, rng.integers(2, 9), rng.integers(3, 12))
+    if kind == 1:
+        return f"({_polynomial(rng, 2, 4)})*({_polynomial(rng, 2, 4)})"
+    if kind == 2:
+        return f"({_polynomial(rng, 2, 4)})^2-({_polynomial(rng, 2, 3)})*({_polynomial(rng, 2, 3)})"
+    return f"({_polynomial(rng, 3, 5)})*({_polynomial(rng, 1, 3)})+0.01*({_polynomial(rng, 2, 3)})"
+
+
+def _case(seed):
+    rng = np.random.default_rng(seed)
+    equation = _equation(rng)
+    clip = ["sphere", "box"][rng.integers(0, 2)]
+    radius = float(rng.choice([0.7, 1.3, 2.0, 3.5]))
+    n = int(rng.choice([16, 24, 33, 48, 64]))
+    return equation, radius, clip, n, bool(rng.integers(0, 2))
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+def test_a_random_polynomial_bakes_to_a_closed_mesh_on_its_surface(seed):
+    """Refused with the equation's clear error, or a mesh closed (solid) or closed up to the
+    boundary, inside the volume, every vertex within 1e-6 R of f = 0 (first order, where grad f
+    gives a tangent plane), every corner normal a unit vector, every joined point singular."""
+    equation, radius, clip, n, solid = _case(seed)
+    try:
+        surface = Surface(equation, {}, radius, clip)
+        mesh = bake(surface, n, solid)
+    except (NothingToMesh, EquationError):
+        return
+    assert_closed(surface, mesh, solid)
+    p = mesh.vertices
+    extent = np.max(np.abs(p), axis=1) if clip == "box" else np.linalg.norm(p, axis=1)
+    assert np.all(extent <= radius * (1 + 1e-12))
+    assert max_distance(surface, mesh) <= 1e-6 * radius
+    assert np.allclose(np.linalg.norm(mesh.normals, axis=-1), 1.0, atol=1e-5)
+    if len(mesh.nodes):
+        mono = surface.normalized_monomials()
+        at_nodes = np.linalg.norm(value_and_gradient(mono, p[mesh.nodes] / radius)[1], axis=1)
+        typical = np.median(np.linalg.norm(value_and_gradient(mono, p / radius)[1], axis=1))
+        assert np.all(at_nodes < 1e-6 * typical)
+
+
+def test_the_cases_are_varied():
+    """The draw reaches every kind, clip, mode and most sizes, and most cases bake (not refused):
+    a fuzz of refusals would test nothing."""
+    cases = [_case(seed) for seed in SEEDS]
+    assert {c[2] for c in cases} == {"sphere", "box"} and {c[4] for c in cases} == {False, True}
+    assert len({c[3] for c in cases}) >= 4
+    baked = 0
+    for equation, radius, clip, _n, solid in cases:
+        try:
+            bake(Surface(equation, {}, radius, clip), 16, solid)
+            baked += 1
+        except (NothingToMesh, EquationError):
+            pass
+    assert baked >= 0.7 * len(cases)

@@ -135,9 +135,10 @@ def surface_steps(mono, n, clip, solid=False, hull=True, clock=None, patched=Tru
     yield 0.95
     fixed = np.zeros(len(q), bool)
     fixed[nodes] = True
-    fixed |= on_border(q, clip)
+    border = on_border(q, clip)  # snap moves none of these
+    fixed |= border
     q, grad, on_double_curves = snap(mono, q, grad, triangles, cap, fixed, isolated, cell, clip)
-    label = survivors(q, triangles, nodes, on_border(q, clip))
+    label = survivors(q, triangles, nodes, border)
     triangles, nodes, on_double_curves = label[triangles], label[nodes], np.unique(label[on_double_curves])
     clock("double curves")
     triangles, cap = _drop_degenerate(triangles, cap)

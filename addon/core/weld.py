@@ -8,10 +8,11 @@ its double lines. Such a triangle has no normal, and a 3D print's checks call it
 
 An edge shorter than WELD (in R) is collapsed, its two ends made one vertex (a node's, if either
 is one, else one on the volume's boundary, whose cap triangles take their normal from it), where
-that keeps the mesh a manifold (the link condition: the two ends share no
-neighbour but the third corners of the edge's own triangles, and two ends on the surface's
-border only along a border edge); the triangles on the edge then have a repeated corner and
-are dropped (mesh._drop_degenerate).
+that keeps the mesh a manifold (the link condition: the two ends share no neighbour but the
+third corners of the edge's own triangles, and two ends on the surface's border only along a
+border edge); the triangles on the edge then have a repeated corner and are dropped
+(mesh._drop_degenerate). Left as they are: the cross cap's vertices on its lone line, four at
+one point round a tube the lattice flattened there, which no collapse keeps a manifold.
 """
 
 import numpy as np

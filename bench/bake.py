@@ -239,8 +239,9 @@ def _steps_table(rows):
         "The median run's steps (core/mesh.py's clock, seconds): marching is f at the lattice points",
         "and the triangles (polygonize.py), projection the crossings moved onto f = 0 and unfolded,",
         "then the singular-point search, the joins, the patches (patches.py: regions meshed again",
-        "finer where the joins left points), the double curves' vertices (curves.py), the corner",
-        "normals, and the write into Blender.",
+        "finer where the joins left points), the double curves' vertices (curves.py) with the weld",
+        "of a triangle's corners at one point (weld.py), the corner normals, and the write into",
+        "Blender.",
         "",
         "| surface | N | marching | projection | singular points | joins | patches | double curves |"
         " normals | into Blender | GN s |",

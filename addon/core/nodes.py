@@ -33,8 +33,9 @@ from .singular import (
     vanishes,
 )
 from .symmetric3 import eigh
+from .symmetry import symmetries
 from .threads import split_rows
-from .volume_map import extent, on_border
+from .volume_map import extent, inside, on_border
 
 STEP_CELLS, DAMPED_SEED_CELLS, EXPLAINED_SHARE, DAMPED_ITERATIONS = 0.5, 0.5, 0.5, 30  # _damped_starts
 DAMPED_REACH_CELLS = 3.0
@@ -77,7 +78,8 @@ APART_CELLS = 0.25  # _singular_beside: a point Newton reached this far from the
 def find_singular(mono, q, grad, clip, cell):
     """Singular points (M, 3) in q: Newton on grad f = 0 (singular.refine) from the vertex of
     least |grad f| in each box of side SEED_CELL (or two cells, if larger), then from beside
-    those seeds along a cone's axis (_axis_starts). A node is where |grad f| falls to 0, so its
+    those seeds along a cone's axis (_axis_starts), and last from the found points' images under
+    f's symmetries (_images). A node is where |grad f| falls to 0, so its
     box's least is beside it; a global threshold would not do, as |grad f| spans orders of
     magnitude across the volume at high degree."""
     side = _seed_side(cell)
@@ -110,10 +112,32 @@ def find_singular(mono, q, grad, clip, cell):
         if len(found) and len(more):  # a degenerate point (a cusp) converges linearly: the same, less near
             more = more[~_any_within(more, found, SAME_POINT_CELLS * cell)]
         points = np.concatenate([found, more])
+    points = np.concatenate([points, _images(mono, points, clip, cell, basin)])
     # Newton's arrivals at a degenerate point stop a step short (linear convergence), and from
     # either side of it: kiss's A3 point x^2 + y^2 = z^4 was found twice, 1.7e-6 R apart across
     # a basin's grid line, and each then lay on the other's null line (kinds: a curve)
     return distinct(points, BASIN_CELLS * cell)
+
+
+def _images(mono, points, clip, cell, basin):
+    """Singular points the found ones' images under f's symmetries (symmetry.py) give, that the
+    search missed: each image in the volume and not at a found point is refined by Newton
+    (rounding puts it off by ~1e-16) and kept where it is a critical point on f = 0. Endrass's
+    octic at N = 64 and 96 had 4 of its 144 left (flat cones 0.18 R out, whose seeds lie three
+    cells off), Chmutov's 16 at N = 48 203 of 1344, the Labs septic at N = 64 9 of 71."""
+    none = np.zeros((0, 3))
+    maps = symmetries(mono) if len(points) else none
+    if not len(maps):
+        return none
+    images = np.einsum("gij,pj->gpi", maps, points).reshape(-1, 3)
+    images = images[inside(images, clip)]
+    images = images[~_any_within(images, points, SAME_POINT_CELLS * cell)]
+    if not len(images):
+        return none
+    images = distinct(images, basin)
+    more = refine(mono, 1.0, clip, images, AXIS_ITERATIONS, NEAR_SINGULAR, reach=cell, basin=basin)
+    more = more[_on_the_surface(mono, more, cell)]
+    return more[~_any_within(more, points, SAME_POINT_CELLS * cell)] if len(more) else more
 
 
 def _least_in_each_box(q, values, side):

@@ -88,3 +88,16 @@ def test_the_cases_are_varied():
         except (NothingToMesh, EquationError):
             pass
     assert baked >= 0.7 * len(cases)
+
+
+def test_a_near_singular_hessian_prints_no_warning():
+    """Newton's step from a near-singular Hessian overflowed its norm, and inf / inf made the last
+    steps' ratio: numpy's RuntimeWarnings, printed to Blender's console on every bake of such a
+    surface (one of the fuzz's polynomials, degree 8, at N = 48). The step is held to nothing as
+    before, the mesh the same; nothing is printed."""
+    import warnings
+
+    equation = "-x*y^3*z^4-5*x^2*y^2*z^3+4*y^3*z^3-4*x*y^2*z^4+2*x*y*z^3+z-3*x^3*y^3*z^2"
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)
+        bake(Surface(equation, {}, 1.3, "sphere"), 48)

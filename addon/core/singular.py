@@ -260,7 +260,8 @@ def _newton(c, radius, clip, starts, iterations, tolerance, reach, basin, first=
             step = pseudo_solve(h, g)
         step = np.where(np.isfinite(step), step, 0.0)
         limit = 0.25 * radius if step_limit is None else step_limit
-        size = np.linalg.norm(step, axis=1)
+        with np.errstate(over="ignore"):  # a near-singular Hessian's step: inf, then held to 0
+            size = np.linalg.norm(step, axis=1)
         scale = np.minimum(1.0, limit / np.maximum(size, 1e-300))
         last[active] = step * scale[:, None]
         pts[active] -= last[active]
@@ -276,7 +277,9 @@ def _newton(c, radius, clip, starts, iterations, tolerance, reach, basin, first=
         if not len(active):
             break
     else:
-        _jump(pts, active, last, previous / before)
+        with np.errstate(invalid="ignore", divide="ignore"):  # inf / inf: no steady ratio
+            ratio = previous / before
+        _jump(pts, active, last, ratio)
     pts = pts[np.all(np.isfinite(pts), axis=1)]
     pts = pts[first_per_cell(pts, SAME_BASIN * radius)]
     return pts[vanishes(c, pts, tolerance, radius) & inside(pts, clip, radius)]

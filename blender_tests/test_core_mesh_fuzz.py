@@ -10,11 +10,10 @@ f < 0 all over the volume crashed on no crossings). A wider run of the same draw
 
 import numpy as np
 import pytest
-from test_core_mesh import assert_closed
+from test_core_mesh import assert_closed, assert_singular
 
 from addon.core.mesh import NothingToMesh, bake, max_distance
 from addon.core.parser import EquationError
-from addon.core.polynomial import value_and_gradient
 from addon.core.surface import Surface
 
 FOUND_BUGS = [32, 55, 142]
@@ -68,10 +67,7 @@ def test_a_random_polynomial_bakes_to_a_closed_mesh_on_its_surface(seed):
     assert max_distance(surface, mesh) <= 1e-6 * radius
     assert np.allclose(np.linalg.norm(mesh.normals, axis=-1), 1.0, atol=1e-5)
     if len(mesh.nodes):
-        mono = surface.normalized_monomials()
-        at_nodes = np.linalg.norm(value_and_gradient(mono, p[mesh.nodes] / radius)[1], axis=1)
-        typical = np.median(np.linalg.norm(value_and_gradient(mono, p / radius)[1], axis=1))
-        assert np.all(at_nodes < 1e-6 * typical)
+        assert_singular(surface, mesh)
 
 
 def test_the_cases_are_varied():

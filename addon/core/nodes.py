@@ -107,11 +107,7 @@ def find_singular(mono, q, grad, clip, cell):
     starts = _axis_starts(seeds, g, h, found, side, cell)
     points = found
     if len(starts):
-        more = refine(mono, 1.0, clip, starts, AXIS_ITERATIONS, NEAR_SINGULAR, reach=side, basin=basin)
-        more = more[_on_the_surface(mono, more, cell)]
-        if len(found) and len(more):  # a degenerate point (a cusp) converges linearly: the same, less near
-            more = more[~_any_within(more, found, SAME_POINT_CELLS * cell)]
-        points = np.concatenate([found, more])
+        points = np.concatenate([found, _new_points(mono, clip, starts, found, cell, side, basin)])
     points = np.concatenate([points, _images(mono, points, clip, cell, basin)])
     # Newton's arrivals at a degenerate point stop a step short (linear convergence), and from
     # either side of it: kiss's A3 point x^2 + y^2 = z^4 was found twice, 1.7e-6 R apart across
@@ -134,10 +130,18 @@ def _images(mono, points, clip, cell, basin):
     images = images[~_any_within(images, points, SAME_POINT_CELLS * cell)]
     if not len(images):
         return none
-    images = distinct(images, basin)
-    more = refine(mono, 1.0, clip, images, AXIS_ITERATIONS, NEAR_SINGULAR, reach=cell, basin=basin)
+    return _new_points(mono, clip, distinct(images, basin), points, cell, cell, basin)
+
+
+def _new_points(mono, clip, starts, known, cell, reach, basin):
+    """The critical points on f = 0 that Newton (AXIS_ITERATIONS steps, given up beyond reach)
+    reaches from starts beside the points sought, those at a known point left out: a degenerate
+    point (a cusp) converges linearly, so the same point is reached less near (SAME_POINT_CELLS)."""
+    more = refine(mono, 1.0, clip, starts, AXIS_ITERATIONS, NEAR_SINGULAR, reach=reach, basin=basin)
     more = more[_on_the_surface(mono, more, cell)]
-    return more[~_any_within(more, points, SAME_POINT_CELLS * cell)] if len(more) else more
+    if len(known) and len(more):
+        more = more[~_any_within(more, known, SAME_POINT_CELLS * cell)]
+    return more
 
 
 def _least_in_each_box(q, values, side):

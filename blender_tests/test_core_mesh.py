@@ -424,11 +424,11 @@ def test_the_points_of_a_double_line_are_not_joined_as_nodes():
 
 
 def test_a_point_found_alone_on_a_double_line_is_on_a_curve_and_an_isolated_point_like_it_is_not():
-    """nodes.kinds with no other point found beside it: a point of Steiner's x axis (|x| < r^2 / 2,
+    """node_kinds.kinds with no other point found beside it: a point of Steiner's x axis (|x| < r^2 / 2,
     where two sheets cross) lies on a curve of singular points; the origin of x^2 - y^2 + z^3,
     whose Hessian is the same (one null direction, two eigenvalues of opposite signs) but where
     f = z^3 along it, is an isolated cusp (closed forms)."""
-    from addon.core.nodes import kinds
+    from addon.core.node_kinds import kinds
 
     steiner = preset_surface("steiner_roman")
     x = 0.3 * steiner.params["r"] ** 2 / steiner.radius  # in R
@@ -914,12 +914,12 @@ def test_beside_close_sheets_few_triangles_fold_over_and_the_solid_stays_closed(
 
 @pytest.mark.parametrize("same", [False, True])
 def test_the_nearest_point_through_boxes_is_the_nearest_of_all_pairs_within_reach(same):
-    """nodes._nearest_within (boxes of the reach's side) against every pair measured: the same
+    """boxes.nearest_within (boxes of the reach's side) against every pair measured: the same
     distance where the nearest is within reach, inf where it is not; with same, a point's
     distance to itself left out. Binary fractions make the distances exact: points on a lattice
     an eighth of the reach apart put many on a box's side, and the shifted copies' nearest lies
     exactly at the reach."""
-    from addon.core.nodes import _nearest_within
+    from addon.core.boxes import nearest_within
 
     rng = np.random.default_rng(3)
     r = 1 / 16
@@ -931,34 +931,34 @@ def test_the_nearest_point_through_boxes_is_the_nearest_of_all_pairs_within_reac
         d[np.arange(len(q)), np.arange(len(q))] = np.inf
     truth = d.min(axis=1)
     truth[truth > r] = np.inf
-    got = _nearest_within(q, points, r, same=same)
+    got = nearest_within(q, points, r, same=same)
     assert np.array_equal(got, truth)
     assert np.isinf(got).any() and np.isfinite(got).any() and (same or np.any(got == r))
 
 
 def test_the_search_s_seed_in_each_box_is_its_vertex_of_least_gradient():
-    """nodes._least_in_each_box against a walk over the points: per box of the side (binary
+    """boxes.least_in_each_box against a walk over the points: per box of the side (binary
     fractions, so many points lie on boxes' sides), the first point of least value, the boxes
     in their keys' order; values with ties in a box."""
-    from addon.core.nodes import _box_keys, _least_in_each_box
+    from addon.core.boxes import box_keys, least_in_each_box
 
     rng = np.random.default_rng(5)
     side = 1 / 8
     q = rng.integers(-64, 65, (3000, 3)) / 64
     values = rng.integers(0, 6, len(q)).astype(float)  # ties within boxes
     best = {}
-    for i, key in enumerate(_box_keys(q, side).tolist()):
+    for i, key in enumerate(box_keys(q, side).tolist()):
         if key not in best or values[i] < values[best[key]]:
             best[key] = i
     truth = [best[key] for key in sorted(best)]
-    assert _least_in_each_box(q, values, side).tolist() == truth
+    assert least_in_each_box(q, values, side).tolist() == truth
     assert len(truth) > 100 and len(set(values[truth])) > 1
 
 
 def test_the_vertices_near_the_points_are_those_in_the_boxes_around_theirs():
-    """nodes._near_any against the boxes compared point by point: a vertex is marked where a
+    """boxes.near_any against the boxes compared point by point: a vertex is marked where a
     point's box is its own or a neighbour (27 boxes), also far beyond the points' boxes."""
-    from addon.core.nodes import _near_any
+    from addon.core.boxes import near_any
 
     rng = np.random.default_rng(6)
     r = 1 / 16
@@ -966,7 +966,7 @@ def test_the_vertices_near_the_points_are_those_in_the_boxes_around_theirs():
     q = rng.uniform(-1.0, 1.0, (4000, 3))
     box = np.floor(q / r)[:, None, :] - np.floor(points / r)[None, :, :]
     truth = np.any(np.all(np.abs(box) <= 1, axis=-1), axis=1)
-    got = _near_any(q, points, r)
+    got = near_any(q, points, r)
     assert np.array_equal(got, truth) and 0 < truth.sum() < len(q) // 2
 
 
@@ -1013,8 +1013,8 @@ def test_the_bake_report_tells_points_on_curves_of_singular_points_from_nodes_fi
 ):
     """Points of a curve along which grad f vanishes are not isolated nodes, which a higher
     resolution could join: the report counts them apart ("lie on curves of singular points"), and
-    the points nodes.on_curves calls so are the curves' (closed forms), the others not."""
-    from addon.core.nodes import on_curves
+    the points node_kinds.on_curves calls so are the curves' (closed forms), the others not."""
+    from addon.core.node_kinds import on_curves
 
     surface = preset_surface(name)
     s = bake(surface, 96).stats

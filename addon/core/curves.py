@@ -28,8 +28,8 @@ half-sheets meeting on the curve, and the four meet there as the surface's do.
 
 import numpy as np
 
+from .boxes import any_within
 from .incidence import incidence
-from .nodes import _any_within
 from .normals import _faces
 from .polynomial import value_and_gradient
 from .project import row_norm
@@ -62,7 +62,7 @@ def snap(mono, q, grad, triangles, cap, fixed, points, cell, clip):
     touching = small[surface[:, 0]] | small[surface[:, 1]] | small[surface[:, 2]]
     rows = np.flatnonzero(small & _folding(grad, length, surface[touching], len(q)))
     if len(rows) and len(points):
-        rows = rows[~_any_within(q[rows], points, POINT_CELLS * cell)]
+        rows = rows[~any_within(q[rows], points, POINT_CELLS * cell)]
     if not len(rows):
         return q, grad, none
     target, ok = _onto_crossings(mono, q[rows], cell, clip)

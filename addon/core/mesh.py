@@ -24,7 +24,9 @@ import numpy as np
 
 from .curves import snap
 from .flips import unfold_by_flips
-from .nodes import find_singular, join, kinds
+from .node_kinds import kinds
+from .node_search import find_singular
+from .nodes import join
 from .normals import corner_normals, no_tangent_plane
 from .parser import EquationError
 from .patches import patch_steps
@@ -227,7 +229,7 @@ def _folded(q_rows, grad_rows, triangles):
 def nodes_made_vertices(stats):
     """The bake's count of singular points made vertices, and of vertices put on double curves,
     as the command line and Blender's report both say it: of the points left, how many lie on
-    curves of singular points (nodes.kinds: not isolated, so no single vertex is theirs)
+    curves of singular points (node_kinds.kinds: not isolated, so no single vertex is theirs)
     and how many are isolated points whose cones are finer than the lattice, which a higher
     resolution may join."""
     joined, found = stats["singular_points_joined"], stats["singular_points_found"]

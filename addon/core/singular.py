@@ -46,7 +46,7 @@ def value_gradient_hessian(c, points):
 
 def _few_points(c, points):
     """value_gradient_hessian by dense contractions (polynomial.dense_derivatives): most of
-    Newton's steps on grad f = 0 (nodes.find_singular) move a few hundred points or fewer, and
+    Newton's steps on grad f = 0 (node_search.find_singular) move a few hundred points or fewer, and
     the search's time was the sums' numpy calls, several per term (Endrass's octic at N = 64:
     0.060 s, so 0.047)."""
     return _assembled(dense_derivatives(c, points, 2), len(points))

@@ -4,7 +4,7 @@ The record surfaces are symmetric (Endrass's octic under the dihedral group of t
 z -> -z, 32 maps; the Labs septic under the heptagon's, 14; Chmutov's under the cube's, 48), and
 the image of a singular point under a symmetry is a singular point: where the lattice hides one
 of an orbit from the search (Endrass's four flat cones at 0.18 R at N = 64 and 96, whose seeds
-lie three cells off), its found partners give its place (nodes.find_singular).
+lie three cells off), its found partners give its place (node_search.find_singular).
 
 The maps tried: rotations about each axis by 2 pi / k (k = 2 .. 12), alone and followed by the
 reflection across the plane they turn, the reflections in the coordinate planes, and the swaps

@@ -7,7 +7,9 @@ import numpy as np
 import pytest
 
 from addon.core import marching_cubes
-from addon.core.polygonize import Lattice, _Builder, boundary_squares, march_blocks, march_cap, merge
+from addon.core.cap import _Builder, boundary_squares, march_cap
+from addon.core.polygonize import Lattice, march_blocks
+from addon.core.raw_mesh import merge
 
 
 def _bilinear_negatives_joined(f0, f1, f2, f3, samples=401):

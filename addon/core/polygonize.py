@@ -4,7 +4,7 @@ The lattice has N cells a side. f = 0 crosses a lattice edge whose ends differ i
 crossing is keyed by its lattice edge and shared by the four cells around it, and each cell's
 triangles join its crossings as marching_cubes.cell_rows says, every face cut by a rule of that
 face alone, so neighbouring cells agree and the piecewise-linear zero set is a closed manifold
-inside the cube. With ``solid`` the cube's faces where f < 0 are added (the cap), cut by the same
+inside the cube. With ``solid`` the cube's faces where f < 0 are added (the cap, cap.py), cut by the same
 rule, so the crossings on them are the surface's own and the solid {f <= 0} is closed
 (watertight).
 
@@ -19,6 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .cap import cap_part
 from .hull import may_vanish
 from .lattice_values import LatticeValues
 from .marching_cubes import (
@@ -26,11 +27,10 @@ from .marching_cubes import (
     CENTRE,
     CORNERS,
     EDGE_AXES,
-    ambiguous,
     cell_index,
     cell_triangles,
-    negatives_joined,
 )
+from .raw_mesh import RawMesh, merge
 from .threads import pool, split_rows
 from .volume_map import image_bounds
 
@@ -138,120 +138,6 @@ def leaf_groups(blocks):
     sizes = blocks[:, 1] - blocks[:, 0]
     for size in np.unique(sizes, axis=0):
         yield size, blocks[np.all(sizes == size, axis=1), 0]
-
-
-def boundary_squares(lattice_values):
-    """The cube's boundary squares: corner ids (S, 4) in cyclic order, f at the corners (S, 4),
-    each square's outward axis and side (+-1). f comes from the blocks' own evaluator, so the
-    cap and the surface agree on every sign."""
-    lattice = lattice_values.lattice
-    n = lattice.n
-    j, k = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
-    j, k = j.ravel(), k.ravel()
-    squares, values, axes, sides = [], [], [], []
-    for a in range(3):
-        b, c = [x for x in range(3) if x != a]
-        for side, plane in ((-1, 0), (1, n)):
-            face = np.zeros((n + 1, n + 1, 3), int)
-            face[..., a] = plane
-            face[..., b], face[..., c] = np.meshgrid(np.arange(n + 1), np.arange(n + 1), indexing="ij")
-            f = lattice_values.points(face.reshape(-1, 3)).reshape(n + 1, n + 1)
-            corners = [(j + dj, k + dk) for dj, dk in ((0, 0), (1, 0), (1, 1), (0, 1))]
-            squares.append(np.stack([lattice.ids(face[cj, ck]) for cj, ck in corners], axis=1))
-            values.append(np.stack([f[cj, ck] for cj, ck in corners], axis=1))
-            axes.append(np.full(len(j), a))
-            sides.append(np.full(len(j), side))
-    return np.concatenate(squares), np.concatenate(values), np.concatenate(axes), np.concatenate(sides)
-
-
-@dataclass
-class RawMesh:
-    """Marching-cubes output before projection: cube coordinates u of each vertex, whether
-    it is a lattice point (of the cap: it stays) rather than an edge's crossing (it is moved onto
-    f = 0), triangles, and which triangles are the cap; keys: each vertex's lattice edge
-    a (N+1)^3 + b (a == b for a lattice point; Lattice.centre_keys for a cell's own vertex), what
-    merges the chunks' vertices (a chunk's part may repeat a key; merged, they are unique and
-    sorted)."""
-
-    u: np.ndarray
-    lattice_point: np.ndarray
-    triangles: np.ndarray
-    cap: np.ndarray
-    keys: np.ndarray
-
-
-def _unique_vertices(keys, u, lattice_point, slots, cap):
-    """One vertex per key (a crossing is met by every cell around its edge, and by the
-    chunks on both sides of a block's face), the triangles' slots renumbered to them."""
-    keys, first, inverse = np.unique(keys, return_index=True, return_inverse=True)
-    return RawMesh(np.take(u, first, axis=0), lattice_point[first], np.take(inverse, slots), cap, keys)
-
-
-class _Builder:
-    def __init__(self, lattice):
-        self.lattice = lattice
-        self.keys, self.u, self.fixed = [], [], []
-        self.tris, self.cap = [], []
-        self.count = 0
-
-    def crossings(self, a, b, fa, fb):
-        """Corner slots for the crossings of lattice edges (a, b) (arrays), f(a) and f(b) of opposite sign."""
-        t = fa / (fa - fb)
-        lat = self.lattice
-        ua, ub = lat.u(lat.ijk(a)), lat.u(lat.ijk(b))
-        u = ua + t[:, None] * (ub - ua)
-        lo, hi = np.minimum(a, b), np.maximum(a, b)
-        return self._add(lat.edge_keys(lo, hi), u, False)
-
-    def lattice_points(self, ids):
-        lat = self.lattice
-        return self._add(lat.edge_keys(ids, ids), lat.u(lat.ijk(ids)), True)
-
-    def _add(self, keys, u, fixed):
-        slots = np.arange(self.count, self.count + len(keys))
-        self.count += len(keys)
-        self.keys.append(keys)
-        self.u.append(u)
-        self.fixed.append(np.full(len(keys), fixed))
-        return slots
-
-    def triangles(self, slots, cap=False):
-        self.tris.append(slots)
-        self.cap.append(np.full(len(slots), cap))
-
-    def part(self):
-        """This chunk's mesh, each vertex once; None if it has no triangle."""
-        if not self.tris:
-            return None
-        return _unique_vertices(
-            np.concatenate(self.keys), np.concatenate(self.u), np.concatenate(self.fixed),
-            np.concatenate(self.tris), np.concatenate(self.cap),
-        )  # fmt: skip
-
-
-def merge(parts):
-    """One RawMesh of the chunks' parts: vertices shared across chunks (same lattice edge) merged
-    (_unique_vertices). Each field is let go from the parts once gathered (the parts are
-    emptied), so that the parts and their concatenation are not whole at once: Sarti's bake at
-    N = 1024 peaked here at 2.45 GB of arrays, and so at 1.80, below the later steps' 2.1."""
-    parts = [p for p in parts if p is not None]
-    if not parts:
-        return RawMesh(
-            np.zeros((0, 3)), np.zeros(0, bool), np.zeros((0, 3), int), np.zeros(0, bool), np.zeros(0, int)
-        )
-    offsets = np.cumsum([0] + [len(p.keys) for p in parts[:-1]])
-    for p, offset in zip(parts, offsets, strict=True):
-        p.triangles += offset  # slots into the gathered vertices
-    fields = [_gathered(parts, name) for name in ("keys", "u", "lattice_point", "triangles", "cap")]
-    return _unique_vertices(*fields)
-
-
-def _gathered(parts, name):
-    """The parts' field `name` concatenated, and let go from each part."""
-    out = np.concatenate([getattr(p, name) for p in parts])
-    for p in parts:
-        setattr(p, name, None)
-    return out
 
 
 def _crossed_cells(neg):
@@ -394,78 +280,6 @@ def _cell_vertices(lattice, base, cell, edges, slot, u, keys):
     return np.concatenate([u, centre]), np.concatenate([keys, lattice.centre_keys(base[cells])])
 
 
-def _orient_by_points(slots, p, reference):
-    normal = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
-    flip = np.einsum("ij,ij->i", normal, reference) < 0
-    slots = slots.copy()
-    slots[flip] = slots[flip][:, [0, 2, 1]]
-    return slots
-
-
-def _square_polygons():
-    """The cap {f < 0} on a boundary square with corners 0..3 in cyclic order: per sign case
-    (bit n: corner n has f < 0) and whether an ambiguous square's negative corners are joined
-    (marching_cubes.negatives_joined, as the cell behind the square decides), its polygons as
-    corners ("v", n) and side crossings ("e", n, n + 1 mod 4): walking the sides, or a corner
-    triangle for each negative corner cut off."""
-    table = {}
-    for case in range(1, 16):
-        neg = [case >> n & 1 for n in range(4)]
-        walk = []
-        for n in range(4):
-            if neg[n]:
-                walk.append(("v", n))
-            if neg[n] != neg[(n + 1) % 4]:
-                walk.append(("e", n, (n + 1) % 4))
-        cut = [[("e", (n - 1) % 4, n), ("v", n), ("e", n, (n + 1) % 4)] for n in range(4) if neg[n]]
-        table[case, True] = [walk]
-        table[case, False] = cut if ambiguous(*neg) else [walk]
-    return table
-
-
-SQUARE_POLYGONS = _square_polygons()
-
-
-def march_cap(builder, squares, f_all, axes, sides):
-    """The cap: the parts of the boundary squares where f < 0, cut as the cells behind them cut
-    their faces (so the cap's border is the surface's)."""
-    lat = builder.lattice
-    keep = (f_all < 0).any(axis=1)
-    squares, axes, sides, f_all = squares[keep], axes[keep], sides[keep], f_all[keep]
-    case = np.sum((f_all < 0) << np.arange(4), axis=1)
-    joined = negatives_joined(*f_all.T)  # meaningful on ambiguous squares only
-    for (c, join), polygons in SQUARE_POLYGONS.items():
-        sel = np.nonzero((case == c) & (joined == join))[0]
-        if not len(sel):
-            continue
-        ids, fv = squares[sel], f_all[sel]
-        normal = np.zeros((len(sel), 3))
-        normal[np.arange(len(sel)), axes[sel]] = sides[sel]
-        for polygon in polygons:
-            slots = []
-            for item in polygon:
-                if item[0] == "v":
-                    slots.append(builder.lattice_points(ids[:, item[1]]))
-                else:
-                    _, p, q = item
-                    slots.append(builder.crossings(ids[:, p], ids[:, q], fv[:, p], fv[:, q]))
-            for k in range(
-                1, len(polygon) - 1
-            ):  # a fan: the polygon is convex (corners on the square's sides)
-                fan = (0, k, k + 1)
-                tri = np.stack([slots[i] for i in fan], axis=1)
-                pos = np.stack([_slot_u(lat, ids, polygon[i]) for i in fan], axis=1)
-                builder.triangles(_orient_by_points(tri, pos, normal), True)
-
-
-def _slot_u(lat, ids, item):
-    """Where a cap polygon's corner is, for orientation: a lattice point, or its edge's midpoint."""
-    if item[0] == "v":
-        return lat.u(lat.ijk(ids[:, item[1]]))
-    _, p, q = item
-    return 0.5 * (lat.u(lat.ijk(ids[:, p])) + lat.u(lat.ijk(ids[:, q])))
-
-
 def _chunks(blocks):
     """(size, lower corners) of about CHUNK_CELLS cells each, over the leaf groups."""
     for size, lower in leaf_groups(blocks):
@@ -502,11 +316,8 @@ def polygonize_steps(mono, n, clip, solid=False, hull=True):
         for job in jobs:
             job.cancel()  # a host that stops the generator (Esc) stops the queued chunks
     if solid:
-        squares, f, axes, sides = boundary_squares(lattice_values)
+        parts.append(cap_part(lattice_values))
         evaluated += 6 * (lattice.n + 1) ** 2
-        builder = _Builder(lattice)
-        march_cap(builder, squares, f, axes, sides)
-        parts.append(builder.part())
     stats = {
         "blocks_tested": tested,
         "cells_visited": done,

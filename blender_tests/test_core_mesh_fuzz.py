@@ -6,12 +6,18 @@ monomials, a product of two quadrics (a double curve where they cross), a square
 lattice size and mode. Among them the cases that found a bug: seeds 32, 55 and 142 (a solid with
 f < 0 all over the volume crashed on no crossings). A wider run of the same draw (sizes up to
 128) found the other, a cap corner welded 1e-13 R off the box's face with a normal of length 0
-(test_core_weld)."""
+(test_core_weld).
+
+The presets at random parameters (a slider dragged), radii, clips and sizes are drawn the same
+way: that draw found crossings Newton left 1e-5 to 0.06 R off f = 0 (seeds 68, 134, 214, 315,
+342) and a cell's own vertex held 7e-5 R off (733), now put back on their lattice edges' roots or
+on a segment to a corner of their cell (mesh._left_off_onto_edges)."""
 
 import numpy as np
 import pytest
 from test_core_mesh import assert_closed, assert_singular
 
+from addon.core import presets
 from addon.core.mesh import NothingToMesh, bake, max_distance
 from addon.core.parser import EquationError
 from addon.core.surface import Surface
@@ -49,14 +55,46 @@ def _case(seed):
     return equation, radius, clip, n, bool(rng.integers(0, 2))
 
 
+PRESET_BUGS = [68, 134, 214, 315, 342, 733]
+PRESET_SEEDS = PRESET_BUGS + list(range(2000, 2030))
+
+
+def _preset_case(seed):
+    """A preset as a user leaves it after dragging: each parameter anywhere in its range (an end
+    one time in five), the radius scaled, the clip swapped one time in three, any size, either
+    mode."""
+    rng = np.random.default_rng(seed)
+    names = sorted(presets.all_presets())
+    preset = presets.get(names[rng.integers(len(names))])
+    values = preset.param_values()
+    for name, spec in preset.params.items():
+        u = rng.random()
+        end = spec.min if u < 0.1 else spec.max if u < 0.2 else None
+        values[name] = float(rng.uniform(spec.min, spec.max) if end is None else end)
+    radius = preset.radius * float(rng.choice([1.0, 1.0, 0.5, 0.8, 1.25, 1.6]))
+    clip = preset.clip if rng.random() < 0.7 else {"sphere": "box", "box": "sphere"}[preset.clip]
+    n = int(rng.choice([16, 20, 24, 32, 40, 48, 57, 64, 80, 96]))
+    return preset.equation, values, radius, clip, n, bool(rng.integers(0, 2))
+
+
 @pytest.mark.parametrize("seed", SEEDS)
 def test_a_random_polynomial_bakes_to_a_closed_mesh_on_its_surface(seed):
     """Refused with the equation's clear error, or a mesh closed (solid) or closed up to the
     boundary, inside the volume, every vertex within 1e-6 R of f = 0 (first order, where grad f
     gives a tangent plane), every corner normal a unit vector, every joined point singular."""
     equation, radius, clip, n, solid = _case(seed)
+    _assert_bake_keeps_its_promises(equation, {}, radius, clip, n, solid)
+
+
+@pytest.mark.parametrize("seed", PRESET_SEEDS)
+def test_a_preset_at_random_parameters_bakes_to_a_closed_mesh_on_its_surface(seed):
+    """The same promises for the presets at random parameters, radii, clips and sizes."""
+    _assert_bake_keeps_its_promises(*_preset_case(seed))
+
+
+def _assert_bake_keeps_its_promises(equation, params, radius, clip, n, solid):
     try:
-        surface = Surface(equation, {}, radius, clip)
+        surface = Surface(equation, params, radius, clip)
         mesh = bake(surface, n, solid)
     except (NothingToMesh, EquationError):
         return
@@ -84,6 +122,9 @@ def test_the_cases_are_varied():
         except (NothingToMesh, EquationError):
             pass
     assert baked >= 0.7 * len(cases)
+    drawn = [_preset_case(seed) for seed in PRESET_SEEDS]
+    assert len({c[0] for c in drawn}) >= 15 and {c[3] for c in drawn} == {"sphere", "box"}
+    assert {c[5] for c in drawn} == {False, True} and any(c[1] for c in drawn)
 
 
 def test_a_near_singular_hessian_prints_no_warning():

@@ -5,9 +5,11 @@ Steps (``bake_steps`` yields its progress, so a host can show it and cancel betw
    test skipping blocks where f has one sign (polygonize.py, marching_cubes.py); with ``solid``
    the cap on the volume's boundary where f < 0, sharing the surface's crossings (watertight);
 2. every crossing moved onto f = 0 by Newton along the gradient, those on the boundary held on
-   it (project.py), so every vertex is on f = 0 or on the boundary; where that folded triangles
-   over (close sheets), their crossings put at f's root on their own lattice edge instead, and
-   where a fold is left, its diagonal with a neighbour swapped if that unfolds both (flips.py);
+   it (project.py), so every vertex is on f = 0 or on the boundary (those Newton leaves off it,
+   where grad f nearly vanishes or the root is multiple, put at f's root on their own lattice
+   edge); where that folded triangles over (close sheets), their crossings put at f's root on
+   their own lattice edge instead, and where a fold is left, its diagonal with a neighbour
+   swapped if that unfolds both (flips.py);
 3. each isolated singular point made a vertex where its sheets meet (nodes.py); round the points
    left, where the lattice is too coarse for their cones, the mesh made again finer and zipped in
    (patches.py); where two sheets cross along a curve the vertices beside it moved onto it
@@ -24,6 +26,7 @@ import numpy as np
 
 from .curves import snap
 from .flips import unfold_by_flips
+from .marching_cubes import CORNERS
 from .node_kinds import kinds
 from .node_search import find_singular
 from .nodes import join
@@ -32,13 +35,16 @@ from .parser import EquationError
 from .patches import patch_steps
 from .polygonize import polygonize_steps, run
 from .polynomial import value_and_gradient
-from .project import UNFOLD_ROUNDS, folded, hold, onto_edges, project_free
+from .project import UNFOLD_ROUNDS, folded, hold, onto_edges, project_free, row_norm
+from .singular import term_size
 from .threads import split_rows
-from .volume_map import on_border, to_volume
+from .volume_map import BORDER, kappa, on_border, to_volume
 from .weld import survivors
 
 MIN_RESOLUTION, MAX_RESOLUTION = 4, 1024
 PROJECT_CHUNK = 200_000
+OFF_SURFACE = 1e-7  # in R: a crossing this far from f = 0 after Newton goes back to its edge's root
+ROUNDING = 1e-12  # of f's terms: f this small vanishes to float64's rounding
 
 
 class NothingToMesh(EquationError):
@@ -108,7 +114,8 @@ def surface_steps(mono, n, clip, solid=False, hull=True, clock=None, patched=Tru
     clock("polygonize")
     if raw.cap.all():  # no triangles, or the solid's cap alone: f < 0 all over the volume
         raise NothingToMesh("f has one sign at every lattice point")
-    q, grad, moving = yield from _scaled(_project_crossings(mono, raw, clip, cell), 0.6, 0.85)
+    q, grad, moving, unsure = yield from _scaled(_project_crossings(mono, raw, clip, cell), 0.6, 0.85)
+    stats["crossings_put_back_on_edges"] = _left_off_onto_edges(mono, raw, lattice, q, grad, unsure)
     still_folded, q_rows, grad_rows = _unfold(mono, raw, lattice, q, grad)
     triangles, flips = unfold_by_flips(q_rows, grad_rows, raw.triangles, raw.cap, still_folded)
     del q_rows, grad_rows
@@ -165,21 +172,73 @@ def _project_crossings(mono, raw, clip, cell):
     """Generator: every crossing onto f = 0, in chunks shared among the cores, then those held on
     the boundary (project.hold: a few thousand, in one batch, as each pass over them costs the
     same few hundred numpy calls however many they are); returns (q, grad f at q, the crossings'
-    indices). The cap's lattice points are on the boundary already and stay."""
+    indices, and those to check: the free ones project_free is unsure of, and every held one).
+    The cap's lattice points are on the boundary already and stay."""
     q = to_volume(raw.u, clip)
     moving = np.flatnonzero(~raw.lattice_point)
     u = np.abs(np.take(raw.u, moving, axis=0))
     on_boundary = (u[:, 0] == 1.0) | (u[:, 1] == 1.0) | (u[:, 2] == 1.0)
     free = moving[~on_boundary]
     grad = np.zeros_like(q)
+    unsure = np.zeros(len(q), bool)
     for s in range(0, len(free), PROJECT_CHUNK):
         part = free[s : s + PROJECT_CHUNK]
-        q[part], grad[part] = split_rows(lambda p: project_free(mono, p, cell), np.take(q, part, axis=0))
+        q[part], grad[part], unsure[part] = split_rows(
+            lambda p: project_free(mono, p, cell), np.take(q, part, axis=0)
+        )
         yield min(1.0, (s + PROJECT_CHUNK) / len(moving))
     held, q_held, grad_held = hold(mono, q[moving], on_boundary, clip, cell)
     q[moving[held]], grad[moving[held]] = q_held, grad_held
+    unsure[moving[held]] = True  # held Newton has no double step or bracket, and stalls on a box's edge
     yield 1.0
-    return q, grad, moving
+    return q, grad, moving, np.flatnonzero(unsure)
+
+
+def _left_off_onto_edges(mono, raw, lattice, q, grad, unsure):
+    """Of the crossings to check (unsure: the free ones Newton left moving or stalled, and those
+    held on the boundary), those more than OFF_SURFACE from f = 0 (first order, grad f from its
+    last evaluation) where f is more than ROUNDING of its terms (at a node grad f vanishes and
+    the first order says nothing) put at f's root on their own lattice edge, where f changes
+    sign (the marching put them there), in place on q and grad; returns how many. Newton
+    crawls where grad f nearly vanishes off the surface or the root is multiple, the bracket
+    along grad f (project._bracketed) may miss f = 0, and held Newton has neither double step
+    nor bracket: a fuzz of the presets at random parameters found a vertex of the Labs septic
+    (alpha = -0.168, box, N = 16) left 0.058 R off beside a critical point of f, one on the
+    box's edge (1, 0, 1) 0.019 R off where grad f along the edge vanishes, and held ones 1e-5 to
+    5e-5 R off where the seed quartic's double lines and the heart's triple curve meet the
+    boundary, and on Steiner's surface a cell's own vertex (marching_cubes.CENTRE, at the mean
+    of its loop's crossings) held 7e-5 R off where its double line meets the boundary. Such a
+    vertex has no edge: it goes to f's root on the segment from it to the nearest corner of its
+    cell where f has the other sign, on the cube's faces it is held on (_centre_ends)."""
+    f = value_and_gradient(mono, np.take(q, unsure, axis=0), False)[0]
+    off = np.abs(f) > OFF_SURFACE * row_norm(np.take(grad, unsure, axis=0))
+    off &= np.abs(f) > ROUNDING * term_size(mono, np.take(q, unsure, axis=0))
+    rows, f = unsure[off], f[off]
+    centre = lattice.is_centre(raw.keys[rows])
+    ua, ub = lattice.edge_ends(raw.keys[rows[~centre]])
+    ca, cb, found = _centre_ends(mono, lattice, raw.keys[rows[centre]], q[rows[centre]], f[centre])
+    rows = np.concatenate([rows[~centre], rows[centre][found]])
+    if len(rows):
+        ua, ub = np.concatenate([ua, ca[found]]), np.concatenate([ub, cb[found]])
+        q[rows], grad[rows] = onto_edges(mono, ua, ub, lattice.clip)
+    return int(len(rows))
+
+
+def _centre_ends(mono, lattice, keys, q, f):
+    """For cells' own vertices (keys: Lattice.centre_keys, at q with f there): the segment in
+    cube coordinates from each to the nearest corner of its cell where f has the other sign, of
+    the corners on every face of the cube the vertex lies on (so a held vertex stays on the
+    boundary), and whether there is one. u = q / kappa(q) inverts the ball's map (kappa is the
+    same at u and q, being homogeneous of degree 0)."""
+    u = q if lattice.clip == "box" else q / np.maximum(kappa(q[:, 0], q[:, 1], q[:, 2]), 1e-300)[:, None]
+    corners = lattice.u(lattice.ijk(keys - lattice.points**2)[:, None, :] + CORNERS[None])  # (K, 8, 3)
+    at = value_and_gradient(mono, to_volume(corners.reshape(-1, 3), lattice.clip), False)[0]
+    ok = np.sign(at.reshape(-1, 8)) == -np.sign(f)[:, None]
+    on_face = np.abs(u) >= 1.0 - BORDER
+    ok &= np.all(~on_face[:, None, :] | (corners == np.sign(u)[:, None, :]), axis=2)
+    gap = np.where(ok, np.linalg.norm(corners - u[:, None, :], axis=2), np.inf)
+    nearest = np.argmin(gap, axis=1) if len(keys) else np.zeros(0, int)
+    return u, corners[np.arange(len(keys)), nearest], np.isfinite(gap.min(axis=1, initial=np.inf))
 
 
 def _unfold(mono, raw, lattice, q, grad):

@@ -75,9 +75,12 @@ def project_free(mono, q, limit):
     shrinking by 1 - 1/m: m = 3 gives 2/3) and are put at f's sign change along grad f
     (_bracketed). Only the vertices still moving are evaluated (kept packed, written back as
     they stop). Returns the points and grad f from the last evaluation of it, at most two steps
-    away (the second below CHORD_STEP^2 K), at the bracketed ones themselves."""
+    away (the second below CHORD_STEP^2 K), at the bracketed ones themselves, and which are
+    unsure: still moving after ITERATIONS (bracketed or not: a line along grad f may miss
+    f = 0), or stopped by a step of 0 where f is not (grad f vanishes there)."""
     q = q.copy()
     grad = np.zeros_like(q)
+    unsure = np.zeros(len(q), bool)
     active = np.arange(len(q))
     pts = q.copy()
     previous = np.full(len(q), np.inf)
@@ -105,6 +108,7 @@ def project_free(mono, q, limit):
         pts -= _limited(np.where(again, 2.0, 1.0)[:, None] * step, limit)
         moving = (size > CONVERGED) & ~(predicted < CONVERGED)
         stopped = np.flatnonzero(~moving)  # written back as they stop
+        unsure[active[~moving & (size == 0.0) & (f != 0.0)]] = True  # stalled: grad f is 0 there
         q[active[stopped]], grad[active[stopped]] = np.take(pts, stopped, axis=0), np.take(g, stopped, axis=0)
         chord = (~chord & (size < CHORD_STEP) & ~again)[moving]
         halved = (half & ~again)[moving]
@@ -114,8 +118,9 @@ def project_free(mono, q, limit):
             break
     if len(active):  # still moving after ITERATIONS: Newton crawling to a root of odd multiplicity
         pts, g = _bracketed(mono, pts, limit)
+        unsure[active] = True
     q[active], grad[active] = pts, g
-    return q, grad
+    return q, grad, unsure
 
 
 def _bracketed(mono, pts, limit):

@@ -84,3 +84,24 @@ def test_a_bake_yields_after_each_patch_so_that_a_host_may_cancel_there():
     seen = list(bake_steps(presets.get("sarti_dodecic").surface(), 64))
     assert all(b >= a for a, b in zip(seen, seen[1:], strict=False))
     assert sum(0.93 < p <= 0.95 for p in seen) == 2  # one region, and the step's own end
+
+
+def test_a_patch_about_a_node_left_finds_that_node_at_its_centre():
+    """A region of one point left is centred on it, where f is float64's rounding (3e-14 at one
+    of Endrass's nodes) and, in f's Taylor form there, the only term: the patch's own search,
+    which compares f with its terms' size, took no point there, even on lattices four and eight
+    times finer. With that rounding dropped (patches._taylor_form) the patch's bake finds the
+    node at its centre, the origin of its own frame, and makes it a vertex."""
+    from addon.core import presets
+    from addon.core.mesh import surface_steps
+    from addon.core.patches import _taylor_form
+    from addon.core.polygonize import run
+    from addon.core.polynomial import value_and_gradient
+    from addon.core.singular import refine
+
+    mono = presets.get("endrass_octic").surface().normalized_monomials()
+    start = np.array([[-0.2538, -0.1051, -0.1269]])
+    node = refine(mono, 1.0, "sphere", start, 30, 1e-6, reach=0.05, basin=1e-4)[0]
+    assert value_and_gradient(mono, node[None], False)[0][0] != 0.0  # the rounding at issue
+    q, _, _, _, nodes, _ = run(surface_steps(_taylor_form(mono, node, 4 / 64), 16, "sphere", patched=False))
+    assert len(nodes) == 1 and np.linalg.norm(q[nodes[0]]) < 1e-9

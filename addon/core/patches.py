@@ -25,6 +25,7 @@ from .parser import EquationError
 from .polynomial import translated, value_and_gradient
 from .project import distance
 from .rims import group_loops
+from .singular import term_size
 from .volume_map import extent
 
 PATCH_CELLS = 2.5  # R about each point left, in lattice cells
@@ -38,6 +39,7 @@ BAND_SHARE = 0.45
 SAME_POINT = 1e-7  # of R: a joined point the patch joins again
 MAX_POINTS = 2000  # more points left than this are left as they are
 MAX_LOOPS = 64  # a cut whose rim has more loops is left (_matched measures every pair)
+ROUNDING = 1e-12  # of f's terms: f this small at a region's centre vanishes there (_taylor_form)
 
 
 def patch_steps(mono, mesh, points, cell, clip, bake):
@@ -96,7 +98,7 @@ def _patched(mono, mesh, centre, radius, members, cell, bake):
         return None
     n = int(np.ceil(2 * rho * FINER / cell))
     try:
-        x, x_grad, x_tris, _, x_nodes = bake(translated(mono, centre, rho), n)
+        x, x_grad, x_tris, _, x_nodes = bake(_taylor_form(mono, centre, rho), n)
     except EquationError:  # nothing to mesh in the ball
         return None
     v = centre + rho * x
@@ -130,6 +132,20 @@ def _patched(mono, mesh, centre, radius, members, cell, bake):
         np.concatenate([nodes[~within[nodes]], base + x_nodes]),
     )
     return out, np.flatnonzero(joined), found
+
+
+def _taylor_form(mono, centre, rho):
+    """f's Taylor form at centre scaled by rho (polynomial.translated), with its constant term,
+    f(centre), set to 0 where f vanishes there to float64's rounding (under ROUNDING of its
+    terms): a region of one point left is centred on that point, and in the Taylor form its
+    rounding is the only term there, with nothing to measure it against (the singular-point
+    search compares f with its terms' size), so the patch's own search found no point at its
+    centre (Endrass's octic at N = 64: its ten regions, even four and eight times finer)."""
+    local = translated(mono, centre, rho)
+    f = value_and_gradient(mono, centre[None], False)[0]
+    if np.abs(f[0]) <= ROUNDING * term_size(mono, centre[None])[0]:
+        local[0, 0, 0] = 0.0
+    return local
 
 
 def _sphere_loops(mono, centre, rho, spacing):

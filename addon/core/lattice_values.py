@@ -12,12 +12,14 @@ the sum over (e, i) is left (Horner in x inside Horner in kappa: two operations 
 a fifth of the work of evaluating the monomials point by point. That sum is the same sequence of
 elementwise operations for a block of points and for scattered points, so a point shared by two
 blocks, or by a block and the solid's cap, gets the same bits, hence the same sign, from each.
+Where f is exactly 0 at a point, it gets the sign f has just off the point (zero_signs.py).
 """
 
 import numpy as np
 
 from .polynomial import value_and_gradient
 from .volume_map import to_volume
+from .zero_signs import signed_zeros
 
 TABLE_BUDGET = 40_000_000  # doubles in the G tables (320 MB) before points are evaluated one by one
 
@@ -40,6 +42,27 @@ class LatticeValues:
 
     def blocks(self, lower, shape):
         """f at each block's own lattice points: (K, nx, ny, nz) for lower corners (K, 3)."""
+        values = self._blocks(lower, shape)
+
+        def ijk_of(flat):
+            k, *ijk = np.unravel_index(flat, values.shape)
+            return lower[k] + np.stack(ijk, axis=1)
+
+        return signed_zeros(values, self.mono, lambda flat: self._q(ijk_of(flat)))
+
+    def points(self, ijk):
+        """f at lattice points given by their indices (M, 3)."""
+        ijk = np.asarray(ijk)
+        if self.tables is None:
+            values = self._pointwise(ijk)
+        else:
+            values = self._sum(ijk[:, 0], ijk[:, 1] * self.lattice.side + ijk[:, 2], (len(ijk),))
+        return signed_zeros(values, self.mono, lambda flat: self._q(ijk[flat]))
+
+    def _q(self, ijk):
+        return to_volume(self.lattice.u(ijk), self.lattice.clip)
+
+    def _blocks(self, lower, shape):
         index = [lower[:, a, None] + np.arange(shape[a]) for a in range(3)]  # (K, n_a) each
         if self.tables is None:
             ia, ib, ic = index[0][:, :, None, None], index[1][:, None, :, None], index[2][:, None, None, :]
@@ -53,13 +76,6 @@ class LatticeValues:
         full = (nx, k, bc.shape[1])
         values = self._sum(index[0].T[:, :, None], bc, full)
         return values.reshape(nx, k, shape[1], shape[2]).transpose(1, 0, 2, 3).copy()
-
-    def points(self, ijk):
-        """f at lattice points given by their indices (M, 3)."""
-        ijk = np.asarray(ijk)
-        if self.tables is None:
-            return self._pointwise(ijk)
-        return self._sum(ijk[:, 0], ijk[:, 1] * self.lattice.side + ijk[:, 2], (len(ijk),))
 
     def _sum(self, ia, bc, shape):
         """sum_e kappa^e sum_i x^i G_ei(b, c) by Horner in x (inner) and kappa (outer): ia
@@ -121,8 +137,7 @@ class LatticeValues:
         return total
 
     def _pointwise(self, ijk):
-        q = to_volume(self.lattice.u(ijk), self.lattice.clip)
-        return value_and_gradient(self.mono, q, False)[0]
+        return value_and_gradient(self.mono, self._q(ijk), False)[0]
 
 
 def _parts(mono, clip):

@@ -38,10 +38,10 @@ FEW_POINTS = 256
 
 def value_gradient_hessian(c, points):
     """f (N,), grad f (N, 3) and the Hessian (N, 3, 3) at points (N, 3) from dense monomials
-    c[i, j, k]: few points by dense contractions (_few_points), more term by term (_by_terms)."""
+    c[i, j, k]: few points by dense contractions (_few_points), more term by term (by_terms)."""
     if len(points) <= FEW_POINTS:
         return _few_points(np.asarray(c, float), np.asarray(points, float))
-    return _by_terms(c, points)
+    return by_terms(c, points)
 
 
 def _few_points(c, points):
@@ -62,11 +62,12 @@ def _assembled(derivatives, n):
     return derivatives[0, 0, 0], g, h
 
 
-def _by_terms(c, points):
+def by_terms(c, points):
     """value_gradient_hessian from dense monomials c[i, j, k], nested as
     f = sum_i x^i A_i(y, z), A_i = sum_j y^j B_ij(z), B_ij = sum_k c_ijk z^k: each level carries
     its derivatives up to order 2 in the variables met so far (_raise), so each nonzero
-    coefficient costs three products, not ten (polynomial._value_and_gradient, one order up)."""
+    coefficient costs three products, not ten (polynomial._value_and_gradient, one order up).
+    Element by element: a point's bits are its own, whatever points come with it."""
     d = c.shape[0] - 1
     X, Y, Z = _power_tables(points, d)
     n = len(points)

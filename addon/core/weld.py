@@ -11,8 +11,10 @@ is one, else one on the volume's boundary, whose cap triangles take their normal
 that keeps the mesh a manifold (the link condition: the two ends share no neighbour but the
 third corners of the edge's own triangles, and two ends on the surface's border only along a
 border edge); the triangles on the edge then have a repeated corner and are dropped
-(mesh._drop_degenerate). Left as they are: the cross cap's vertices on its lone line, four at
-one point round a tube the lattice flattened there, which no collapse keeps a manifold.
+(mesh._drop_degenerate). Vertices at one point that no collapse could make one while keeping a
+manifold (four at a point round a tube the lattice flattened onto the cross cap's lone line, two
+in one cell on the seed quartic's double lines) came from lattice points on those lines given the
+wrong sign; zero_signs.py gives them the right one.
 """
 
 import numpy as np

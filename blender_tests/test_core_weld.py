@@ -31,7 +31,7 @@ def test_no_triangle_has_two_corners_at_one_point(surface, n, solid):
     """Newton takes crossings along their gradient lines, radially onto a sphere: the unit
     sphere at N = 48 had 190 triangles with two corners within 1e-12 R of each other (104 to
     the bit), the torus 888 at N = 128, the plane x + y + z = 0.5 72. Now no triangle's corners
-    are within 1e-12 R; the mesh is closed (solid) or closed up to the boundary, and for the
+    are within weld.WELD (3e-7 R); the mesh is closed (solid) or closed up to the boundary, and for the
     sphere every surface vertex is on it (closed form)."""
     mesh = bake(surface, n, solid)
     assert _corners_apart(mesh, surface.radius) > weld.WELD
@@ -39,6 +39,20 @@ def test_no_triangle_has_two_corners_at_one_point(surface, n, solid):
     if surface.equation == "x^2+y^2+z^2-1":
         r = np.linalg.norm(mesh.vertices[mesh.triangles[~mesh.cap].ravel()], axis=1)
         assert np.max(np.abs(r - 1.0)) <= 1e-12
+
+
+def test_no_triangle_has_two_corners_at_one_point_of_blender_s_float32_mesh():
+    """Blender keeps a mesh's coordinates in float32, and STL writes them so: two corners less
+    than sqrt(3) float32 steps apart (2.1e-7 R at R) may round to one point, a triangle with no
+    area there (a degenerate facet to a slicer). The Labs septic's solid at N = 128 had 8 such
+    (edges down to 4.5e-12 R). Now every triangle's corners are three points in float32 (numpy's
+    rounding, Blender's), and the solid is closed."""
+    surface = preset_surface("labs_septic")
+    mesh = bake(surface, 128, True)
+    c = mesh.vertices.astype(np.float32)[mesh.triangles]
+    same = [np.all(c[:, a] == c[:, b], axis=1) for a, b in ((0, 1), (1, 2), (2, 0))]
+    assert not np.any(same)
+    assert_closed(surface, mesh, True)
 
 
 def _split_pole_octahedron(gap):
@@ -63,7 +77,7 @@ def test_a_short_edge_is_collapsed_and_its_two_triangles_dropped():
 
 
 def test_an_edge_longer_than_the_weld_stays():
-    q, tris = _split_pole_octahedron(1e-9)
+    q, tris = _split_pole_octahedron(2 * weld.WELD)
     label = weld.survivors(q, tris, np.zeros(0, int), np.zeros(len(q), bool))
     assert np.array_equal(label, np.arange(len(q)))
 

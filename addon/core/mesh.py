@@ -13,7 +13,7 @@ Steps (``bake_steps`` yields its progress, so a host can show it and cancel betw
 3. each isolated singular point made a vertex where its sheets meet (nodes.py); round the points
    left, where the lattice is too coarse for their cones, the mesh made again finer and zipped in
    (patches.py); where two sheets cross along a curve the vertices beside it moved onto it
-   (curves.py); and a triangle's two corners at one point (to 1e-12 R) made one vertex where
+   (curves.py); and a triangle's two corners at one point (to float32: 3e-7 R) made one vertex where
    the mesh stays a manifold (weld.py);
 4. normals from the exact gradient (surface) and the boundary's normal (cap), per corner; where
    grad f gives none (nodes, singular curves) from the faces of the corner's own sheet (normals.py).

@@ -1,10 +1,14 @@
-"""Vertices at one point made one: the triangles between them have no area.
+"""Vertices at one point, to float32, made one: the triangles between them have no area.
 
 Newton moves each crossing along its own gradient line onto f = 0, and where the lines of two
 crossings of a triangle meet the surface at one point (radially onto a sphere, along a plane's
 normal) the two land there to the last bits: the unit sphere at N = 48 had 190 triangles with
 two corners within 1e-12 R of each other, the torus 888 at N = 128, Steiner's surface 144 beside
 its double lines. Such a triangle has no normal, and a 3D print's checks call it degenerate.
+Blender keeps a mesh's coordinates in float32, and STL writes them so: two corners less than
+sqrt(3) float32 steps apart at R (2^-23 R each, 2.1e-7 R) may round to one point there. The
+Labs septic's solid at N = 128 had 4 edges under 1e-9 R (down to 4.5e-12) and 8 triangles with
+two corners at one float32 point.
 
 An edge shorter than WELD (in R) is collapsed, its two ends made one vertex (a node's, if either
 is one, else one on the volume's boundary, whose cap triangles take their normal from it), where
@@ -19,7 +23,7 @@ wrong sign; zero_signs.py gives them the right one.
 
 import numpy as np
 
-WELD = 1e-12  # of R: an edge this short joins one point to itself (vertices lie on f = 0 to 1e-15)
+WELD = 3e-7  # of R: past sqrt(3) float32 steps at R, so no two corners of a triangle round to one point
 
 
 def survivors(q, triangles, nodes, border):

@@ -12,7 +12,8 @@ the sum over (e, i) is left (Horner in x inside Horner in kappa: two operations 
 a fifth of the work of evaluating the monomials point by point. That sum is the same sequence of
 elementwise operations for a block of points and for scattered points, so a point shared by two
 blocks, or by a block and the solid's cap, gets the same bits, hence the same sign, from each.
-Where f is exactly 0 at a point, it gets the sign f has just off the point (zero_signs.py).
+At a singular point of f = 0 (f and grad f vanish to rounding) f is put at 0, or just below it
+where f is negative all round the point (zero_signs.py).
 """
 
 import numpy as np

@@ -36,7 +36,7 @@ from .patches import patch_steps
 from .polygonize import polygonize_steps, run
 from .polynomial import value_and_gradient
 from .project import UNFOLD_ROUNDS, folded, hold, onto_edges, project_free, row_norm
-from .singular import term_size
+from .singular import ROUNDING, term_size
 from .threads import split_rows
 from .volume_map import BORDER, kappa, on_border, to_volume
 from .weld import survivors
@@ -44,7 +44,6 @@ from .weld import survivors
 MIN_RESOLUTION, MAX_RESOLUTION = 4, 1024
 PROJECT_CHUNK = 200_000
 OFF_SURFACE = 1e-7  # in R: a crossing this far from f = 0 after Newton goes back to its edge's root
-ROUNDING = 1e-12  # of f's terms: f this small vanishes to float64's rounding
 
 
 class NothingToMesh(EquationError):

@@ -11,7 +11,7 @@ critical points between them that are no points of the surface.
 import numpy as np
 
 from .boxes import any_within, box_pairs, least_in_each_box
-from .singular import distinct, pseudo_solve, refine, term_size, value_gradient_hessian
+from .singular import ROUNDING, distinct, pseudo_solve, refine, term_size, value_gradient_hessian
 from .symmetric3 import eigh
 from .symmetry import symmetries
 from .threads import split_rows
@@ -24,7 +24,7 @@ SEED_CELL = 1 / 48  # one seed per box of this side (in R), whatever the resolut
 # float32 (Blender's properties) away from the record value and the node has opened into a neck
 # of width ~sqrt(1e-8) R, far below any lattice cell.
 NEAR_SINGULAR = 1e-6
-CRITICAL_CELLS, NECK_CELLS, ROUNDING = 0.01, 0.25, 1e-12  # _on_the_surface
+CRITICAL_CELLS, NECK_CELLS = 0.01, 0.25  # _on_the_surface
 AXIS_SEED_CELLS = 0.4  # _axis_starts: seeds whose |grad f| / |H| is below this many cells
 AXIS_STEP_CELLS = 2.0  # and their starts this many cells along the axis, either way
 AXIS_ITERATIONS = 12

@@ -25,7 +25,7 @@ from .parser import EquationError
 from .polynomial import translated, value_and_gradient
 from .project import distance
 from .rims import group_loops
-from .singular import term_size
+from .singular import ROUNDING, term_size
 from .volume_map import extent
 
 PATCH_CELLS = 2.5  # R about each point left, in lattice cells
@@ -39,7 +39,6 @@ BAND_SHARE = 0.45
 SAME_POINT = 1e-7  # of R: a joined point the patch joins again
 MAX_POINTS = 2000  # more points left than this are left as they are
 MAX_LOOPS = 64  # a cut whose rim has more loops is left (_matched measures every pair)
-ROUNDING = 1e-12  # of f's terms: f this small at a region's centre vanishes there (_taylor_form)
 
 
 def patch_steps(mono, mesh, points, cell, clip, bake):

@@ -87,6 +87,9 @@ def by_terms(c, points):
     return _assembled(f, n)
 
 
+ROUNDING = 1e-12  # of term_size: a value (f or a derivative) this small is float64's rounding of 0
+
+
 def term_size(c, points):
     """Per point, the sum of the absolute values of f's terms there: the scale float64's rounding
     of f is relative to."""

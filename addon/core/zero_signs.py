@@ -28,9 +28,8 @@ the same value whichever block or cap asks (lattice_values.py's promise).
 
 import numpy as np
 
-from .singular import by_terms
+from .singular import ROUNDING, by_terms
 
-ROUNDING = 1e-12  # of the sum of a derivative's terms: a derivative this small is float64's rounding of 0
 STAND_IN = 1e-300  # minus f at a lattice point where f is 0 and negative all round: a sign, no distance
 
 

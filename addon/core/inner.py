@@ -19,7 +19,7 @@ it unchanged, and give the univariate Bernstein coefficients of f on each inner 
 import numpy as np
 
 from .bernstein import from_homogeneous
-from .polynomial import evaluate
+from .polynomial import evaluate, total_degrees
 
 GAIN = 16.0  # the ball's error bound must be this many times below the domain's
 RADII = np.round(np.arange(0.2, 0.801, 0.05), 2)  # candidate ball radii (q units)
@@ -38,9 +38,7 @@ def homogeneous_block(c):
 def error_bound(c, rho):
     """sum |c_a| rho^|a|: the scale of float32's error in f, and in the ray coefficients of a
     piece, anywhere in the ball of radius rho (relative to eps)."""
-    d = c.shape[0] - 1
-    i, j, k = np.indices((d + 1,) * 3)
-    return float(np.sum(np.abs(c) * rho ** (i + j + k)))
+    return float(np.sum(np.abs(c) * rho ** total_degrees(c.shape[0])))
 
 
 def typical_value(c, rho, samples=2000):

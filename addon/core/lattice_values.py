@@ -18,7 +18,7 @@ where f is negative all round the point (zero_signs.py).
 
 import numpy as np
 
-from .polynomial import value_and_gradient
+from .polynomial import total_degrees, value_and_gradient
 from .volume_map import to_volume
 from .zero_signs import signed_zeros
 
@@ -147,7 +147,7 @@ def _parts(mono, clip):
     d = mono.shape[0] - 1
     if clip == "box":
         return [(0, mono)]
-    degree = np.add.outer(np.add.outer(np.arange(d + 1), np.arange(d + 1)), np.arange(d + 1))
+    degree = total_degrees(d + 1)
     return [(e, np.where(degree == e, mono, 0.0)) for e in range(d, -1, -1) if np.any(mono[degree == e])]
 
 

@@ -209,9 +209,10 @@ def _left_off_onto_edges(mono, raw, lattice, q, grad, unsure):
     of its loop's crossings) held 7e-5 R off where its double line meets the boundary. Such a
     vertex has no edge: it goes to f's root on the segment from it to the nearest corner of its
     cell where f has the other sign, on the cube's faces it is held on (_centre_ends)."""
-    f = value_and_gradient(mono, np.take(q, unsure, axis=0), False)[0]
+    at = np.take(q, unsure, axis=0)
+    f = value_and_gradient(mono, at, False)[0]
     off = np.abs(f) > OFF_SURFACE * row_norm(np.take(grad, unsure, axis=0))
-    off &= np.abs(f) > ROUNDING * term_size(mono, np.take(q, unsure, axis=0))
+    off &= np.abs(f) > ROUNDING * term_size(mono, at)
     rows, f = unsure[off], f[off]
     centre = lattice.is_centre(raw.keys[rows])
     ua, ub = lattice.edge_ends(raw.keys[rows[~centre]])

@@ -320,6 +320,12 @@ def parameters(text):
     return sorted(names_in(parse(text)))
 
 
+def total_degrees(n):
+    """(n, n, n) the total degree i + j + k of each slot of a dense monomial array c[i, j, k]."""
+    i, j, k = np.indices((n,) * 3)
+    return i + j + k
+
+
 def evaluate(poly_array, points):
     """f at points (..., 3) from a dense monomial array, by Horner in z, y, x (float64)."""
     points = np.asarray(points, dtype=float)

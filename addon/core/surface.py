@@ -16,7 +16,7 @@ from .bernstein import (
 from .fan import fan_tetrahedra, frame
 from .multiplicity import check_square_free
 from .parser import EquationError
-from .polynomial import evaluate, expand
+from .polynomial import evaluate, expand, total_degrees
 
 CLIPS = ("sphere", "box")
 DOMAINS = ("tetrahedron", "cube", "fan")  # the seed's one enclosing tetrahedron, the cube's five, the fan
@@ -52,9 +52,7 @@ class Surface:
 
     def normalized_monomials(self):
         """Monomials of f(R q): the volume becomes the unit sphere or cube in q."""
-        d = self.degree
-        i, j, k = np.indices((d + 1,) * 3)
-        return self.monomials * float(self.radius) ** (i + j + k)
+        return self.monomials * float(self.radius) ** total_degrees(self.degree + 1)
 
     def memo(self, name, compute):
         """compute() once per (name, clip, radius): clip and radius may be changed in place."""

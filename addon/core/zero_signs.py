@@ -28,6 +28,7 @@ the same value whichever block or cap asks (lattice_values.py's promise).
 
 import numpy as np
 
+from .polynomial import total_degrees
 from .singular import ROUNDING, by_terms
 
 STAND_IN = 1e-300  # minus f at a lattice point where f is 0 and negative all round: a sign, no distance
@@ -71,7 +72,7 @@ def signed_zeros(values, c, q_of):
 
 
 def _degree_sums(c):
-    """(d + 1,) the sum of |c| over the terms of each degree."""
-    d = c.shape[0] - 1
-    degree = np.add.outer(np.add.outer(np.arange(d + 1), np.arange(d + 1)), np.arange(d + 1))
-    return np.bincount(degree.ravel(), weights=np.abs(c).ravel(), minlength=3 * d + 1)[: d + 1]
+    """(d + 1,) the sum of |c| over the terms of each degree: sum_e of these times r^e is
+    inner.error_bound(c, r), taken per point."""
+    n = c.shape[0]
+    return np.bincount(total_degrees(n).ravel(), weights=np.abs(c).ravel(), minlength=3 * n)[:n]

@@ -26,6 +26,7 @@ import numpy as np
 
 from .curves import snap
 from .flips import unfold_by_flips
+from .heap import raise_mmap_threshold
 from .marching_cubes import CORNERS
 from .node_kinds import kinds
 from .node_search import find_singular
@@ -86,6 +87,7 @@ def bake_steps(surface, resolution, solid=False, hull=True):
     """Generator: yields progress in [0, 1], returns the Mesh of the surface in its volume."""
     n = check_resolution(resolution)
     mono, clip = surface.normalized_monomials(), surface.clip
+    raise_mmap_threshold()
     clock = _Clock()
     try:
         q, grad, triangles, cap, nodes, stats = yield from surface_steps(mono, n, clip, solid, hull, clock)

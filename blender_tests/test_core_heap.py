@@ -11,6 +11,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
+pytestmark = pytest.mark.skipif(not sys.platform.startswith("linux"), reason="glibc's malloc and /proc")
 
 FIRST_BAKE = """
 import json, os, resource, sys
@@ -37,7 +38,6 @@ def faults_and_growth(name, threshold="on"):
     return tuple(json.loads(run.stdout.splitlines()[-1]))
 
 
-@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="glibc's malloc and the kernel's fault count")
 @pytest.mark.parametrize("name", ["kummer", "barth_sextic"])
 def test_a_first_bake_faults_each_page_it_grows_by_about_once(name):
     faults, grown = faults_and_growth(name)
@@ -45,7 +45,6 @@ def test_a_first_bake_faults_each_page_it_grows_by_about_once(name):
     assert faults <= 1.2 * grown, (faults, grown)
 
 
-@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="glibc's malloc and the kernel's fault count")
 def test_without_the_raised_threshold_a_first_bake_faults_its_pages_again_and_again():
     """The count above can fail: glibc's own threshold makes the same bake fault twice as often."""
     faults, grown = faults_and_growth("kummer", "off")

@@ -16,6 +16,7 @@ planes, the same bits for a point whichever block or cap reads it).
 """
 
 from dataclasses import dataclass
+from functools import cache
 
 import numpy as np
 
@@ -143,15 +144,29 @@ def leaf_groups(blocks):
 def _crossed_cells(neg):
     """Flat indices (into the blocks' points, (K, X, Y, Z)) of the lower corners of the cells
     whose corners are not all of one sign: whether some and whether every corner is negative,
-    reduced one axis at a time (six operations, where the eight corners at once took fourteen)."""
-    some, every = neg, neg
-    for axis in (1, 2, 3):
-        lo, hi = [slice(None)] * 4, [slice(None)] * 4
-        lo[axis], hi[axis] = slice(None, -1), slice(1, None)
-        some, every = some[tuple(lo)] | some[tuple(hi)], every[tuple(lo)] & every[tuple(hi)]
-    padded = np.zeros(neg.shape, bool)
-    padded[:, :-1, :-1, :-1] = some != every
-    return np.flatnonzero(padded)
+    reduced one axis at a time (six operations, where the eight corners at once took fourteen),
+    each over the flat array against itself shifted by the axis's stride (one contiguous loop;
+    over the blocks' short rows numpy's loops took three times as long: Kummer at N = 256). A
+    block's points last along an axis get their neighbours' from the next row or block, and are
+    no cell's lower corner (_inside)."""
+    some = every = neg.ravel()
+    for stride in _strides(neg.shape):
+        some, every = some[:-stride] | some[stride:], every[:-stride] & every[stride:]
+    mixed = np.zeros(neg.size, bool)
+    mixed[: len(some)] = some != every
+    return np.flatnonzero(mixed.reshape(len(neg), -1) & _inside(neg.shape[1:], (0, 1, 2)))
+
+
+@cache
+def _inside(shape, axes):
+    """(X * Y * Z,) bool over a block's points (a block's shape (X, Y, Z)), flat: those not
+    last along any of the axes (0, 1, 2 for x, y, z)."""
+    keep = np.ones(shape, bool)
+    for axis in axes:
+        last = [slice(None)] * 3
+        last[axis] = -1
+        keep[tuple(last)] = False
+    return keep.ravel()
 
 
 def _strides(shape):
@@ -160,9 +175,17 @@ def _strides(shape):
 
 
 def _points_ijk(lower, shape, flat):
-    """Lattice indices (M, 3) of the blocks' points with these flat indices into (K, X, Y, Z)."""
-    b, i, j, k = np.unravel_index(flat, shape)
-    return lower[b] + np.stack([i, j, k], axis=1)
+    """Lattice indices (M, 3) of the blocks' points with these flat indices into (K, X, Y, Z):
+    the block's lower corner plus the point's place in it, from a table over one block (a
+    divmod and two takes, where unravel_index over the four axes and indexing took twice as long)."""
+    block, place = np.divmod(flat, int(np.prod(shape[1:])))
+    return np.take(lower, block, axis=0) + np.take(_places(tuple(shape[1:])), place, axis=0)
+
+
+@cache
+def _places(shape):
+    """(X * Y * Z, 3): each point's (i, j, k) in a block of that shape, flat."""
+    return np.stack(np.unravel_index(np.arange(int(np.prod(shape))), shape), axis=1)
 
 
 SMOOTH_SHARE = 0.5  # edge_root: the interpolant is trusted where its bend is below this share of its rise
@@ -209,20 +232,17 @@ def _block_crossings(lattice, lower, values, neg):
     strides = _strides(values.shape)
     slots, u, keys, count = [], [], [], 0
     for axis in range(3):
-        behind = [slice(None)] * 4
-        behind[axis + 1] = slice(None, -1)
-        crossed = np.zeros(values.shape, bool)
-        ahead = [slice(None)] * 4
-        ahead[axis + 1] = slice(1, None)
-        crossed[tuple(behind)] = neg[tuple(behind)] != neg[tuple(ahead)]
-        at_point = np.flatnonzero(crossed)
+        stride = strides[axis]  # the edge from a point to the next along the axis (as _crossed_cells)
+        crossed = np.zeros(flat_neg.shape, bool)
+        crossed[:-stride] = flat_neg[:-stride] != flat_neg[stride:]
+        at_point = np.flatnonzero(crossed.reshape(len(values), -1) & _inside(values.shape[1:], (axis,)))
         table = np.full(flat_neg.shape, -1, np.int32)
         table[at_point] = count + np.arange(len(at_point))
         count += len(at_point)
         ijk = _points_ijk(lower, values.shape, at_point)
         step = np.zeros(3, int)
         step[axis] = 1
-        stride, along = strides[axis], values.shape[axis + 1]
+        along = values.shape[axis + 1]
         fa, fb = flat_values.take(at_point), flat_values.take(at_point + stride)
         rel = (at_point // stride) % along  # the edge's start along the axis within its block
         before, after = rel > 0, rel < along - 2

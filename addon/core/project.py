@@ -36,6 +36,25 @@ def _limited(step, limit):
     return np.where(np.isfinite(step), step * scale, 0.0)
 
 
+def _limited_newton(f, g, limit):
+    """_limited(_newton_step(f, g), limit), the same bits: the Newton step is finite already, so
+    its scaled rows are too, and it is scaled in place."""
+    step = _newton_step(f, g)
+    size = row_norm(step)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        step *= np.where(size > limit, limit / size, 1.0)[:, None]
+    return step
+
+
+def _relimited(step, size, limit):
+    """_limited(step, limit) of a step limited once already whose rows' sizes are `size` (a
+    scaled row's may still pass the limit by its rounding), the same bits; step is changed."""
+    over = np.flatnonzero(size > limit)
+    if len(over):
+        step[over] *= (limit / size[over])[:, None]
+    return step
+
+
 def _newton_step(f, g):
     with np.errstate(divide="ignore", invalid="ignore"):
         step = (f / np.einsum("ij,ij->i", g, g))[:, None] * g
@@ -94,7 +113,7 @@ def project_free(mono, q, limit):
             full = np.flatnonzero(~chord)
             f[full], g[full] = value_and_gradient(mono, np.take(pts, full, axis=0))
             f[chord] = value_and_gradient(mono, np.compress(chord, pts, axis=0), False)[0]
-        step = _limited(_newton_step(f, g), limit)
+        step = _limited_newton(f, g, limit)
         size = row_norm(step)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             ratio = size / previous
@@ -105,7 +124,10 @@ def project_free(mono, q, limit):
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             rate = np.where(chord, ratio, ratio**2)
             predicted = np.where(np.isfinite(previous) & ~again, size * rate, np.inf)
-        pts -= _limited(np.where(again, 2.0, 1.0)[:, None] * step, limit)
+        if again.any():
+            pts -= _limited(np.where(again, 2.0, 1.0)[:, None] * step, limit)
+        else:
+            pts -= _relimited(step, size, limit)
         moving = (size > CONVERGED) & ~(predicted < CONVERGED)
         stopped = np.flatnonzero(~moving)  # written back as they stop
         unsure[active[~moving & (size == 0.0) & (f != 0.0)]] = True  # stalled: grad f is 0 there

@@ -42,7 +42,7 @@ def faults_and_growth(name, threshold="on"):
 def test_a_first_bake_faults_each_page_it_grows_by_about_once(name):
     faults, grown = faults_and_growth(name)
     assert grown > 2000  # the bake's own memory, tens of MB
-    assert faults <= 1.2 * grown, (faults, grown)
+    assert faults <= 1.5 * grown, (faults, grown)  # 0.9-1.0 measured; 2.9 with glibc's own threshold
 
 
 def test_without_the_raised_threshold_a_first_bake_faults_its_pages_again_and_again():

@@ -339,14 +339,17 @@ def write(rows, hull_rows):
         "",
         "Blocks of the lattice whose Bernstein coefficients (tensor form over the block's box) have one",
         "sign hold no surface and are skipped whole; the rest are split down to blocks of 8 cells a",
-        "side (16 from degree 8: polygonize.leaf_cells).",
+        "side (16 from degree 8: polygonize.leaf_cells). Cells visited: the share of those marched",
+        "without the test, which are the part of the lattice from N/2 up along each coordinate f is",
+        "even in (mirror.py: Kummer's x and y, the others' x, y and z), the rest their images.",
         "",
         "| surface | N | cells visited with / without | bake seconds with / without |",
         "|---|---|---|---|",
     ]
     for r in hull_rows:
         seconds = f"{r['on']['bake_seconds']:.2f} / {r['off']['bake_seconds']:.2f}"
-        lines.append(f"| {r['name']} | {r['n']} | {r['on']['visited']:.1%} / 100% | {seconds} |")
+        share = r["on"]["visited"] / r["off"]["visited"]
+        lines.append(f"| {r['name']} | {r['n']} | {share:.1%} / 100% | {seconds} |")
     (OUT / "bake.md").write_text("\n".join(lines) + "\n")
 
 

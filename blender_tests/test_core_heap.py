@@ -38,14 +38,16 @@ def faults_and_growth(name, threshold="on"):
     return tuple(json.loads(run.stdout.splitlines()[-1]))
 
 
-@pytest.mark.parametrize("name", ["kummer", "barth_sextic"])
+@pytest.mark.parametrize("name", ["cayley_cubic", "barth_sextic"])
 def test_a_first_bake_faults_each_page_it_grows_by_about_once(name):
     faults, grown = faults_and_growth(name)
     assert grown > 2000  # the bake's own memory, tens of MB
-    assert faults <= 1.5 * grown, (faults, grown)  # 0.9-1.0 measured; 2.9 with glibc's own threshold
+    assert faults <= 1.5 * grown, (faults, grown)  # 0.99 measured; 2.9 with glibc's own threshold
 
 
 def test_without_the_raised_threshold_a_first_bake_faults_its_pages_again_and_again():
-    """The count above can fail: glibc's own threshold makes the same bake fault twice as often."""
-    faults, grown = faults_and_growth("kummer", "off")
+    """The count above can fail: glibc's own threshold makes the same bake fault about three
+    times as often (Cayley's cubic, marched whole: a surface even in x, y or z is marched in a
+    part of the lattice, mirror.py, with fewer temporaries)."""
+    faults, grown = faults_and_growth("cayley_cubic", "off")
     assert faults > 2 * grown, (faults, grown)

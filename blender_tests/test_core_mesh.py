@@ -723,7 +723,8 @@ def test_two_spheres_closer_than_a_cell_are_not_pinched_together():
 def test_the_hull_test_skips_cells_but_no_crossing():
     surface = preset_surface("barth_sextic")
     exhaustive, pruned = bake(surface, 64, hull=False), bake(surface, 64, hull=True)
-    assert pruned.stats["cells_visited"] < exhaustive.stats["cells_visited"] == 64**3
+    assert exhaustive.stats["mirrored_axes"] == "xyz"  # even in x, y and z: an eighth marched
+    assert pruned.stats["cells_visited"] < exhaustive.stats["cells_visited"] == 32**3
     assert pruned.stats["cells_crossed"] == exhaustive.stats["cells_crossed"]
     assert np.array_equal(np.sort(pruned.vertices, axis=0), np.sort(exhaustive.vertices, axis=0))
 

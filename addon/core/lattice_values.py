@@ -18,6 +18,7 @@ where f is negative all round the point (zero_signs.py).
 
 import numpy as np
 
+from .mirror import fold
 from .polynomial import total_degrees, value_and_gradient
 from .volume_map import to_volume
 from .zero_signs import signed_zeros
@@ -27,10 +28,11 @@ TABLE_BUDGET = 40_000_000  # doubles in the G tables (320 MB) before points are 
 
 class LatticeValues:
     """f(phi(u)) on a Lattice's points; ``tables`` is None where they would pass TABLE_BUDGET
-    (then f is evaluated at the points themselves)."""
+    (then f is evaluated at the points themselves). mirrored: the axes f is even in whose
+    marched part is from index N/2 up (mirror.py); a point is read at its image there."""
 
-    def __init__(self, mono, lattice):
-        self.mono, self.lattice = np.asarray(mono, float), lattice
+    def __init__(self, mono, lattice, mirrored=()):
+        self.mono, self.lattice, self.mirrored = np.asarray(mono, float), lattice, tuple(mirrored)
         d = self.mono.shape[0] - 1
         coords = lattice.u(np.arange(lattice.side))
         columns = [np.ones_like(coords)] + [coords] * d
@@ -52,8 +54,9 @@ class LatticeValues:
         return signed_zeros(values, self.mono, lambda flat: self._q(ijk_of(flat)))
 
     def points(self, ijk):
-        """f at lattice points given by their indices (M, 3)."""
-        ijk = np.asarray(ijk)
+        """f at lattice points given by their indices (M, 3), each read at its image in the
+        marched part (mirror.fold)."""
+        ijk = fold(np.asarray(ijk), self.lattice.n, self.mirrored)
         if self.tables is None:
             values = self._pointwise(ijk)
         else:

@@ -11,7 +11,7 @@ critical points between them that are no points of the surface.
 import numpy as np
 
 from .boxes import any_within, box_pairs, least_in_each_box
-from .singular import ROUNDING, distinct, pseudo_solve, refine, term_size, value_gradient_hessian
+from .singular import ROUNDING, SAME_BASIN, distinct, pseudo_solve, refine, term_size, value_gradient_hessian
 from .symmetric3 import eigh
 from .symmetry import symmetries
 from .threads import split_rows
@@ -116,11 +116,14 @@ def _on_the_surface(mono, points, cell):
     neck says nothing: two spheres 1e-4 R apart have a sphere of such critical points between
     them (840 found at N = 64, 138 joined, each pinching the pair), so there f itself must
     vanish to float64's rounding, as it does at any point of the surface where grad f vanishes
-    (a pinch point; two double lines crossing; the Steiner surface's triple point, H = 0)."""
+    (a pinch point; two double lines crossing; the Steiner surface's triple point, H = 0):
+    rounding of the terms within SAME_BASIN of the point, as singular.vanishes measures it, for
+    Newton stops a step short where every term vanishes (x^2 y - y^3 + z^2's D4 point, reached
+    at y = 2.4e-35, where f is -y^3, all of its own terms' size)."""
     if not len(points):
         return np.zeros(0, bool)
     f, g, h = value_gradient_hessian(mono, points)
-    size = term_size(mono, points)
+    size = term_size(mono, np.abs(points) + SAME_BASIN)
     w = np.abs(eigh(h)[0])
     flat = np.sum(w <= DEGENERATE * w.max(axis=1, keepdims=True), axis=1) >= 2
     with np.errstate(divide="ignore", invalid="ignore"):

@@ -31,6 +31,7 @@ from .marching_cubes import (
     cell_index,
     cell_triangles,
 )
+from .mirror import mirror_axes, mirrored, start
 from .raw_mesh import RawMesh, merge
 from .threads import pool, split_rows
 from .volume_map import image_bounds
@@ -95,15 +96,15 @@ class Lattice:
         return self.u(self.ijk(a)), self.u(self.ijk(b))
 
 
-def candidate_blocks(mono, lattice, hull=True):
-    """Leaf blocks (K, 2, 3) of cell indices [lo, hi) where f may vanish, and test counts."""
+def candidate_blocks(mono, lattice, hull=True, start=(0, 0, 0)):
+    """Leaf blocks (K, 2, 3) of cell indices [lo, hi) where f may vanish, of the cells from
+    `start` up along each axis (mirror.start), and test counts."""
     n, leaf_size = lattice.n, leaf_cells(np.asarray(mono).shape[0] - 1)
-    edges = np.unique(np.linspace(0, n, min(FIRST_BLOCKS, n) + 1).round().astype(int))
-    grid = np.stack(
-        np.meshgrid(range(len(edges) - 1), range(len(edges) - 1), range(len(edges) - 1), indexing="ij"), -1
-    )
-    grid = grid.reshape(-1, 3)
-    blocks = np.stack([edges[grid], edges[grid + 1]], axis=1)
+    edges = [_first_edges(lo, n) for lo in start]
+    grid = np.stack(np.meshgrid(*(range(len(e) - 1) for e in edges), indexing="ij"), -1).reshape(-1, 3)
+    lower = np.stack([edges[a][grid[:, a]] for a in range(3)], axis=1)
+    upper = np.stack([edges[a][grid[:, a] + 1] for a in range(3)], axis=1)
+    blocks = np.stack([lower, upper], axis=1)
     leaves, tested = [], 0
     while len(blocks):
         if hull:
@@ -116,6 +117,13 @@ def candidate_blocks(mono, lattice, hull=True):
         leaves.append(blocks[leaf])
         blocks = _split(blocks[~leaf], leaf_size)
     return np.concatenate(leaves) if leaves else np.zeros((0, 2, 3), int), tested
+
+
+def _first_edges(lo, n):
+    """The first level's block edges along an axis from cell lo to n: FIRST_BLOCKS over the
+    whole axis (so as many over half of it, the same blocks)."""
+    count = max(1, min(n - lo, round(FIRST_BLOCKS * (n - lo) / n)))
+    return np.unique(np.linspace(lo, n, count + 1).round().astype(int))
 
 
 def _split(blocks, leaf_size):
@@ -320,10 +328,11 @@ def polygonize_steps(mono, n, clip, solid=False, hull=True):
     """Generator: yields progress in [0, 1], returns (RawMesh, Lattice, stats) of f = 0 (monomials
     in q) on an n-cell lattice. Chunks are marched on the CPU's cores (threads.pool)."""
     lattice = Lattice(int(n), clip)
-    blocks, tested = candidate_blocks(mono, lattice, hull)
+    axes = mirror_axes(np.asarray(mono, float), lattice.n)
+    blocks, tested = candidate_blocks(mono, lattice, hull, start(lattice.n, axes))
     total = max(1, int(np.prod(blocks[:, 1] - blocks[:, 0], axis=1).sum()))
     parts, done, crossed, evaluated = [], 0, 0, 0
-    lattice_values = LatticeValues(mono, lattice)
+    lattice_values = LatticeValues(mono, lattice, axes)
     cell_triangles(np.zeros(0, np.int64))  # the case table built here, not by every worker at once
     jobs = [pool().submit(_march_chunk, lattice_values, size, lower) for size, lower in _chunks(blocks)]
     try:
@@ -335,6 +344,8 @@ def polygonize_steps(mono, n, clip, solid=False, hull=True):
     finally:
         for job in jobs:
             job.cancel()  # a host that stops the generator (Esc) stops the queued chunks
+    if axes:
+        parts = mirrored(merge(parts), lattice, axes)
     if solid:
         parts.append(cap_part(lattice_values))
         evaluated += 6 * (lattice.n + 1) ** 2
@@ -344,6 +355,7 @@ def polygonize_steps(mono, n, clip, solid=False, hull=True):
         "cells_total": lattice.n**3,
         "cells_crossed": crossed,
         "points_evaluated": evaluated,
+        "mirrored_axes": "".join("xyz"[a] for a in axes),
     }
     yield 1.0
     return merge(parts), lattice, stats

@@ -77,7 +77,7 @@ class _Builder:
         return unique_vertices(
             np.concatenate(self.keys), np.concatenate(self.u), np.concatenate(self.fixed),
             np.concatenate(self.tris), np.concatenate(self.cap),
-        )  # fmt: skip
+        )[0]  # fmt: skip
 
 
 def _orient_by_points(slots, p, reference):

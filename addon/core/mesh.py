@@ -174,12 +174,18 @@ def _project_crossings(mono, raw, clip, cell):
     the boundary (project.hold: a few thousand, in one batch, as each pass over them costs the
     same few hundred numpy calls however many they are); returns (q, grad f at q, the crossings'
     indices, and those to check: the free ones project_free is unsure of, and every held one).
-    The cap's lattice points are on the boundary already and stay."""
+    The cap's lattice points are on the boundary already and stay. Where the lattice was marched
+    in part and mirrored (mirror.py), the free crossings of the marched part are projected and
+    the others put at their sources' images (raw.sources): f is even in those coordinates and its
+    gradient odd, to the bit, so Newton from a crossing's image runs through its iterates' images."""
     q = to_volume(raw.u, clip)
     moving = np.flatnonzero(~raw.lattice_point)
     u = np.abs(np.take(raw.u, moving, axis=0))
     on_boundary = (u[:, 0] == 1.0) | (u[:, 1] == 1.0) | (u[:, 2] == 1.0)
-    free = moving[~on_boundary]
+    free, images, sources = moving[~on_boundary], None, raw.sources
+    if sources is not None:
+        own = sources[free] == free
+        free, images = free[own], free[~own]
     grad = np.zeros_like(q)
     unsure = np.zeros(len(q), bool)
     for s in range(0, len(free), PROJECT_CHUNK):
@@ -188,6 +194,12 @@ def _project_crossings(mono, raw, clip, cell):
             lambda p: project_free(mono, p, cell), np.take(q, part, axis=0)
         )
         yield min(1.0, (s + PROJECT_CHUNK) / len(moving))
+    if images is not None:  # each its source's image: flipped where their cube coordinates differ in sign
+        source = sources[images]
+        flip = np.where(np.take(raw.u, images, axis=0) * np.take(raw.u, source, axis=0) < 0, -1.0, 1.0)
+        q[images] = np.take(q, source, axis=0) * flip
+        grad[images] = np.take(grad, source, axis=0) * flip
+        unsure[images] = unsure[source]
     held, q_held, grad_held = hold(mono, q[moving], on_boundary, clip, cell)
     q[moving[held]], grad[moving[held]] = q_held, grad_held
     unsure[moving[held]] = True  # held Newton has no double step or bracket, and stalls on a box's edge

@@ -88,3 +88,13 @@ def image_keys(lattice, keys, flips):
         ends.append(lattice.ids(ijk))
     out[~centre] = lattice.edge_keys(np.minimum(*ends), np.maximum(*ends))
     return out
+
+
+def sources(where, size, count, vertices):
+    """(vertices,): each merged vertex's image in the marched part, from the merge's index
+    `where` of the copies' vertices (``mirrored``: count copies of `size` vertices, the part
+    itself first, then anything else merged with them): copy k's vertex i is the image of the
+    part's vertex i; a vertex of no copy (the solid's cap's own) is its own."""
+    out = np.arange(vertices)
+    out[where[: size * count]] = np.tile(where[:size], count)
+    return out

@@ -31,7 +31,7 @@ from .marching_cubes import (
     cell_index,
     cell_triangles,
 )
-from .mirror import mirror_axes, mirrored, start
+from .mirror import mirror_axes, mirrored, sources, start
 from .raw_mesh import RawMesh, merge
 from .threads import pool, split_rows
 from .volume_map import image_bounds
@@ -344,10 +344,9 @@ def polygonize_steps(mono, n, clip, solid=False, hull=True):
     finally:
         for job in jobs:
             job.cancel()  # a host that stops the generator (Esc) stops the queued chunks
-    if axes:
-        parts = mirrored(merge(parts), lattice, axes)
+    copies = mirrored(merge(parts), lattice, axes) if axes else parts
     if solid:
-        parts.append(cap_part(lattice_values))
+        copies.append(cap_part(lattice_values))
         evaluated += 6 * (lattice.n + 1) ** 2
     stats = {
         "blocks_tested": tested,
@@ -358,7 +357,12 @@ def polygonize_steps(mono, n, clip, solid=False, hull=True):
         "mirrored_axes": "".join("xyz"[a] for a in axes),
     }
     yield 1.0
-    return merge(parts), lattice, stats
+    if not axes:
+        return merge(copies), lattice, stats
+    size, count = len(copies[0].keys), 2 ** len(axes)
+    raw, where = merge(copies, inverse=True)
+    raw.sources = sources(where, size, count, len(raw.keys))
+    return raw, lattice, stats
 
 
 def run(steps):

@@ -251,6 +251,28 @@ def test_every_node_inside_is_a_double_cone_at_lattice_sizes_that_are_not_powers
     assert_closed(surface, mesh, False)
 
 
+@pytest.mark.parametrize("n", [160, 192])
+def test_endrass_nodes_under_a_cell_inside_the_ball_are_vertices_with_their_inner_nappe_alone(n):
+    """Endrass's 16 nodes 0.007 R inside the ball: at N = 160 and 192 they are 0.52 and 0.62
+    cells inside, their outer nappes' needles thinner than a cell and unseen, and the joins took
+    a cut of one rim only within half a cell of the boundary, so they were left. Each is now a
+    mesh vertex at the node Newton finds from the preset's random starts (singular_points)."""
+    p = presets.get("endrass_octic")
+    surface = p.surface()
+    r = surface.radius
+    truth = singular_points(
+        surface.monomials, r, surface.clip, starts=int(p.facts.get("singular_starts", 20000))
+    )
+    near = truth[np.linalg.norm(truth, axis=1) > 0.99 * r]
+    assert len(near) == 16
+    mesh = bake(surface, n)
+    for node in near:
+        nearest = np.argmin(np.linalg.norm(mesh.vertices - node, axis=1))
+        assert np.linalg.norm(mesh.vertices[nearest] - node) <= 1e-9 * r and nearest in mesh.nodes
+    assert len(mesh.nodes) == 144
+    assert_closed(surface, mesh, False)
+
+
 @pytest.mark.parametrize("solid", [False, True], ids=["open", "solid"])
 @pytest.mark.parametrize(
     "name, least", [("barth_decic", 300), ("sarti_dodecic", 440), ("endrass_octic", 110)]

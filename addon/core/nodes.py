@@ -31,8 +31,10 @@ CLOSE_RIM_CELLS = 0.5  # the last round's least radius, for points nearer each o
 # join: a node this near the volume's boundary may have one nappe inside. Its other nappe's part
 # inside lies within about this of the node, under the lattice's sight: Endrass's octic has 16
 # nodes 0.21 cells inside at N = 64 (and at 96) with the cone's axis along the radius, which at
-# 0.1 were left unjoined at both sizes, 0.3 and 0.5 joining them
-BOUNDARY_CELLS = 0.5
+# 0.1 were left unjoined at both sizes, 0.3 and 0.5 joining them; at N = 160 to 240 they are 0.52
+# to 0.78 cells inside, their outer nappes' needles (thinner than a cell) unseen, and 1.0 joins
+# them at 160, 192, 208, 224 and 240 (no other preset's joins change at N = 48 to 192)
+BOUNDARY_CELLS = 1.0
 RETRY_SHARES = (1.0, 0.75, 0.55)  # of the largest radius: a smaller cut where a rim is pinched
 MIDPOINT_SHARE = 0.2  # _cones_hold: a segment's midpoint within this share of r of f = 0
 # join's last round: radii up to this share of the way to the nearest other point, these shares

@@ -1,6 +1,6 @@
-"""Surfaces even in coordinates, marched in one part of the lattice and mirrored (core/mirror.py),
-judged by the whole lattice marched directly, by f's monomials, and by the reflections
-themselves."""
+"""Surfaces kept by flips of coordinates (and a swap of two with the third flipped), marched in
+one part of the lattice and mirrored (core/mirror.py), judged by the whole lattice marched
+directly, by Horner's f at the maps' images, and by the maps themselves."""
 
 import numpy as np
 import pytest
@@ -9,7 +9,7 @@ from addon.core import polygonize, presets
 from addon.core.lattice_values import LatticeValues
 from addon.core.marching_cubes import CORNERS
 from addon.core.mesh import bake
-from addon.core.mirror import image_keys, mirror_axes
+from addon.core.mirror import mirrors
 from addon.core.polynomial import value_and_gradient
 from addon.core.singular import ROUNDING, term_size
 from addon.core.surface import Surface
@@ -18,7 +18,7 @@ from addon.core.surface import Surface
 def march(surface, n, solid=False, mirror=True, monkeypatch=None):
     mono = surface.normalized_monomials()
     if not mirror:
-        monkeypatch.setattr(polygonize, "mirror_axes", lambda m, n: ())
+        monkeypatch.setattr(polygonize, "mirrors", lambda m, n: None)
     try:
         return polygonize.polygonize(mono, n, surface.clip, solid)
     finally:
@@ -27,52 +27,58 @@ def march(surface, n, solid=False, mirror=True, monkeypatch=None):
 
 
 @pytest.mark.parametrize(
-    "equation, axes",
+    "equation, halved, swap",
     [
-        ("x^2+y^2+z^2-1", (0, 1, 2)),
-        ("x^3+y^2+z^2-0.5", (1, 2)),
-        ("x*y+z^2-0.1", (2,)),
-        ("x*y*z-0.01", ()),
-        ("x^4+y^4+z^4-x^2-y^2-z^2+0.3", (0, 1, 2)),
+        ("x^2+y^2+z^2-1", (0, 1, 2), None),
+        ("x^3+y^2+z^2-0.5", (1, 2), None),
+        ("x*y+z^2-0.1", (2,), None),  # (y, x, -z) keeps it too, but z is flipped already
+        ("x*y*z-0.01", None, None),
+        ("x^2*z-y^2*z+x^2+y^2+z^2-1", (0, 1, 2), (0, 1, 2)),  # odd in z, kept by (y, x, -z)
+        ("x*z-y*z+x^2+y^2+z^2-0.5", (2,), (0, 1, 2)),  # no flip, the swap alone
+        ("x^4+y^4+z^4-x^2-y^2-z^2+0.3", (0, 1, 2), None),
     ],
 )
-def test_the_mirrored_axes_are_the_coordinates_every_monomial_has_an_even_power_of(equation, axes):
+def test_the_maps_are_the_flips_f_is_even_in_and_a_swap_with_a_flip_that_keeps_it(equation, halved, swap):
     mono = Surface(equation, {}, 1.0, "sphere").normalized_monomials()
-    assert mirror_axes(mono, 48) == axes
-    assert mirror_axes(mono, 47) == ()  # an odd lattice's mid-plane runs through cells
+    maps = mirrors(mono, 48)
+    assert (maps and maps.halved) == halved and (maps and maps.swap) == swap
+    assert mirrors(mono, 47) is None  # an odd lattice's mid-plane runs through cells
+    if maps is not None:  # each map keeps f (Horner's, at random points)
+        p = np.random.default_rng(1).uniform(-1, 1, (50, 3))
+        f = value_and_gradient(mono, p, False)[0]
+        for m in range(len(maps.perms)):
+            assert np.allclose(value_and_gradient(mono, maps.apply(p, m), False)[0], f, atol=1e-12)
+        assert len(maps.perms) == 2 ** len(halved)
 
 
-def test_kummers_quartic_is_even_in_x_and_y_only():
-    assert (
-        polygonize.polygonize(presets.get("kummer").surface().normalized_monomials(), 32, "sphere")[2][
-            "mirrored_axes"
-        ]
-        == "xy"
-    )
+def test_kummers_quartic_is_marched_in_an_eighth_by_its_flips_of_x_and_y_and_y_x_minus_z():
+    mono = presets.get("kummer").surface().normalized_monomials()
+    maps = mirrors(mono, 32)
+    assert maps.halved == (0, 1, 2) and maps.swap == (0, 1, 2) and len(maps.perms) == 8
+    assert polygonize.polygonize(mono, 32, "sphere")[2]["mirrored_axes"] == "xyz"
 
 
-@pytest.mark.parametrize("flips", [(0,), (1,), (2,), (0, 1), (0, 1, 2)])
-def test_an_image_key_names_the_mirrored_edge_and_mirroring_twice_gives_the_key_back(flips):
+@pytest.mark.parametrize(
+    "equation", ["x^2+y^2+z^2-1", "x^2*z-y^2*z+x^2+y^2+z^2-1", "x*z-y*z+x^2+y^2+z^2-0.5"]
+)
+def test_an_image_key_names_the_edge_and_the_cell_the_map_takes_them_to(equation):
+    maps = mirrors(Surface(equation, {}, 1.0, "sphere").normalized_monomials(), 12)
     lattice = polygonize.Lattice(12, "sphere")
     rng = np.random.default_rng(3)
     a = rng.integers(0, 12, (50, 3))
     step = np.eye(3, dtype=int)[rng.integers(0, 3, 50)]
     keys = lattice.edge_keys(lattice.ids(a), lattice.ids(a + step))
-    cells = lattice.centre_keys(lattice.ids(rng.integers(0, 12, (20, 3))))
-    both = np.concatenate([keys, cells])
-    images = image_keys(lattice, both, flips)
-    assert np.array_equal(image_keys(lattice, images, flips), both)
-    ua, ub = lattice.edge_ends(images[:50])
-    sign = np.ones(3)
-    sign[list(flips)] = -1
-    wa, wb = lattice.u(a) * sign, lattice.u(a + step) * sign  # the ends' images, in either order
-    assert np.allclose(np.minimum(ua, ub), np.minimum(wa, wb)) and np.allclose(
-        np.maximum(ua, ub), np.maximum(wa, wb)
-    )
-    corner = lattice.ijk(images[50:] - lattice.points**2)  # a cell's image: its centre mirrored
-    centre = lattice.u(corner + 0.5)
-    original = lattice.u(lattice.ijk(cells - lattice.points**2) + 0.5)
-    assert np.allclose(centre, original * sign)
+    cells = rng.integers(0, 12, (20, 3))
+    both = np.concatenate([keys, lattice.centre_keys(lattice.ids(cells))])
+    for m in range(len(maps.perms)):
+        images = maps.image_keys(lattice, both, m)
+        ua, ub = lattice.edge_ends(images[:50])
+        wa, wb = maps.apply(lattice.u(a), m), maps.apply(lattice.u(a + step), m)  # in either order
+        forward = np.all(np.isclose(ua, wa), axis=1) & np.all(np.isclose(ub, wb), axis=1)
+        backward = np.all(np.isclose(ua, wb), axis=1) & np.all(np.isclose(ub, wa), axis=1)
+        assert np.all(forward | backward)
+        corner = lattice.ijk(images[50:] - lattice.points**2)  # a cell's image: its centre mapped
+        assert np.allclose(lattice.u(corner + 0.5), maps.apply(lattice.u(cells + 0.5), m))
 
 
 @pytest.mark.parametrize(
@@ -86,7 +92,7 @@ def test_the_mirrored_march_crosses_the_lattice_edges_the_whole_lattices_march_d
     mirrored, lattice, stats = march(surface, n)
     direct, _, whole = march(surface, n, mirror=False, monkeypatch=monkeypatch)
     assert stats["cells_visited"] * 2 ** len(stats["mirrored_axes"]) <= whole["cells_visited"] + 1
-    assert len(stats["mirrored_axes"]) >= 2
+    assert len(stats["mirrored_axes"]) == 3
     differ = np.setxor1d(mirrored.keys, direct.keys)
     centre = lattice.is_centre(differ)
     ends = np.stack(lattice.edge_ends(differ[~centre]), axis=1)  # (E, 2, 3)
@@ -113,26 +119,35 @@ def _kappa(u):
 
 
 @pytest.mark.parametrize(
-    "name, n, solid", [("barth_sextic", 40, False), ("kummer", 36, True), ("tanglecube", 32, True)]
+    "name, n, solid",
+    [("barth_sextic", 40, False), ("kummer", 36, True), ("tanglecube", 32, True), ("kummer", 40, False)],
 )
-def test_a_mirrored_bake_is_its_own_image_in_each_mirrored_plane(name, n, solid):
+def test_a_mirrored_bake_is_its_own_image_under_each_map(name, n, solid):
     """Where every node is joined (the joins choose node by node: Sarti's dodecic at N = 32,
     260 of 440 joined, is not its own image after them, mirrored or not)."""
     surface = presets.get(name).surface()
     mesh = bake(surface, n, solid)
-    axes = ["xyz".index(a) for a in mesh.stats["mirrored_axes"]]
-    assert axes
+    maps = mirrors(surface.normalized_monomials(), n)
+    assert mesh.stats["mirrored_axes"] == maps.axes_text()
     v = mesh.vertices / surface.radius
-    for a in axes:
-        image = v * np.where(np.arange(3) == a, -1.0, 1.0)
+    for m in range(1, len(maps.perms)):
+        image = maps.apply(v, m)
         nearest = np.concatenate([np.min(np.sum((image[s : s + 500, None] - v[None]) ** 2, axis=2), axis=1)
                                   for s in range(0, len(v), 500)])  # fmt: skip
         assert np.sqrt(nearest.max()) < 1e-9
 
 
-def test_lattice_values_read_a_point_at_its_image_in_the_marched_part():
-    surface = presets.get("barth_sextic").surface()
+@pytest.mark.parametrize("name", ["barth_sextic", "kummer"])
+def test_lattice_values_read_a_point_and_its_images_alike(name):
+    mono = presets.get(name).surface().normalized_monomials()
     lattice = polygonize.Lattice(20, "sphere")
-    values = LatticeValues(surface.normalized_monomials(), lattice, (0, 1, 2))
+    maps = mirrors(mono, 20)
+    values = LatticeValues(mono, lattice, maps)
     ijk = np.random.default_rng(5).integers(0, 21, (200, 3))
-    assert np.array_equal(values.points(ijk), values.points(20 - ijk))
+    ijk[:60, 2] = 10  # on the plane z = 0, which Kummer's swap maps to itself
+    for m in range(len(maps.perms)):
+        assert np.array_equal(values.points(ijk), values.points(maps.image_points(ijk, m)))
+    lower = np.array([[10, 10, 10], [10, 14, 10], [14, 10, 10], [12, 15, 14]])  # blocks of the marched part
+    blocks = values.blocks(lower, (5, 5, 5))
+    ids = lower[:, None, None, None, :] + np.stack(np.indices((5, 5, 5)), axis=-1)[None]
+    assert np.array_equal(blocks.reshape(-1), values.points(ids.reshape(-1, 3)))

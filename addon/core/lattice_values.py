@@ -18,7 +18,6 @@ where f is negative all round the point (zero_signs.py).
 
 import numpy as np
 
-from .mirror import fold
 from .polynomial import total_degrees, value_and_gradient
 from .volume_map import to_volume
 from .zero_signs import signed_zeros
@@ -28,11 +27,11 @@ TABLE_BUDGET = 40_000_000  # doubles in the G tables (320 MB) before points are 
 
 class LatticeValues:
     """f(phi(u)) on a Lattice's points; ``tables`` is None where they would pass TABLE_BUDGET
-    (then f is evaluated at the points themselves). mirrored: the axes f is even in whose
-    marched part is from index N/2 up (mirror.py); a point is read at its image there."""
+    (then f is evaluated at the points themselves). mirrors: the maps that keep f whose marched
+    part is from index N/2 up (mirror.Mirrors), or None; a point is read at its image there."""
 
-    def __init__(self, mono, lattice, mirrored=()):
-        self.mono, self.lattice, self.mirrored = np.asarray(mono, float), lattice, tuple(mirrored)
+    def __init__(self, mono, lattice, mirrors=None):
+        self.mono, self.lattice, self.mirrors = np.asarray(mono, float), lattice, mirrors
         d = self.mono.shape[0] - 1
         coords = lattice.u(np.arange(lattice.side))
         columns = [np.ones_like(coords)] + [coords] * d
@@ -51,12 +50,25 @@ class LatticeValues:
             k, *ijk = np.unravel_index(flat, values.shape)
             return lower[k] + np.stack(ijk, axis=1)
 
-        return signed_zeros(values, self.mono, lambda flat: self._q(ijk_of(flat)))
+        values = signed_zeros(values, self.mono, lambda flat: self._q(ijk_of(flat)))
+        if self.mirrors is not None and self.mirrors.swap is not None:
+            # the marched part's points on the swap's plane c = 0 include a point and its image
+            # (a and b swapped): read at the one fold keeps, as every other reader does
+            a, b, c = self.mirrors.swap
+            for k in np.flatnonzero(lower[:, c] == self.lattice.n // 2):  # the blocks on the plane
+                plane = [slice(None)] * 3
+                plane[c] = 0
+                ijk = np.stack(np.indices(shape), axis=-1)[tuple(plane)].reshape(-1, 3) + lower[k]
+                other = ijk[:, a] < ijk[:, b]
+                face = values[k][tuple(plane)].reshape(-1)
+                face[other] = self.points(ijk[other])
+                values[k][tuple(plane)] = face.reshape(values[k][tuple(plane)].shape)
+        return values
 
     def points(self, ijk):
         """f at lattice points given by their indices (M, 3), each read at its image in the
         marched part (mirror.fold)."""
-        ijk = fold(np.asarray(ijk), self.lattice.n, self.mirrored)
+        ijk = np.asarray(ijk) if self.mirrors is None else self.mirrors.fold(np.asarray(ijk))
         if self.tables is None:
             values = self._pointwise(ijk)
         else:

@@ -194,12 +194,13 @@ def _project_crossings(mono, raw, clip, cell):
             lambda p: project_free(mono, p, cell), np.take(q, part, axis=0)
         )
         yield min(1.0, (s + PROJECT_CHUNK) / len(moving))
-    if images is not None:  # each its source's image: flipped where their cube coordinates differ in sign
-        source = sources[images]
-        flip = np.where(np.take(raw.u, images, axis=0) * np.take(raw.u, source, axis=0) < 0, -1.0, 1.0)
-        q[images] = np.take(q, source, axis=0) * flip
-        grad[images] = np.take(grad, source, axis=0) * flip
-        unsure[images] = unsure[source]
+    if images is not None:  # each its source's image under its map (linear: grad f maps alike)
+        for m in range(1, len(raw.mirrors.perms)):
+            rows = images[raw.maps_by[images] == m]
+            source = sources[rows]
+            q[rows] = raw.mirrors.apply(np.take(q, source, axis=0), m)
+            grad[rows] = raw.mirrors.apply(np.take(grad, source, axis=0), m)
+            unsure[rows] = unsure[source]
     held, q_held, grad_held = hold(mono, q[moving], on_boundary, clip, cell)
     q[moving[held]], grad[moving[held]] = q_held, grad_held
     unsure[moving[held]] = True  # held Newton has no double step or bracket, and stalls on a box's edge

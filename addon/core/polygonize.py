@@ -31,7 +31,7 @@ from .marching_cubes import (
     cell_index,
     cell_triangles,
 )
-from .mirror import mirror_axes, mirrored, sources, start
+from .mirror import mirrors, sources
 from .raw_mesh import RawMesh, merge
 from .threads import pool, split_rows
 from .volume_map import image_bounds
@@ -328,11 +328,11 @@ def polygonize_steps(mono, n, clip, solid=False, hull=True):
     """Generator: yields progress in [0, 1], returns (RawMesh, Lattice, stats) of f = 0 (monomials
     in q) on an n-cell lattice. Chunks are marched on the CPU's cores (threads.pool)."""
     lattice = Lattice(int(n), clip)
-    axes = mirror_axes(np.asarray(mono, float), lattice.n)
-    blocks, tested = candidate_blocks(mono, lattice, hull, start(lattice.n, axes))
+    maps = mirrors(mono, lattice.n)
+    blocks, tested = candidate_blocks(mono, lattice, hull, (0, 0, 0) if maps is None else maps.start())
     total = max(1, int(np.prod(blocks[:, 1] - blocks[:, 0], axis=1).sum()))
     parts, done, crossed, evaluated = [], 0, 0, 0
-    lattice_values = LatticeValues(mono, lattice, axes)
+    lattice_values = LatticeValues(mono, lattice, maps)
     cell_triangles(np.zeros(0, np.int64))  # the case table built here, not by every worker at once
     jobs = [pool().submit(_march_chunk, lattice_values, size, lower) for size, lower in _chunks(blocks)]
     try:
@@ -344,7 +344,7 @@ def polygonize_steps(mono, n, clip, solid=False, hull=True):
     finally:
         for job in jobs:
             job.cancel()  # a host that stops the generator (Esc) stops the queued chunks
-    copies = mirrored(merge(parts), lattice, axes) if axes else parts
+    copies = parts if maps is None else maps.copies(merge(parts), lattice)
     if solid:
         copies.append(cap_part(lattice_values))
         evaluated += 6 * (lattice.n + 1) ** 2
@@ -354,14 +354,15 @@ def polygonize_steps(mono, n, clip, solid=False, hull=True):
         "cells_total": lattice.n**3,
         "cells_crossed": crossed,
         "points_evaluated": evaluated,
-        "mirrored_axes": "".join("xyz"[a] for a in axes),
+        "mirrored_axes": "" if maps is None else maps.axes_text(),
     }
     yield 1.0
-    if not axes:
+    if maps is None:
         return merge(copies), lattice, stats
-    size, count = len(copies[0].keys), 2 ** len(axes)
+    size, count = len(copies[0].keys), len(maps.perms)
     raw, where = merge(copies, inverse=True)
-    raw.sources = sources(where, size, count, len(raw.keys))
+    raw.sources, raw.maps_by = sources(where, size, count, len(raw.keys))
+    raw.mirrors = maps
     return raw, lattice, stats
 
 

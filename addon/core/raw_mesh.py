@@ -12,8 +12,9 @@ class RawMesh:
     f = 0), triangles, and which triangles are the cap; keys: each vertex's lattice edge
     a (N+1)^3 + b (a == b for a lattice point; Lattice.centre_keys for a cell's own vertex), what
     merges the chunks' vertices (a chunk's part may repeat a key; merged, they are unique and
-    sorted). sources: where the lattice was marched in part and mirrored (mirror.py), each
-    vertex's image in the marched part (itself for those in it), else None."""
+    sorted). Where the lattice was marched in part and mirrored (mirror.py): mirrors, the maps
+    (mirror.Mirrors); sources, each vertex's source in the marched part (itself for those in
+    it); maps_by, the map taking the source to it. Else all three None."""
 
     u: np.ndarray
     lattice_point: np.ndarray
@@ -21,6 +22,8 @@ class RawMesh:
     cap: np.ndarray
     keys: np.ndarray
     sources: np.ndarray | None = None
+    maps_by: np.ndarray | None = None
+    mirrors: object = None
 
 
 def unique_vertices(keys, u, lattice_point, slots, cap):

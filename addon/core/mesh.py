@@ -2,8 +2,10 @@
 
 Steps (``bake_steps`` yields its progress, so a host can show it and cancel between steps):
 1. marching cubes on an N-cell lattice over the cube, mapped into the volume, with the hull
-   test skipping blocks where f has one sign (polygonize.py, marching_cubes.py); with ``solid``
-   the cap on the volume's boundary where f < 0, sharing the surface's crossings (watertight);
+   test skipping blocks where f has one sign (polygonize.py, marching_cubes.py), and where maps
+   of the lattice keep f (flips of coordinates, a swap with a flip) only the part from N/2 up
+   marched, the rest its images (mirror.py); with ``solid`` the cap on the volume's boundary
+   where f < 0, sharing the surface's crossings (watertight);
 2. every crossing moved onto f = 0 by Newton along the gradient, those on the boundary held on
    it (project.py), so every vertex is on f = 0 or on the boundary (those Newton leaves off it,
    where grad f nearly vanishes or the root is multiple, put at f's root on their own lattice

@@ -12,7 +12,9 @@ Cells are visited only where the Bernstein form over their block can vanish (``h
 cube is split into blocks, blocks whose coefficients have one sign are dropped whole, the rest
 are split again down to leaf_cells(d) cells a side, so the work follows the surface, not the
 volume. f at the blocks' lattice points comes from lattice_values (tables over the lattice's
-planes, the same bits for a point whichever block or cap reads it).
+planes, the same bits for a point whichever block or cap reads it). Where maps of the lattice
+keep f (mirror.py), only the part from N/2 up along the halved axes is marched and its mesh
+copied by each map.
 """
 
 from dataclasses import dataclass

@@ -55,14 +55,14 @@ class LatticeValues:
             # the marched part's points on the swap's plane c = 0 include a point and its image
             # (a and b swapped): read at the one fold keeps, as every other reader does
             a, b, c = self.mirrors.swap
+            plane = [slice(None)] * 3
+            plane[c] = 0
+            plane = tuple(plane)
+            places = np.stack(np.indices(shape), axis=-1)[plane]  # a block's points on its face c = 0
             for k in np.flatnonzero(lower[:, c] == self.lattice.n // 2):  # the blocks on the plane
-                plane = [slice(None)] * 3
-                plane[c] = 0
-                ijk = np.stack(np.indices(shape), axis=-1)[tuple(plane)].reshape(-1, 3) + lower[k]
-                other = ijk[:, a] < ijk[:, b]
-                face = values[k][tuple(plane)].reshape(-1)
-                face[other] = self.points(ijk[other])
-                values[k][tuple(plane)] = face.reshape(values[k][tuple(plane)].shape)
+                ijk = places + lower[k]
+                other = ijk[..., a] < ijk[..., b]
+                values[k][plane][other] = self.points(ijk[other])
         return values
 
     def points(self, ijk):

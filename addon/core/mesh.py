@@ -178,8 +178,8 @@ def _project_crossings(mono, raw, clip, cell):
     indices, and those to check: the free ones project_free is unsure of, and every held one).
     The cap's lattice points are on the boundary already and stay. Where the lattice was marched
     in part and mirrored (mirror.py), the free crossings of the marched part are projected and
-    the others put at their sources' images (raw.sources): f is even in those coordinates and its
-    gradient odd, to the bit, so Newton from a crossing's image runs through its iterates' images."""
+    the others put at their sources' images under their maps (raw.sources, raw.maps_by): the
+    maps are linear and keep f, so they take Newton's iterates, and grad f, to the image's."""
     q = to_volume(raw.u, clip)
     moving = np.flatnonzero(~raw.lattice_point)
     u = np.abs(np.take(raw.u, moving, axis=0))

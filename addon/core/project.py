@@ -36,19 +36,10 @@ def _limited(step, limit):
     return np.where(np.isfinite(step), step * scale, 0.0)
 
 
-def _limited_newton(f, g, limit):
-    """_limited(_newton_step(f, g), limit), the same bits: the Newton step is finite already, so
-    its scaled rows are too, and it is scaled in place."""
-    step = _newton_step(f, g)
-    size = row_norm(step)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        step *= np.where(size > limit, limit / size, 1.0)[:, None]
-    return step
-
-
-def _relimited(step, size, limit):
-    """_limited(step, limit) of a step limited once already whose rows' sizes are `size` (a
-    scaled row's may still pass the limit by its rounding), the same bits; step is changed."""
+def _held_to(step, size, limit):
+    """_limited(step, limit) of a finite step whose rows' sizes are `size`, the same bits, in
+    place: the rows past the limit scaled to it (a Newton step, _newton_step, is finite; so is
+    one limited once already, whose scaled rows may pass the limit again by their rounding)."""
     over = np.flatnonzero(size > limit)
     if len(over):
         step[over] *= (limit / size[over])[:, None]
@@ -113,7 +104,8 @@ def project_free(mono, q, limit):
             full = np.flatnonzero(~chord)
             f[full], g[full] = value_and_gradient(mono, np.take(pts, full, axis=0))
             f[chord] = value_and_gradient(mono, np.compress(chord, pts, axis=0), False)[0]
-        step = _limited_newton(f, g, limit)
+        step = _newton_step(f, g)
+        step = _held_to(step, row_norm(step), limit)
         size = row_norm(step)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             ratio = size / previous
@@ -127,7 +119,7 @@ def project_free(mono, q, limit):
         if again.any():
             pts -= _limited(np.where(again, 2.0, 1.0)[:, None] * step, limit)
         else:
-            pts -= _relimited(step, size, limit)
+            pts -= _held_to(step, size, limit)
         moving = (size > CONVERGED) & ~(predicted < CONVERGED)
         stopped = np.flatnonzero(~moving)  # written back as they stop
         unsure[active[~moving & (size == 0.0) & (f != 0.0)]] = True  # stalled: grad f is 0 there

@@ -5,11 +5,13 @@ directly, by Horner's f at the maps' images, and by the maps themselves."""
 import numpy as np
 import pytest
 
+from addon.core import mesh as mesh_module
 from addon.core import polygonize, presets
 from addon.core.lattice_values import LatticeValues
 from addon.core.marching_cubes import CORNERS
 from addon.core.mesh import bake
 from addon.core.mirror import mirrors
+from addon.core.node_search import find_singular
 from addon.core.polynomial import value_and_gradient
 from addon.core.singular import ROUNDING, term_size
 from addon.core.surface import Surface
@@ -151,3 +153,31 @@ def test_lattice_values_read_a_point_and_its_images_alike(name):
     blocks = values.blocks(lower, (5, 5, 5))
     ids = lower[:, None, None, None, :] + np.stack(np.indices((5, 5, 5)), axis=-1)[None]
     assert np.array_equal(blocks.reshape(-1), values.points(ids.reshape(-1, 3)))
+
+
+@pytest.mark.parametrize(
+    "name, n", [("chmutov_16", 48), ("sarti_dodecic", 48), ("kummer", 40), ("endrass_octic", 64)]
+)
+def test_the_mirrored_search_for_singular_points_finds_what_the_whole_search_does(name, n, monkeypatch):
+    """Newton from the seeds' sources in the marched part, its points mapped by each map
+    (node_search.find_singular), against Newton from every seed, the maps unused. Seeds taken
+    from the marched part's boxes alone missed 168 of Chmutov's 16-tic's 1260 at N = 48 (its
+    boxes' faces are lattice planes, whose vertices a flip takes to the next box's). Isolated
+    points only: on a curve of singular points (the heart's) Newton lands anywhere along it."""
+    arguments = []
+
+    def keep(*args):
+        arguments.append(args)
+        return find_singular(*args)
+
+    monkeypatch.setattr(mesh_module, "find_singular", keep)
+    surface = presets.get(name).surface()
+    bake(surface, n)
+    mono, q, grad, clip, cell, source, maps = arguments[0]
+    assert maps is not None and np.all(source[source] == source)  # a source is its own
+    mirrored = find_singular(mono, q, grad, clip, cell, source, maps)
+    whole = find_singular(mono, q, grad, clip, cell)
+    assert len(mirrored) == len(whole)
+    for a, b in ((mirrored, whole), (whole, mirrored)):
+        gap = np.min(np.linalg.norm(a[:, None] - b[None], axis=2), axis=1)
+        assert gap.max() < 1e-9

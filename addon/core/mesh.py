@@ -122,11 +122,11 @@ def surface_steps(mono, n, clip, solid=False, hull=True, clock=None, patched=Tru
     still_folded, q_rows, grad_rows = _unfold(mono, raw, lattice, q, grad)
     triangles, flips = unfold_by_flips(q_rows, grad_rows, raw.triangles, raw.cap, still_folded)
     del q_rows, grad_rows
-    cap = raw.cap
+    cap, sources = raw.cap, _sources(raw, moving)
     del raw  # its cube coordinates, keys and first triangles: 0.7 GB at N = 1024 (Sarti), unread from here
     clock("project")
     yield 0.87  # each yield a point where a host may cancel: the steps between run a second or two at N = 512
-    points = find_singular(mono, q[moving], grad[moving], clip, cell)
+    points = find_singular(mono, q[moving], grad[moving], clip, cell, *sources)
     clock("singular points")
     yield 0.9
     # points of a curve of singular points are no nodes: the joins take the isolated ones
@@ -164,6 +164,14 @@ def surface_steps(mono, n, clip, solid=False, hull=True, clock=None, patched=Tru
         double_curve_vertices=len(on_double_curves), patches=patches,
     )  # fmt: skip
     return q, grad, triangles, cap, nodes, stats
+
+
+def _sources(raw, rows):
+    """(each row's source among the rows: the marched part's vertex it is an image of, the
+    Mirrors), or (None, None) where the lattice was marched whole (mirror.py)."""
+    if raw.sources is None:
+        return None, None
+    return np.searchsorted(rows, raw.sources[rows]), raw.mirrors
 
 
 def _patch_bake(mono, n):

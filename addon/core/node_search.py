@@ -3,9 +3,11 @@
 Newton on grad f = 0 (singular.refine) from the vertex of least |grad f| in each seed box, then
 with held steps from the seeds a cell or two off a point no found one explains, then from beside
 the seeds along a cone's axis (where the lattice lost a flat cone's tips), and last from the
-found points' images under f's symmetries (symmetry.py). What Newton reaches is kept where it is
-a critical point on f = 0 as far as the lattice can tell (_on_the_surface): close sheets have
-critical points between them that are no points of the surface.
+found points' images under f's symmetries (symmetry.py). Where the lattice was marched in part
+(mirror.py), Newton goes from the seeds' sources in that part and what it reaches is mapped by
+the mirror maps. What Newton reaches is kept where it is a critical point on f = 0 as far as
+the lattice can tell (_on_the_surface): close sheets have critical points between them that are
+no points of the surface.
 """
 
 import numpy as np
@@ -35,21 +37,26 @@ BASIN_CELLS = 0.05
 DEGENERATE = 1e-3  # a Hessian's eigenvalue ratio below which a point may be a cusp (node_kinds.kinds)
 
 
-def find_singular(mono, q, grad, clip, cell):
+def find_singular(mono, q, grad, clip, cell, source=None, maps=None):
     """Singular points (M, 3) in q: Newton on grad f = 0 (singular.refine) from the vertex of
     least |grad f| in each box of side SEED_CELL (or two cells, if larger), then from beside
     those seeds along a cone's axis (_axis_starts), and last from the found points' images under
     f's symmetries (_images). A node is where |grad f| falls to 0, so its
     box's least is beside it; a global threshold would not do, as |grad f| spans orders of
-    magnitude across the volume at high degree."""
+    magnitude across the volume at high degree. Where the mesh is its own image under maps
+    (mirror.Mirrors: the lattice marched in part), source gives each vertex of q the one of the
+    marched part it is an image of: Newton goes from the seeds' sources alone, and what it
+    reaches is mapped by every map (_mapped), as Newton from a seed's image would reach the
+    image of the point (the maps keep f, and take its gradient and Hessian along)."""
     side = seed_side(cell)
-    seeds = q[least_in_each_box(q, np.einsum("ij,ij->i", grad, grad), side)]
+    seeds = least_in_each_box(q, np.einsum("ij,ij->i", grad, grad), side)
+    seeds = q[seeds if maps is None else np.unique(source[seeds])]
     # grad f and the Hessian at the seeds: Newton's first step's, and _axis_starts'
     g, h = split_rows(lambda p: value_gradient_hessian(mono, p)[1:], seeds)
     basin = BASIN_CELLS * cell
     # A node's seeds lie in its box or the next: one that leaves for farther is given up.
     found = refine(mono, 1.0, clip, seeds, 30, NEAR_SINGULAR, reach=3 * side, basin=basin, first=(g, h))
-    found = found[_on_the_surface(mono, found, cell)]
+    found = _mapped(found[_on_the_surface(mono, found, cell)], maps)
     damped = _damped_starts(seeds, g, h, found, side, cell)
     if len(damped):
         more = refine(
@@ -63,16 +70,25 @@ def find_singular(mono, q, grad, clip, cell):
             basin=basin,
             step=STEP_CELLS * cell,
         )
-        found = np.concatenate([found, more[_on_the_surface(mono, more, cell)]])
+        found = np.concatenate([found, _mapped(more[_on_the_surface(mono, more, cell)], maps)])
     starts = _axis_starts(seeds, g, h, found, side, cell)
     points = found
     if len(starts):
-        points = np.concatenate([found, _new_points(mono, clip, starts, found, cell, side, basin)])
+        more = _new_points(mono, clip, starts, found, cell, side, basin)
+        points = np.concatenate([found, _mapped(more, maps)])
     points = np.concatenate([points, _images(mono, points, clip, cell, basin)])
     # Newton's arrivals at a degenerate point stop a step short (linear convergence), and from
     # either side of it: kiss's A3 point x^2 + y^2 = z^4 was found twice, 1.7e-6 R apart across
     # a basin's grid line, and each then lay on the other's null line (kinds: a curve)
     return distinct(points, BASIN_CELLS * cell)
+
+
+def _mapped(points, maps):
+    """The points and their images under each of the maps (mirror.Mirrors), or the points
+    alone where there are none."""
+    if maps is None:
+        return points
+    return np.concatenate([maps.apply(points, m) for m in range(len(maps.perms))])
 
 
 def _images(mono, points, clip, cell, basin):

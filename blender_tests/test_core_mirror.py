@@ -13,6 +13,7 @@ from addon.core.mesh import bake
 from addon.core.mirror import mirrors
 from addon.core.node_search import find_singular
 from addon.core.polynomial import value_and_gradient
+from addon.core.project import folded
 from addon.core.singular import ROUNDING, term_size
 from addon.core.surface import Surface
 
@@ -181,3 +182,36 @@ def test_the_mirrored_search_for_singular_points_finds_what_the_whole_search_doe
     for a, b in ((mirrored, whole), (whole, mirrored)):
         gap = np.min(np.linalg.norm(a[:, None] - b[None], axis=2), axis=1)
         assert gap.max() < 1e-9
+
+
+@pytest.mark.parametrize("name, n", [("endrass_octic", 64), ("kummer", 40), ("sarti_dodecic", 48)])
+def test_the_mirrored_unfold_leaves_folded_what_judging_every_triangle_finds_folded(name, n, monkeypatch):
+    """mesh._unfold judges the marched part's triangles and gives each copy's its part
+    triangle's verdict: against every surface triangle judged where it lies after the unfolding,
+    the same, but where the triple product is float64's rounding of 0 (a sliver)."""
+    out = []
+
+    def keep(mono, raw, lattice, q, grad):
+        result = unfold(mono, raw, lattice, q, grad)
+        out.append((raw.triangles[~raw.cap], raw, (result[0], result[1].copy(), result[2].copy())))
+        return result  # the flips change triangles and q_rows in place
+
+    unfold = mesh_module._unfold
+    monkeypatch.setattr(mesh_module, "_unfold", keep)
+    bake(presets.get(name).surface(), n)
+    surface, raw, (still, q_rows, grad_rows) = out[0]
+    assert raw.part_triangles * len(raw.mirrors.perms) == len(surface)
+    judged = np.flatnonzero(folded(q_rows, grad_rows, surface))
+    assert len(still) % len(raw.mirrors.perms) == 0
+    c = q_rows.T[surface]
+    g = grad_rows.T[surface].sum(axis=1)
+    product = np.einsum("ij,ij->i", np.cross(c[:, 1] - c[:, 0], c[:, 2] - c[:, 0]), g)
+    scale = np.linalg.norm(c[:, 1] - c[:, 0], axis=1) * np.linalg.norm(c[:, 2] - c[:, 0], axis=1)
+    scale *= np.linalg.norm(g, axis=1)
+    differ = np.setxor1d(still, judged)
+    assert np.all(np.abs(product[differ]) <= 1e-12 * scale[differ])
+    maps, part = raw.mirrors, raw.part_triangles
+    for m in range(1, len(maps.perms)):  # each copy's corners where its part triangle's map to
+        copy = c[m * part : (m + 1) * part]
+        image = maps.apply(c[:part].reshape(-1, 3), m).reshape(-1, 3, 3)
+        assert np.abs((copy[:, [0, 2, 1]] if maps.reverses(m) else copy) - image).max() < 1e-12

@@ -171,7 +171,9 @@ def _sources(raw, rows):
     Mirrors), or (None, None) where the lattice was marched whole (mirror.py)."""
     if raw.sources is None:
         return None, None
-    return np.searchsorted(rows, raw.sources[rows]), raw.mirrors
+    at = np.empty(len(raw.sources), np.int64)
+    at[rows] = np.arange(len(rows))  # rows hold their sources (a map takes a crossing to one)
+    return at[raw.sources[rows]], raw.mirrors
 
 
 def _patch_bake(mono, n):
@@ -205,17 +207,23 @@ def _project_crossings(mono, raw, clip, cell):
         )
         yield min(1.0, (s + PROJECT_CHUNK) / len(moving))
     if images is not None:  # each its source's image under its map (linear: grad f maps alike)
-        for m in range(1, len(raw.mirrors.perms)):
-            rows = images[raw.maps_by[images] == m]
-            source = sources[rows]
-            q[rows] = raw.mirrors.apply(np.take(q, source, axis=0), m)
-            grad[rows] = raw.mirrors.apply(np.take(grad, source, axis=0), m)
-            unsure[rows] = unsure[source]
+        _put_images(raw, images, q, grad)
+        unsure[images] = unsure[sources[images]]
     held, q_held, grad_held = hold(mono, q[moving], on_boundary, clip, cell)
     q[moving[held]], grad[moving[held]] = q_held, grad_held
     unsure[moving[held]] = True  # held Newton has no double step or bracket, and stalls on a box's edge
     yield 1.0
     return q, grad, moving, np.flatnonzero(unsure)
+
+
+def _put_images(raw, rows, q, grad):
+    """q and grad f at the rows (vertices of the copies) put at their sources' under their maps
+    (raw.sources, raw.maps_by), in place."""
+    for m in range(1, len(raw.mirrors.perms)):
+        at = rows[raw.maps_by[rows] == m]
+        source = raw.sources[at]
+        q[at] = raw.mirrors.apply(np.take(q, source, axis=0), m)
+        grad[at] = raw.mirrors.apply(np.take(grad, source, axis=0), m)
 
 
 def _left_off_onto_edges(mono, raw, lattice, q, grad, unsure):
@@ -274,28 +282,39 @@ def _unfold(mono, raw, lattice, q, grad):
     placed is left, UNFOLD_ROUNDS times at most. Folds the lattice itself makes (sheets closer
     than a cell) stay. In place on q and grad; returns the surface triangles still folded (their
     indices among the triangles that are not the cap's), and q and grad f as rows (3, V), the
-    layout flips.unfold_by_flips reads too."""
+    layout flips.unfold_by_flips reads too. Where the lattice was marched in part (mirror.py)
+    the part's triangles alone are judged and their crossings placed, and the copies follow:
+    each copy's triangle is its part triangle's image, folded where that is, and each moved
+    crossing's images are put at its image (_put_images)."""
     # lattice points stay where they are; a cell's own vertex (marching_cubes.CENTRE) has no edge
     placed = raw.lattice_point | lattice.is_centre(raw.keys)
     surface = raw.triangles[~raw.cap] if raw.cap.any() else raw.triangles
+    judged = surface if raw.mirrors is None else raw.triangles[: raw.part_triangles]
     q_rows, grad_rows = q.T.copy(), grad.T.copy()  # folded's layout, kept up to date below
-    bad = _folded(q_rows, grad_rows, surface)  # every triangle, without a copy of them all
+    bad = _folded(q_rows, grad_rows, judged)  # every triangle, without a copy of them all
     check = np.flatnonzero(bad)  # the triangles whose verdict each round reads
     for done in range(UNFOLD_ROUNDS + 1):
         if done:
-            bad[check] = _folded(q_rows, grad_rows, surface[check])
-        corners = np.unique(surface[check[bad[check]]])
+            bad[check] = _folded(q_rows, grad_rows, judged[check])
+        corners = np.unique(judged[check[bad[check]]])
         corners = corners[~placed[corners]]
         if not len(corners) or done == UNFOLD_ROUNDS:
             break
         ua, ub = lattice.edge_ends(raw.keys[corners])
         q[corners], grad[corners] = split_rows(lambda a, b: onto_edges(mono, a, b, lattice.clip), ua, ub)
-        q_rows[:, corners], grad_rows[:, corners] = q[corners].T, grad[corners].T
         placed[corners] = True
         moved = np.zeros(len(q), bool)
         moved[corners] = True
-        touched = moved[surface[:, 0]] | moved[surface[:, 1]] | moved[surface[:, 2]]
+        rows = corners
+        if raw.mirrors is not None:
+            images = np.flatnonzero(moved[raw.sources] & (raw.maps_by > 0))
+            _put_images(raw, images, q, grad)
+            rows = np.concatenate([corners, images])
+        q_rows[:, rows], grad_rows[:, rows] = q[rows].T, grad[rows].T
+        touched = moved[judged[:, 0]] | moved[judged[:, 1]] | moved[judged[:, 2]]
         check = np.nonzero(touched)[0]  # only these can have folded or unfolded
+    if raw.mirrors is not None:
+        bad = np.tile(bad, len(raw.mirrors.perms))
     return np.nonzero(bad)[0], q_rows, grad_rows
 
 

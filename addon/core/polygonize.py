@@ -361,10 +361,10 @@ def polygonize_steps(mono, n, clip, solid=False, hull=True):
     yield 1.0
     if maps is None:
         return merge(copies), lattice, stats
-    size, count = len(copies[0].keys), len(maps.perms)
+    size, count, part_triangles = len(copies[0].keys), len(maps.perms), len(copies[0].triangles)
     raw, where = merge(copies, inverse=True)
     raw.sources, raw.maps_by = sources(where, size, count, len(raw.keys))
-    raw.mirrors = maps
+    raw.mirrors, raw.part_triangles = maps, part_triangles
     return raw, lattice, stats
 
 

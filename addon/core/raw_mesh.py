@@ -14,7 +14,9 @@ class RawMesh:
     merges the chunks' vertices (a chunk's part may repeat a key; merged, they are unique and
     sorted). Where the lattice was marched in part and mirrored (mirror.py): mirrors, the maps
     (mirror.Mirrors); sources, each vertex's source in the marched part (itself for those in
-    it); maps_by, the map taking the source to it. Else all three None."""
+    it); maps_by, the map taking the source to it; part_triangles, how many triangles each copy
+    has (copy m's are the m-th run of them, each map m's image of the part's, the first run;
+    the solid's cap's come after them all). Else all four None."""
 
     u: np.ndarray
     lattice_point: np.ndarray
@@ -24,6 +26,7 @@ class RawMesh:
     sources: np.ndarray | None = None
     maps_by: np.ndarray | None = None
     mirrors: object = None
+    part_triangles: int | None = None
 
 
 def unique_vertices(keys, u, lattice_point, slots, cap):

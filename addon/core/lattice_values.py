@@ -54,15 +54,14 @@ class LatticeValues:
         if self.mirrors is not None and self.mirrors.swap is not None:
             # the marched part's points on the swap's plane c = 0 include a point and its image
             # (a and b swapped): read at the one fold keeps, as every other reader does
+            # one call for all the plane's blocks (one per block: Kummer's at N = 256 took 0.026 s, now 0.019)
             a, b, c = self.mirrors.swap
-            plane = [slice(None)] * 3
-            plane[c] = 0
-            plane = tuple(plane)
-            places = np.stack(np.indices(shape), axis=-1)[plane]  # a block's points on its face c = 0
-            for k in np.flatnonzero(lower[:, c] == self.lattice.n // 2):  # the blocks on the plane
-                ijk = places + lower[k]
-                other = ijk[..., a] < ijk[..., b]
-                values[k][plane][other] = self.points(ijk[other])
+            on = np.flatnonzero(lower[:, c] == self.lattice.n // 2)  # the blocks on the plane
+            local = np.stack(np.indices(shape), axis=-1).reshape(-1, 3)
+            local = local[local[:, c] == 0]  # a block's points on its face c = 0
+            ijk = lower[on][:, None, :] + local[None]
+            k, at = np.nonzero(ijk[..., a] < ijk[..., b])
+            values[(on[k], *local[at].T)] = self.points(ijk[k, at])
         return values
 
     def points(self, ijk):

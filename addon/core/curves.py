@@ -29,7 +29,7 @@ half-sheets meeting on the curve, and the four meet there as the surface's do.
 import numpy as np
 
 from .boxes import any_within
-from .incidence import incidence
+from .incidence import any_corner, incidence
 from .normals import _faces
 from .polynomial import value_and_gradient
 from .project import row_norm
@@ -59,7 +59,7 @@ def snap(mono, q, grad, triangles, cap, fixed, points, cell, clip):
         return q, grad, none
     small = computed & ~fixed & (length < CANDIDATE * np.median(length[computed]))
     surface = triangles[~cap] if cap.any() else triangles
-    touching = small[surface[:, 0]] | small[surface[:, 1]] | small[surface[:, 2]]
+    touching = any_corner(small, surface)
     rows = np.flatnonzero(small & _folding(grad, length, surface[touching], len(q)))
     if len(rows) and len(points):
         rows = rows[~any_within(q[rows], points, POINT_CELLS * cell)]

@@ -11,6 +11,7 @@ lowest-numbered candidate only).
 
 import numpy as np
 
+from .incidence import marked_corners
 from .project import folded
 
 ROUNDS = 3
@@ -24,8 +25,7 @@ def _near(triangles, vertices, count):
     """Indices of the triangles with two corners or more among the vertices."""
     mark = np.zeros(count, bool)
     mark[vertices] = True
-    a, b, c = (mark[triangles[:, i]] for i in range(3))
-    return np.nonzero((a & b) | (b & c) | (a & c))[0]
+    return np.flatnonzero(marked_corners(mark, triangles) >= 2)
 
 
 def _candidates(q_rows, grad_rows, triangles, bad, every):

@@ -29,6 +29,7 @@ import numpy as np
 from .curves import snap
 from .flips import unfold_by_flips
 from .heap import raise_mmap_threshold
+from .incidence import any_corner
 from .marching_cubes import CORNERS
 from .node_kinds import kinds
 from .node_search import find_singular
@@ -311,8 +312,7 @@ def _unfold(mono, raw, lattice, q, grad):
             _put_images(raw, images, q, grad)
             rows = np.concatenate([corners, images])
         q_rows[:, rows], grad_rows[:, rows] = q[rows].T, grad[rows].T
-        touched = moved[judged[:, 0]] | moved[judged[:, 1]] | moved[judged[:, 2]]
-        check = np.nonzero(touched)[0]  # only these can have folded or unfolded
+        check = np.flatnonzero(any_corner(moved, judged))  # only these can have folded or unfolded
     if raw.mirrors is not None:
         bad = np.tile(bad, len(raw.mirrors.perms))
     return np.nonzero(bad)[0], q_rows, grad_rows

@@ -18,7 +18,7 @@ from functools import cached_property
 import numpy as np
 
 from .boxes import Grid, near_any, nearest_within
-from .incidence import components, incidence, ranges
+from .incidence import any_corner, components, incidence, ranges
 from .project import distance
 from .rims import group_loops
 from .volume_map import extent, on_border
@@ -76,7 +76,7 @@ def _around(q, triangles, cap, points, reach, border):
     surface's border there, as in the open surface, and the cap's triangles on those edges
     stay, each then beside a fan triangle (watertight)."""
     near = near_any(q, points, reach)
-    nearby = np.flatnonzero((near[triangles[:, 0]] | near[triangles[:, 1]] | near[triangles[:, 2]]) & ~cap)
+    nearby = np.flatnonzero(any_corner(near, triangles) & ~cap)
     corners = triangles[nearby]
     tri_of, starts = incidence(corners, len(q))
     grid = Grid(q, reach, np.flatnonzero(np.diff(starts)))  # the vertices of those triangles

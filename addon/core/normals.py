@@ -15,7 +15,7 @@ its own face takes its sheet's faces too (the quartic's double lines drew dark s
 
 import numpy as np
 
-from .incidence import incidence, ranges
+from .incidence import any_corner, incidence, ranges
 from .project import row_norm
 
 # |grad f| under this share of its median over the surface's vertices: no tangent plane. Such a
@@ -62,7 +62,7 @@ def corner_normals(q, grad, triangles, cap, nodes, clip):
     near_vertex = length < NEAR_SINGULAR * scale  # the bad vertices among them
     # the surface's triangles at those vertices: every face around each, so the rest is theirs
     near = near_vertex | bad_vertex
-    rows = np.nonzero((near[triangles[:, 0]] | near[triangles[:, 1]] | near[triangles[:, 2]]) & ~cap)[0]
+    rows = np.flatnonzero(any_corner(near, triangles) & ~cap)
     if not len(rows):
         return out
     sub = triangles[rows]

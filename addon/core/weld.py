@@ -23,6 +23,8 @@ wrong sign; zero_signs.py gives them the right one.
 
 import numpy as np
 
+from .incidence import any_corner
+
 WELD = 3e-7  # of R: past sqrt(3) float32 steps at R, so no two corners of a triangle round to one point
 
 
@@ -36,7 +38,7 @@ def survivors(q, triangles, nodes, border):
         return label
     touched = np.zeros(len(q), bool)
     touched[edges.ravel()] = True
-    rows = np.flatnonzero(touched[triangles[:, 0]] | touched[triangles[:, 1]] | touched[triangles[:, 2]])
+    rows = np.flatnonzero(any_corner(touched, triangles))
     rank = border.astype(int)  # which end stays: a node's, then one on the boundary
     rank[nodes] = 2
     into = _collapse(triangles[rows].tolist(), edges, rank)

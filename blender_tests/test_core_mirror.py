@@ -184,11 +184,14 @@ def test_the_mirrored_search_for_singular_points_finds_what_the_whole_search_doe
         assert gap.max() < 1e-9
 
 
-@pytest.mark.parametrize("name, n", [("endrass_octic", 64), ("kummer", 40), ("sarti_dodecic", 48)])
-def test_the_mirrored_unfold_leaves_folded_what_judging_every_triangle_finds_folded(name, n, monkeypatch):
+@pytest.mark.parametrize(
+    "name, n, solid", [("endrass_octic", 64, False), ("kummer", 40, False), ("sarti_dodecic", 48, True)]
+)
+def test_the_mirrored_unfold_leaves_folded_what_judging_every_triangle_finds(name, n, solid, monkeypatch):
     """mesh._unfold judges the marched part's triangles and gives each copy's its part
     triangle's verdict: against every surface triangle judged where it lies after the unfolding,
-    the same, but where the triple product is float64's rounding of 0 (a sliver)."""
+    the same, but where the triple product is float64's rounding of 0 (a sliver). The solid's
+    cap comes after the copies and is not judged."""
     out = []
 
     def keep(mono, raw, lattice, q, grad):
@@ -198,7 +201,7 @@ def test_the_mirrored_unfold_leaves_folded_what_judging_every_triangle_finds_fol
 
     unfold = mesh_module._unfold
     monkeypatch.setattr(mesh_module, "_unfold", keep)
-    bake(presets.get(name).surface(), n)
+    bake(presets.get(name).surface(), n, solid)
     surface, raw, (still, q_rows, grad_rows) = out[0]
     assert raw.part_triangles * len(raw.mirrors.perms) == len(surface)
     judged = np.flatnonzero(folded(q_rows, grad_rows, surface))

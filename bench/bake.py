@@ -26,6 +26,7 @@ OUT = Path(__file__).resolve().parent
 SURFACES = ["kummer", "barth_sextic", "endrass_octic", "sarti_dodecic"]
 RESOLUTIONS = [64, 128, 256, 512]
 REPEATS = {64: 3, 128: 3, 256: 5, 512: 1}  # alternating ours / GN, the median kept: the machine is shared
+FLOOR_N, FLOOR_REPEATS = 16, 3  # _floor_table: our bake where the lattice is next to nothing
 
 
 def _surface(name):
@@ -293,7 +294,33 @@ def _equal_accuracy_table(rows):
     return lines
 
 
-def write(rows, hull_rows):
+def _floor_table(rows, floor_rows):
+    """Our bake at N = FLOOR_N (a fresh process each, the median of FLOOR_REPEATS): what the steps
+    cost in numpy calls and their fixed work (the node search from its seeds, the joins of every
+    node) with next to no lattice, against Geometry Nodes' whole mesh at N = 64 from the rows."""
+    if not floor_rows:
+        return []
+    lines = [
+        "",
+        "## The steps' own cost",
+        "",
+        f"Our bake at N = {FLOOR_N} ({FLOOR_N + 1}^3 lattice points, a fresh process each, the median of",
+        f"{FLOOR_REPEATS}), the core's bake and the write into Blender, against Geometry Nodes' whole mesh",
+        "at N = 64 from the first table: below this no N of ours goes, whatever the lattice.",
+        "",
+        f"| surface | ours at N = {FLOOR_N}: bake s | into Blender s | nodes | GN s at N = 64 |",
+        "|---|---|---|---|---|",
+    ]
+    for f in floor_rows:
+        gn = next((r["gn"]["seconds"] for r in rows if r["name"] == f["name"] and r["n"] == 64), None)
+        o = f["ours"]
+        cells = [f["name"], f"{o['bake_seconds']:.3f}", f"{o['write_seconds']:.3f}", _nodes(f["name"], o)]
+        cells.append("" if gn is None else f"{gn:.3f}")
+        lines.append("| " + " | ".join(cells) + " |")
+    return lines
+
+
+def write(rows, hull_rows, floor_rows=()):
     lines = [
         "# Exact mesh vs Geometry Nodes (Volume Cube → Volume to Mesh)",
         "",
@@ -332,6 +359,7 @@ def write(rows, hull_rows):
         cells += [f"{o['folded']:.2%} / {g['folded']:.2%}", _nodes(r["name"], o)]
         lines.append("| " + " | ".join(str(c) for c in cells + [f"{o['peak_mb']:.0f}"]) + " |")
     lines += _steps_table(rows)
+    lines += _floor_table(rows, floor_rows)
     lines += _equal_accuracy_table(rows)
     lines += [
         "",
@@ -360,9 +388,9 @@ def main():
     args = parser.parse_args()
     if args.write:
         last = json.loads((OUT / "bake.json").read_text())
-        return write(last["rows"], last["hull"])
+        return write(last["rows"], last["hull"], last.get("floor", []))
     resolutions = RESOLUTIONS[:2] if args.quick else RESOLUTIONS
-    rows, hull_rows = [], []
+    rows, hull_rows, floor_rows = [], [], []
     for name in SURFACES:
         for n in resolutions:
             runs = {"ours": [], "gn": []}
@@ -377,8 +405,11 @@ def main():
         hull_rows.append(
             {"name": name, "n": n, "on": _child("ours", name, n, True), "off": _child("ours", name, n, False)}
         )
-    (OUT / "bake.json").write_text(json.dumps({"rows": rows, "hull": hull_rows}, indent=1))
-    write(rows, hull_rows)
+        floor = [_child("ours", name, FLOOR_N, True) for _ in range(FLOOR_REPEATS)]
+        floor_rows.append({"name": name, "ours": _median(floor)})
+    data = {"rows": rows, "hull": hull_rows, "floor": floor_rows}
+    (OUT / "bake.json").write_text(json.dumps(data, indent=1))
+    write(rows, hull_rows, floor_rows)
 
 
 if __name__ == "__main__":

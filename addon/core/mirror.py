@@ -20,6 +20,12 @@ f at any lattice point is read at its image in the marched part (``Mirrors.fold`
 plane c = 0 the one of the point and its image whose first swapped index is the larger), so a
 point and its images get the same bits, hence the same sign, whether a block, a copy or the
 solid's cap reads them: the whole lattice's signs are exactly symmetric, which the copies need.
+
+The steps after the marching work on the marched part and follow its images (mesh.py): only its
+crossings go through Newton and only its triangles are judged for folds, each copy's crossings
+put at their sources' images (RawMesh.sources, maps_by) and each copy's triangles taking their
+part triangles' verdicts (RawMesh.part_triangles); the singular-point search (node_search.py)
+goes from the seeds' sources and maps what it reaches.
 """
 
 import itertools

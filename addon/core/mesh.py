@@ -188,9 +188,10 @@ def _project_crossings(mono, raw, clip, cell):
     same few hundred numpy calls however many they are); returns (q, grad f at q, the crossings'
     indices, and those to check: the free ones project_free is unsure of, and every held one).
     The cap's lattice points are on the boundary already and stay. Where the lattice was marched
-    in part and mirrored (mirror.py), the free crossings of the marched part are projected and
+    in part and mirrored (mirror.py), the marched part's crossings are projected (and held) and
     the others put at their sources' images under their maps (raw.sources, raw.maps_by): the
-    maps are linear and keep f, so they take Newton's iterates, and grad f, to the image's."""
+    maps are linear and keep f and the volume, so they take Newton's iterates, held or free, and
+    grad f, to the image's."""
     q = to_volume(raw.u, clip)
     moving = np.flatnonzero(~raw.lattice_point)
     u = np.abs(np.take(raw.u, moving, axis=0))
@@ -210,9 +211,20 @@ def _project_crossings(mono, raw, clip, cell):
     if images is not None:  # each its source's image under its map (linear: grad f maps alike)
         _put_images(raw, images, q, grad)
         unsure[images] = unsure[sources[images]]
-    held, q_held, grad_held = hold(mono, q[moving], on_boundary, clip, cell)
-    q[moving[held]], grad[moving[held]] = q_held, grad_held
-    unsure[moving[held]] = True  # held Newton has no double step or bracket, and stalls on a box's edge
+    rows, boundary = moving, on_boundary
+    if sources is not None:  # the marched part's held, their images put
+        own = sources[moving] == moving
+        rows, boundary = moving[own], on_boundary[own]
+    held, q_held, grad_held = hold(mono, q[rows], boundary, clip, cell)
+    held = rows[held]
+    q[held], grad[held] = q_held, grad_held
+    if sources is not None:
+        moved = np.zeros(len(q), bool)
+        moved[held] = True
+        images = np.flatnonzero(moved[sources] & (raw.maps_by > 0))
+        _put_images(raw, images, q, grad)
+        held = np.concatenate([held, images])
+    unsure[held] = True  # held Newton has no double step or bracket, and stalls on a box's edge
     yield 1.0
     return q, grad, moving, np.flatnonzero(unsure)
 

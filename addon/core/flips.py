@@ -28,6 +28,15 @@ def _near(triangles, vertices, count):
     return np.flatnonzero(marked_corners(mark, triangles) >= 2)
 
 
+def _among(values, pool):
+    """(N,) bool: which values are in pool, by a binary search of the sorted pool (np.isin sorts
+    both together: 9.3 ms against 0.7 for 3000 keys in 60 000, a scratch run)."""
+    pool = np.sort(pool)
+    if not len(pool):
+        return np.zeros(len(values), bool)
+    return pool[np.minimum(np.searchsorted(pool, values), len(pool) - 1)] == values
+
+
 def _candidates(q_rows, grad_rows, triangles, bad, every):
     """The flips worth making around the folded triangles (indices bad into triangles, the
     surface's): (each pair's two triangles (P, 2), their flipped triangles (P, 2, 3)); every: all
@@ -57,7 +66,7 @@ def _candidates(q_rows, grad_rows, triangles, bad, every):
     fine = ~folded(q_rows, grad_rows, new[:, 0]) & ~folded(q_rows, grad_rows, new[:, 1])
     around = every[_near(every, np.concatenate([c1, c2]), count)]  # each edge c1 - c2 is in one of these
     present = np.concatenate([_edge_keys(around[:, i], around[:, (i + 1) % 3]) for i in range(3)])
-    fine &= ~np.isin(_edge_keys(c1, c2), present)
+    fine &= ~_among(_edge_keys(c1, c2), present)
     pairs = np.stack([owner[first], owner[second]], axis=1)
     return pairs[fine], new[fine]
 

@@ -196,10 +196,9 @@ def _project_crossings(mono, raw, clip, cell):
     moving = np.flatnonzero(~raw.lattice_point)
     u = np.abs(np.take(raw.u, moving, axis=0))
     on_boundary = (u[:, 0] == 1.0) | (u[:, 1] == 1.0) | (u[:, 2] == 1.0)
-    free, images, sources = moving[~on_boundary], None, raw.sources
-    if sources is not None:
-        own = sources[free] == free
-        free, images = free[own], free[~own]
+    sources = raw.sources
+    own = np.ones(len(moving), bool) if sources is None else sources[moving] == moving
+    free = moving[own & ~on_boundary]
     grad = np.zeros_like(q)
     unsure = np.zeros(len(q), bool)
     for s in range(0, len(free), PROJECT_CHUNK):
@@ -208,23 +207,15 @@ def _project_crossings(mono, raw, clip, cell):
             lambda p: project_free(mono, p, cell), np.take(q, part, axis=0)
         )
         yield min(1.0, (s + PROJECT_CHUNK) / len(moving))
-    if images is not None:  # each its source's image under its map (linear: grad f maps alike)
-        _put_images(raw, images, q, grad)
-        unsure[images] = unsure[sources[images]]
-    rows, boundary = moving, on_boundary
-    if sources is not None:  # the marched part's held, their images put
-        own = sources[moving] == moving
-        rows, boundary = moving[own], on_boundary[own]
-    held, q_held, grad_held = hold(mono, q[rows], boundary, clip, cell)
+    rows = moving[own]
+    held, q_held, grad_held = hold(mono, q[rows], on_boundary[own], clip, cell)
     held = rows[held]
     q[held], grad[held] = q_held, grad_held
-    if sources is not None:
-        moved = np.zeros(len(q), bool)
-        moved[held] = True
-        images = np.flatnonzero(moved[sources] & (raw.maps_by > 0))
-        _put_images(raw, images, q, grad)
-        held = np.concatenate([held, images])
     unsure[held] = True  # held Newton has no double step or bracket, and stalls on a box's edge
+    if sources is not None:  # each its source's image under its map (linear: grad f maps alike)
+        images = moving[~own]
+        _put_images(raw, images, q, grad)
+        unsure[images] = unsure[sources[images]]
     yield 1.0
     return q, grad, moving, np.flatnonzero(unsure)
 

@@ -157,14 +157,22 @@ def test_lattice_values_read_a_point_and_its_images_alike(name):
 
 
 @pytest.mark.parametrize(
-    "name, n", [("chmutov_16", 48), ("sarti_dodecic", 48), ("kummer", 40), ("endrass_octic", 64)]
+    "name, n, all_found",
+    [
+        ("chmutov_16", 48, False),
+        ("sarti_dodecic", 48, False),
+        ("kummer", 40, True),
+        ("endrass_octic", 64, True),
+    ],
 )
-def test_the_mirrored_search_for_singular_points_finds_what_the_whole_search_does(name, n, monkeypatch):
+def test_the_mirrored_search_finds_the_whole_searchs_singular_points(name, n, all_found, monkeypatch):
     """Newton from the seeds' sources in the marched part, its points mapped by each map
     (node_search.find_singular), against Newton from every seed, the maps unused. Seeds taken
     from the marched part's boxes alone missed 168 of Chmutov's 16-tic's 1260 at N = 48 (its
     boxes' faces are lattice planes, whose vertices a flip takes to the next box's). Isolated
-    points only: on a curve of singular points (the heart's) Newton lands anywhere along it."""
+    points only: on a curve of singular points (the heart's) Newton lands anywhere along it. Each
+    is a point of f = 0 by Horner's f against its terms' size, and where the lattice shows them
+    all, they are the preset's checked count (Newton from random starts, presets/*.toml)."""
     arguments = []
 
     def keep(*args):
@@ -182,6 +190,10 @@ def test_the_mirrored_search_for_singular_points_finds_what_the_whole_search_doe
     for a, b in ((mirrored, whole), (whole, mirrored)):
         gap = np.min(np.linalg.norm(a[:, None] - b[None], axis=2), axis=1)
         assert gap.max() < 1e-9
+    f = value_and_gradient(mono, mirrored, False)[0]
+    assert np.all(np.abs(f) <= 1e-9 * term_size(mono, mirrored))
+    if all_found:
+        assert len(mirrored) == presets.get(name).facts["singular_points"]
 
 
 @pytest.mark.parametrize(

@@ -423,11 +423,75 @@ def test_the_sheets_meet_along_a_double_line(surface, line, on_line, n):
     # without the step, the line stays a slit (the test can fail)
     kept = core_mesh.snap
     try:
-        core_mesh.snap = lambda mono, q, grad, *rest: (q, grad, np.zeros(0, int))
+        core_mesh.snap = lambda mono, q, grad, triangles, *rest: (q, grad, triangles, np.zeros(0, int), 0)
         before = bake(surface, n)
     finally:
         core_mesh.snap = kept
     assert np.median(distance_to_mesh(before, line)) > 0.05 * cell
+
+
+def beside_steiner_s_axes(surface, p, cell):
+    """(N,) bool: the points within 1.5 cells of one of the Roman surface's axes, between a tenth
+    and 0.4 of the way r^2 to its pinch point (steiner_s_double_lines)."""
+    r2 = surface.params["r"] ** 2
+    across = np.stack([np.hypot(p[:, 1], p[:, 2]), np.hypot(p[:, 0], p[:, 2]), np.hypot(p[:, 0], p[:, 1])], 1)
+    along = np.abs(p[np.arange(len(p)), np.argmin(across, axis=1)])
+    return (np.min(across, axis=1) < 1.5 * cell) & (along > 0.1 * r2) & (along < 0.4 * r2)
+
+
+def beside_the_rotated_umbrella_s_line(surface, p, cell):
+    """(N,) bool: the points within 1.5 cells of the rotated umbrella's double line, 0.1 < Z < 0.8."""
+    x, y, z = 0.8 * p[:, 0] + 0.6 * p[:, 1] + 0.05, -0.6 * p[:, 0] + 0.8 * p[:, 1] - 0.03, p[:, 2] + 0.1
+    return (np.hypot(x, y) < 1.5 * cell) & (z > 0.1) & (z < 0.8)
+
+
+def bridging_beside(surface, baked, beside, n):
+    """How far off f = 0 (first order, in cells) each surface triangle's centroid beside a double
+    line lies."""
+    from addon.core.project import distance
+
+    cell = 2 * surface.radius / n
+    centroids = baked.vertices[baked.triangles[~baked.cap]].mean(axis=1)
+    near = centroids[beside(surface, centroids, cell)]
+    return distance(surface.normalized_monomials(), near / surface.radius) * surface.radius / cell
+
+
+@pytest.mark.parametrize(
+    "name, n, exact",
+    [("steiner", 64, True), ("steiner", 128, True), ("steiner", 65, False), ("steiner", 97, False),
+     ("rotated_umbrella", 64, False), ("rotated_umbrella", 128, False)],
+)  # fmt: skip
+def test_triangles_beside_a_double_line_lie_on_its_sheets_not_across_them(name, n, exact):
+    """Between the vertices curves.snap puts on a double line, the fold kept quads whose diagonal
+    ran from one half-sheet to the other across the wedge between them, its two triangles a
+    third of a cell off f = 0 (a dark notch beside each in a Cycles render of Steiner's surface
+    at N = 128); bridges.py flips it to the diagonal along the line. Judged by f: on Steiner's
+    axes at N = 64 and 128, where lattice points lie on the lines, every triangle beside them
+    lies on the surface; at odd N and in general position some bridges are left, where the
+    lattice's fold encloses the wedge's tip (a small tube along the line), but fewer."""
+    from addon.core import curves
+
+    if name == "steiner":
+        surface, beside = preset_surface("steiner_roman"), beside_steiner_s_axes
+    else:
+        surface, beside = (
+            Surface("{}^2-{}^2*{}".format(*ROTATED), {}, 1.0, "sphere"),
+            beside_the_rotated_umbrella_s_line,
+        )
+    baked = bake(surface, n)
+    off = bridging_beside(surface, baked, beside, n)
+    assert_closed(surface, baked, False)
+    kept = curves.flip_bridges
+    try:
+        curves.flip_bridges = lambda mono, q, grad, triangles, *rest: (triangles, 0)
+        before = bridging_beside(surface, bake(surface, n), beside, n)
+    finally:
+        curves.flip_bridges = kept
+    assert len(off) > 300 and np.sum(before > 0.2) >= 5  # the test can fail
+    if exact:
+        assert np.max(off) < 0.05
+    else:
+        assert np.sum(off > 0.1) < np.sum(before > 0.1)
 
 
 def test_the_points_of_a_double_line_are_not_joined_as_nodes():

@@ -23,12 +23,15 @@ render). Here the vertices the curve attracts are moved onto it:
 4. nearest first, and not where that would put a triangle's three corners on the curve (no
    triangle loses its area) or turn one of its triangles over.
 The triangles stay as they are, so the mesh stays closed: each folded sheet becomes two
-half-sheets meeting on the curve, and the four meet there as the surface's do.
+half-sheets meeting on the curve, and the four meet there as the surface's do. Last, a quad
+between two of the curve's vertices whose diagonal still runs across from one half-sheet to the
+other has it swapped for the one along the curve (bridges.py).
 """
 
 import numpy as np
 
 from .boxes import any_within
+from .bridges import BESIDE_CELLS, flip_bridges
 from .incidence import any_corner, incidence
 from .normals import _faces
 from .polynomial import value_and_gradient
@@ -48,30 +51,53 @@ RESTING = 1e-6  # |grad f| under this share of its median: a vertex on a singula
 
 
 def snap(mono, q, grad, triangles, cap, fixed, points, cell, clip):
-    """(q, grad) with the vertices on double curves' reach moved onto them (module docstring),
-    and the moved vertices' indices. fixed (V,) bool: vertices that stay (the boundary's, the nodes');
-    points: the singular points the search found, near which (POINT_CELLS) nothing is tried: the
-    joins have seen to them, and Newton from beside a node goes to the node."""
+    """(q, grad, triangles, the moved vertices' indices, how many bridges were flipped) with the
+    vertices on double curves' reach moved onto them (module docstring), and then the diagonals
+    left bridging the sheets beside them flipped onto the curve (bridges.py; the triangles in
+    place). fixed (V,) bool: vertices that stay (the boundary's, the nodes'); points: the
+    singular points the search found, near which (POINT_CELLS) nothing is tried: the joins have
+    seen to them, and Newton from beside a node goes to the node."""
     length = row_norm(grad)  # 0 at the cap's lattice points (not computed)
     computed = length > 0
     none = np.zeros(0, int)
     if not computed.any():
-        return q, grad, none
-    small = computed & ~fixed & (length < CANDIDATE * np.median(length[computed]))
+        return q, grad, triangles, none, 0
+    scale = np.median(length[computed])
+    small = computed & ~fixed & (length < CANDIDATE * scale)
     surface = triangles[~cap] if cap.any() else triangles
     touching = any_corner(small, surface)
     rows = np.flatnonzero(small & _folding(grad, length, surface[touching], len(q)))
     if len(rows) and len(points):
         rows = rows[~any_within(q[rows], points, POINT_CELLS * cell)]
+    # on a singular curve already: a lattice point on it (f = 0 there to the bit), or a node
+    resting = length < RESTING * scale
+    resting[fixed & ~computed] = True
+    q, grad, moved = _snapped(mono, q, grad, triangles, cap, rows, resting, cell, clip)
+    # the curve's vertices, for the bridges: those moved and those resting (nodes and the
+    # points the search found aside)
+    on_curve = resting & computed
+    if len(points) and on_curve.any():
+        rest = np.flatnonzero(on_curve)
+        on_curve[rest[any_within(q[rest], points, POINT_CELLS * cell)]] = False
+    on_curve[moved] = True
+    if not len(rows) or not on_curve.any():
+        return q, grad, triangles, moved, 0
+    ends = rows[~on_curve[rows]]
+    ends = ends[any_within(q[ends], q[on_curve], BESIDE_CELLS * cell)]
+    triangles, flips = flip_bridges(mono, q, grad, triangles, cap, ends, FOLD)
+    return q, grad, triangles, moved, flips
+
+
+def _snapped(mono, q, grad, triangles, cap, rows, resting, cell, clip):
+    """(q, grad, the moved vertices) with those of the candidates rows that Newton takes to a
+    crossing moved there (steps 2 to 4 of the module docstring)."""
+    none = np.zeros(0, int)
     if not len(rows):
         return q, grad, none
     target, ok = _onto_crossings(mono, q[rows], cell, clip)
     rows, target = rows[ok], target[ok]
     if not len(rows):
         return q, grad, none
-    # on a singular curve already: a lattice point on it (f = 0 there to the bit), or a node
-    resting = length < RESTING * np.median(length[computed])
-    resting[fixed & ~computed] = True
     moved = _moves(q, triangles, cap, rows, target, resting)
     q = q.copy()
     grad = grad.copy()

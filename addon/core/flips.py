@@ -37,10 +37,11 @@ def _among(values, pool):
     return pool[np.minimum(np.searchsorted(pool, values), len(pool) - 1)] == values
 
 
-def _candidates(q_rows, grad_rows, triangles, bad, every):
-    """The flips worth making around the folded triangles (indices bad into triangles, the
-    surface's): (each pair's two triangles (P, 2), their flipped triangles (P, 2, 3)); every: all
-    the mesh's triangles, the cap's too (an edge c1 - c2 may be one of theirs)."""
+def _candidates(q_rows, grad_rows, triangles, bad, every, worth=None):
+    """The flips worth making around the bad triangles (indices into triangles, the surface's):
+    (each pair's two triangles (P, 2), their flipped triangles (P, 2, 3)); every: all the mesh's
+    triangles, the cap's too (an edge c1 - c2 may be one of theirs); worth(a, b, c1, c2): (P,)
+    bool, which of the flips of a - b to c1 - c2 to judge further (None: all)."""
     count = q_rows.shape[1]
     local = _near(triangles, triangles[bad].ravel(), count)
     t = triangles[local]
@@ -62,6 +63,9 @@ def _candidates(q_rows, grad_rows, triangles, bad, every):
     is_bad[bad] = True
     ok &= is_bad[owner[first]] | is_bad[owner[second]]
     a, b, c1, c2, first, second = (x[ok] for x in (a, b, c1, c2, first, second))
+    if worth is not None:
+        ok = worth(a, b, c1, c2)
+        a, b, c1, c2, first, second = (x[ok] for x in (a, b, c1, c2, first, second))
     new = np.stack([np.stack([a, c2, c1], axis=1), np.stack([b, c1, c2], axis=1)], axis=1)
     fine = ~folded(q_rows, grad_rows, new[:, 0]) & ~folded(q_rows, grad_rows, new[:, 1])
     around = every[_near(every, np.concatenate([c1, c2]), count)]  # each edge c1 - c2 is in one of these
@@ -71,14 +75,14 @@ def _candidates(q_rows, grad_rows, triangles, bad, every):
     return pairs[fine], new[fine]
 
 
-def unfold_by_flips(q_rows, grad_rows, triangles, cap, bad):
+def unfold_by_flips(q_rows, grad_rows, triangles, cap, bad, worth=None):
     """Triangles (T, 3) with flips made where they unfold triangles (module docstring), ROUNDS
     rounds at most, in place (a copy of the mesh's triangles was 0.4 GB at N = 1024); cap
     triangles (cap (T,) True) and their edges are left alone. q_rows, grad_rows: the vertices and
     grad f there, in folded's layout (3, V); bad: the folded triangles, as indices among those
     not the cap's. Returns the triangles and how many flips were made. A flip moves no vertex,
     so only the triangles it replaces change, and both of its new ones are unfolded: bad stays
-    true."""
+    true. worth: as _candidates' (bridges.py: the flips that take a diagonal off a fold)."""
     if not len(bad):
         return triangles, 0
     surface = np.nonzero(~cap)[0] if cap.any() else None
@@ -88,7 +92,7 @@ def unfold_by_flips(q_rows, grad_rows, triangles, cap, bad):
         if not len(bad):
             break
         every = t if surface is None else np.concatenate([t, triangles[cap]])
-        pairs, new = _candidates(q_rows, grad_rows, t, bad, every)
+        pairs, new = _candidates(q_rows, grad_rows, t, bad, every, worth)
         if not len(pairs):
             break
         # one flip per triangle: a pair is made only where it is each of its triangles' first

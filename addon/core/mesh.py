@@ -150,7 +150,9 @@ def surface_steps(mono, n, clip, solid=False, hull=True, clock=None, patched=Tru
     fixed[nodes] = True
     border = on_border(q, clip)  # snap moves none of these
     fixed |= border
-    q, grad, on_double_curves = snap(mono, q, grad, triangles, cap, fixed, isolated, cell, clip)
+    q, grad, triangles, on_double_curves, bridges = snap(
+        mono, q, grad, triangles, cap, fixed, isolated, cell, clip
+    )
     label = survivors(q, triangles, nodes, border)
     triangles, nodes, on_double_curves = label[triangles], label[nodes], np.unique(label[on_double_curves])
     clock("double curves")
@@ -162,7 +164,7 @@ def surface_steps(mono, n, clip, solid=False, hull=True, clock=None, patched=Tru
         resolution=n, solid=bool(solid), hull=bool(hull), vertices=int(len(q)), faces=int(len(triangles)),
         singular_points_found=int(found), singular_points_joined=int(len(nodes)),
         singular_points_left=int(len(left) + curves), singular_points_on_curves=curves, flips=int(flips),
-        double_curve_vertices=len(on_double_curves), patches=patches,
+        double_curve_vertices=len(on_double_curves), bridges_flipped=int(bridges), patches=patches,
     )  # fmt: skip
     return q, grad, triangles, cap, nodes, stats
 

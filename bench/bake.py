@@ -27,6 +27,7 @@ SURFACES = ["kummer", "barth_sextic", "endrass_octic", "sarti_dodecic"]
 RESOLUTIONS = [64, 128, 256, 512]
 REPEATS = {64: 3, 128: 3, 256: 5, 512: 1}  # alternating ours / GN, the median kept: the machine is shared
 FLOOR_N, FLOOR_REPEATS = 16, 3  # _floor_table: our bake where the lattice is next to nothing
+CURVES, CURVE_RESOLUTIONS, CURVE_REPEATS = ["steiner_roman", "seed_quartic"], [128, 256], 3  # _curves_table
 
 
 def _surface(name):
@@ -88,6 +89,7 @@ def measure_ours(name, n, hull=True):
     written = _into_blender(mesh)
     row.update(seconds=seconds + written, bake_seconds=seconds, write_seconds=written, peak_mb=peak,
                nodes=len(mesh.nodes), found=stats["singular_points_found"],
+               curve_vertices=stats["double_curve_vertices"], bridges=stats["bridges_flipped"],
                visited=stats["cells_visited"] / stats["cells_total"],
                steps=stats["seconds_by_step"])  # fmt: skip
     return row
@@ -322,7 +324,36 @@ def _floor_table(rows, floor_rows):
     return lines
 
 
-def write(rows, hull_rows, floor_rows=()):
+def _curves_table(curve_rows):
+    """Our bakes of two surfaces that cross themselves along curves (no Geometry Nodes: the
+    step is ours alone)."""
+    if not curve_rows:
+        return []
+    lines = [
+        "",
+        "## Double curves",
+        "",
+        "Two surfaces that cross themselves along curves, Steiner's Roman surface (its three axes)",
+        "and the seed paper's quartic (x = +-y, z = 0): our bake (a fresh process each, the median",
+        f"of {CURVE_REPEATS}, into Blender as above), the double-curve step's own time (curves.py:",
+        "the fold's vertices moved onto the curves; bridges.py: diagonals across the wedge beside",
+        "them swapped for those along the curve; weld.py), how many vertices it moved and diagonals",
+        "it swapped, and the share of triangles folded over.",
+        "",
+        "| surface | N | ours s (into Blender) | double curves s | vertices put on curves | bridges flipped |"
+        " folded | max at centroids |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for r in curve_rows:
+        o = r["ours"]
+        cells = [r["name"], r["n"], f"{o['seconds']:.2f} ({o['write_seconds']:.2f})"]
+        cells += [f"{o['steps'].get('double curves', 0.0):.3f}", o["curve_vertices"], o["bridges"]]
+        cells += [f"{o['folded']:.2%}", _fmt(o["max_centroid"])]
+        lines.append("| " + " | ".join(str(c) for c in cells) + " |")
+    return lines
+
+
+def write(rows, hull_rows, floor_rows=(), curve_rows=()):
     lines = [
         "# Exact mesh vs Geometry Nodes (Volume Cube → Volume to Mesh)",
         "",
@@ -363,6 +394,7 @@ def write(rows, hull_rows, floor_rows=()):
     lines += _steps_table(rows)
     lines += _floor_table(rows, floor_rows)
     lines += _equal_accuracy_table(rows)
+    lines += _curves_table(curve_rows)
     lines += [
         "",
         "## The hull test",
@@ -390,7 +422,7 @@ def main():
     args = parser.parse_args()
     if args.write:
         last = json.loads((OUT / "bake.json").read_text())
-        return write(last["rows"], last["hull"], last.get("floor", []))
+        return write(last["rows"], last["hull"], last.get("floor", []), last.get("curves", []))
     resolutions = RESOLUTIONS[:2] if args.quick else RESOLUTIONS
     rows, hull_rows, floor_rows = [], [], []
     for name in SURFACES:
@@ -409,9 +441,14 @@ def main():
         )
         floor = [_child("ours", name, FLOOR_N, True) for _ in range(FLOOR_REPEATS)]
         floor_rows.append({"name": name, "ours": _median(floor)})
-    data = {"rows": rows, "hull": hull_rows, "floor": floor_rows}
+    curve_rows = [
+        {"name": name, "n": n, "ours": _median([_child("ours", name, n, True) for _ in range(CURVE_REPEATS)])}
+        for name in CURVES
+        for n in (CURVE_RESOLUTIONS[:1] if args.quick else CURVE_RESOLUTIONS)
+    ]
+    data = {"rows": rows, "hull": hull_rows, "floor": floor_rows, "curves": curve_rows}
     (OUT / "bake.json").write_text(json.dumps(data, indent=1))
-    write(rows, hull_rows, floor_rows)
+    write(rows, hull_rows, floor_rows, curve_rows)
 
 
 if __name__ == "__main__":

@@ -494,6 +494,52 @@ def test_triangles_beside_a_double_line_lie_on_its_sheets_not_across_them(name, 
         assert np.sum(off > 0.1) < np.sum(before > 0.1)
 
 
+def one_by_one_moves(q, triangles, cap, rows, target, resting):
+    """curves._moves' rule walked a vertex at a time, nearest first: none with a triangle of the
+    cap, none putting a triangle's three corners on a curve, none turning a triangle over."""
+    on_curve, position = resting.copy(), q.copy()
+    moved = np.zeros(len(rows), bool)
+    for k in np.argsort(np.linalg.norm(q[rows] - target, axis=1)):
+        v = rows[k]
+        around = np.flatnonzero((triangles == v).any(axis=1))
+        corners = triangles[around]
+        others = corners[corners != v].reshape(-1, 2)
+        if cap[around].any() or np.any(on_curve[others[:, 0]] & on_curve[others[:, 1]]):
+            continue
+        p = position[corners]
+        before = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+        position[v] = target[k]
+        p = position[corners]
+        if np.any(np.einsum("ij,ij->i", before, np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])) <= 0):
+            position[v] = q[v]
+            continue
+        on_curve[v] = moved[k] = True
+    return moved
+
+
+@pytest.mark.parametrize("name, n", [("steiner_roman", 65), ("seed_quartic", 64)])
+def test_the_vertices_moved_onto_a_double_curve_are_those_a_walk_nearest_first_moves(name, n):
+    """curves._moves judges the candidates in rounds, each once every nearer candidate sharing a
+    triangle with it was judged: the same verdicts as judging them one at a time nearest first
+    (each reads only its own triangles), on every candidate of the two surfaces' bakes."""
+    from addon.core import curves
+
+    seen, kept = [], curves._moves
+
+    def spy(*args):
+        seen.append((tuple(np.copy(a) for a in args), kept(*args)))  # the flips then work in place
+        return seen[-1][1]
+
+    curves._moves = spy
+    try:
+        bake(preset_surface(name), n)
+    finally:
+        curves._moves = kept
+    ((args, rounds),) = seen
+    assert len(args[3]) > 300 and 0 < rounds.sum() < len(rounds)  # some move, some stay
+    assert np.array_equal(rounds, one_by_one_moves(*args))
+
+
 def test_the_points_of_a_double_line_are_not_joined_as_nodes():
     """Two planes crossing in general position, (0.8 x + 0.6 y + 0.01)(-0.6 x + 0.8 y + 0.02) = 0:
     the search finds points all along their line of crossing, which are no nodes. Joined, two of

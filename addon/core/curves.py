@@ -32,8 +32,7 @@ import numpy as np
 
 from .boxes import any_within
 from .bridges import BESIDE_CELLS, flip_bridges
-from .incidence import any_corner, incidence
-from .normals import _faces
+from .incidence import any_corner
 from .polynomial import value_and_gradient
 from .project import row_norm
 from .singular import reach_crossings, step_across, value_gradient_hessian
@@ -173,27 +172,54 @@ def _moves(q, triangles, cap, rows, target, resting):
     """Which of the vertices rows (to go to target) move: nearest first, none that would put all
     three corners of a triangle on a curve, counting those resting on one already (a triangle
     of three points of a line has no area and no normal: the seed quartic's, at N = 48, whose
-    lines pass through lattice points), or turn a triangle over."""
-    distance = np.linalg.norm(q[rows] - target, axis=1)
-    tri_of, starts = incidence(triangles, len(q))
+    lines pass through lattice points), or turn a triangle over, nor any with a triangle of the
+    cap. A vertex's checks read only its own triangles' corners, so it is judged, all at once
+    with others, in the round after every nearer candidate sharing a triangle with it was: what
+    it reads is then what it read in the one-by-one walk nearest first, and no two judged in one
+    round share a triangle. The walk, a Python loop, took 0.12 and 0.16 s of Steiner's and the
+    seed quartic's bakes at N = 128 (0.44 and 0.36 s), the rounds 0.02 and 0.01, with the same
+    bits (scratch runs)."""
+    count = len(rows)
+    rank = np.empty(count, np.int64)
+    rank[np.argsort(np.linalg.norm(q[rows] - target, axis=1))] = np.arange(count)  # the walk's order
+    slot = np.full(len(q), -1)
+    slot[rows] = np.arange(count)
+    near = np.flatnonzero(any_corner(slot >= 0, triangles))
+    corners = triangles[near]
+    held = slot[corners]  # (S, 3): the candidate at each corner, -1 for none
+    tri, corner = np.nonzero(held >= 0)  # every (triangle, corner) of a candidate
+    owner = held[tri, corner]
+    pending = np.ones(count, bool)
+    pending[owner[cap[near[tri]]]] = False  # a triangle of the cap: it stays
     on_curve = resting.copy()
     position = q.copy()
-    moved = np.zeros(len(rows), bool)
-    for k in np.argsort(distance):
-        v = rows[k]
-        around = tri_of[starts[v] : starts[v + 1]]
-        corners = triangles[around]
-        if cap[around].any():
-            continue
-        others = corners[corners != v].reshape(-1, 2)
-        if np.any(on_curve[others[:, 0]] & on_curve[others[:, 1]]):
-            continue
-        before = _faces(position, corners)[0]
-        position[v] = target[k]
-        after = _faces(position, corners)[0]
-        if np.any(np.einsum("ij,ij->i", before, after) <= 0):  # turned over
-            position[v] = q[v]
-            continue
-        on_curve[v] = True
-        moved[k] = True
+    moved = np.zeros(count, bool)
+    last = np.iinfo(np.int64).max
+    alive = np.flatnonzero(pending[owner])  # the pending candidates' (triangle, corner) pairs
+    while len(alive):
+        a_tri, a_owner = tri[alive], owner[alive]
+        least = np.full(len(near), last)
+        np.minimum.at(least, a_tri, rank[a_owner])
+        behind = rank[a_owner] > least[a_tri]  # a nearer candidate pending in that triangle
+        ready = pending & (np.bincount(a_owner[behind], minlength=count) == 0)
+        take = alive[ready[a_owner]]
+        k, t, c = owner[take], corners[tri[take]], corner[take]
+        rows_k = np.arange(len(k))
+        one, two = t[rows_k, (c + 1) % 3], t[rows_k, (c + 2) % 3]
+        after = position[t]
+        after[rows_k, c] = target[k]
+        before = position[t]
+        turned = np.einsum("ij,ij->i", _cross(before), _cross(after)) <= 0
+        fails = (on_curve[one] & on_curve[two]) | turned
+        go = ready & (np.bincount(k[fails], minlength=count) == 0)
+        moved |= go
+        on_curve[rows[go]] = True
+        position[rows[go]] = target[go]
+        pending &= ~ready
+        alive = alive[pending[a_owner]]
     return moved
+
+
+def _cross(p):
+    """The normals (K, 3) of triangles given by their corners (K, 3, 3), scaled by twice their areas."""
+    return np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])

@@ -251,12 +251,14 @@ def test_every_node_inside_is_a_double_cone_at_lattice_sizes_that_are_not_powers
     assert_closed(surface, mesh, False)
 
 
-@pytest.mark.parametrize("n", [160, 192])
+@pytest.mark.parametrize("n", [80, 112, 160, 176, 192])
 def test_endrass_nodes_under_a_cell_inside_the_ball_are_vertices_with_their_inner_nappe_alone(n):
     """Endrass's 16 nodes 0.007 R inside the ball: at N = 160 and 192 they are 0.52 and 0.62
     cells inside, their outer nappes' needles thinner than a cell and unseen, and the joins took
-    a cut of one rim only within half a cell of the boundary, so they were left. Each is now a
-    mesh vertex at the node Newton finds from the preset's random starts (singular_points)."""
+    a cut of one rim only within half a cell of the boundary, so they were left. At N = 80, 112
+    and 176 their cuts hold only at radii no round tried (2.25, 4.5 and 5 cells: nodes._ladder).
+    Each is now a mesh vertex at the node Newton finds from the preset's random starts
+    (singular_points)."""
     p = presets.get("endrass_octic")
     surface = p.surface()
     r = surface.radius

@@ -40,6 +40,7 @@ MIDPOINT_SHARE = 0.2  # _cones_hold: a segment's midpoint within this share of r
 # join's last round: radii up to this share of the way to the nearest other point, these shares
 # of that, and the midpoints' test at this share
 LATE_APART_SHARE, LATE_SHARES, LATE_MIDPOINT_SHARE = 0.7, (1.0, 0.9, 0.8, 0.7, 0.6, 0.5), 0.3
+LADDER_CELLS, LADDER_STEP = 5.0, 0.25  # _ladder: the radii the points left at last try, in cells
 
 
 def _sorted_unique(values):
@@ -92,7 +93,10 @@ def join(mono, q, triangles, cap, points, cusps, cell, clip):
     m = _around(q, triangles, cap, points, RIM_CELLS * cell, border)
     drop, added, node_ids, node_points = [], [], [], []
     taken = np.zeros(len(triangles), bool)  # cut out for a node already: balls' triangles may touch
-    reaches = (RIM_CELLS / APART_SHARE, WIDE_RIM_CELLS / WIDE_SHARE, RIM_CELLS / LATE_APART_SHARE)
+    reaches = (
+        RIM_CELLS / APART_SHARE, WIDE_RIM_CELLS / WIDE_SHARE, RIM_CELLS / LATE_APART_SHARE,
+        LADDER_CELLS / LATE_APART_SHARE,
+    )  # fmt: skip
     reach = max(reaches) * cell  # a farther point bounds no radius
     apart = nearest_within(points, points, reach, same=True)  # each point's nearest other (_rim_radius)
     limits = _rim_radius(apart, cell)
@@ -134,6 +138,9 @@ def join(mono, q, triangles, cap, points, cusps, cell, clip):
         r = late * share
         radii = np.where(r >= CLOSE_RIM_CELLS * cell, r, 0.0)
         left = _late_round(mono, points, left, radii, m, taken, cuts, one_rim, LATE_MIDPOINT_SHARE)
+    if left:
+        _ladder(mono, points, left, apart, late, q, triangles, cap, border, taken, cuts, one_rim, cell)
+        left = [n for n in left if n not in cuts]
     for n, (tris, rim) in sorted(cuts.items()):
         node = len(q) + len(node_ids)
         drop.append(tris)
@@ -148,6 +155,29 @@ def join(mono, q, triangles, cap, points, cusps, cell, clip):
     out_tris = np.concatenate([triangles[keep], new])
     out_cap = np.concatenate([cap[keep], np.zeros(len(new), bool)])
     return vertices, out_tris, out_cap, np.array(node_ids, int), np.array(left, int)
+
+
+def _ladder(mono, points, left, apart, late, q, triangles, cap, border, taken, cuts, one_rim, cell):
+    """Last, the points still left try radii from LADDER_CELLS down to MIN_RIM_CELLS a
+    LADDER_STEP at a time (up to LATE_APART_SHARE of the way to the nearest other point, with the
+    last round's looser segments' test), each radius a point has not been judged at (late:
+    the last round's largest), cuts made as in _late_round. The rounds before tried few radii,
+    and Endrass's orbit of 16 nodes 0.007 R inside the ball, their outer nappes' needles
+    thinner than a cell, holds at some radii and not at those: at N = 80 at 2.25 cells, at 112
+    at 4.5 and at 48 and 176 at 5 cells (joined 128 of 144 at N = 80, 112 and 176 before, 88 of
+    136 found at 48; the Labs septic at N = 80 two more; no other preset's joins changed at N =
+    48 to 160). A point whose radius is held below a rung by its neighbour is judged once there."""
+    m = _around(q, triangles, cap, points[left], LADDER_CELLS * cell, border)
+    judged = np.full(len(points), np.inf)  # each point's last radius
+    for cells in np.arange(LADDER_CELLS, MIN_RIM_CELLS - 1e-9, -LADDER_STEP):
+        r = np.minimum(cells * cell, LATE_APART_SHARE * apart)
+        fresh = (r < judged) & (r != late) & (r >= CLOSE_RIM_CELLS * cell)
+        judged = np.where(fresh, r, judged)
+        left = _late_round(
+            mono, points, left, np.where(fresh, r, 0.0), m, taken, cuts, one_rim, LATE_MIDPOINT_SHARE
+        )
+        if not left:
+            break
 
 
 def _tries(mono, points, limits, m, cell, one_rim):

@@ -139,8 +139,9 @@ def join(mono, q, triangles, cap, points, cusps, cell, clip):
         radii = np.where(r >= CLOSE_RIM_CELLS * cell, r, 0.0)
         left = _late_round(mono, points, left, radii, m, taken, cuts, one_rim, LATE_MIDPOINT_SHARE)
     if left:
-        _ladder(mono, points, left, apart, late, q, triangles, cap, border, taken, cuts, one_rim, cell)
-        left = [n for n in left if n not in cuts]
+        left = _ladder(
+            mono, points, left, apart, late, (q, triangles, cap, border), taken, cuts, one_rim, cell
+        )
     for n, (tris, rim) in sorted(cuts.items()):
         node = len(q) + len(node_ids)
         drop.append(tris)
@@ -157,16 +158,18 @@ def join(mono, q, triangles, cap, points, cusps, cell, clip):
     return vertices, out_tris, out_cap, np.array(node_ids, int), np.array(left, int)
 
 
-def _ladder(mono, points, left, apart, late, q, triangles, cap, border, taken, cuts, one_rim, cell):
-    """Last, the points still left try radii from LADDER_CELLS down to MIN_RIM_CELLS a
-    LADDER_STEP at a time (up to LATE_APART_SHARE of the way to the nearest other point, with the
-    last round's looser segments' test), each radius a point has not been judged at (late:
-    the last round's largest), cuts made as in _late_round. The rounds before tried few radii,
+def _ladder(mono, points, left, apart, late, mesh, taken, cuts, one_rim, cell):
+    """The points still left once those left try, last, radii from LADDER_CELLS down to
+    MIN_RIM_CELLS a LADDER_STEP at a time (up to LATE_APART_SHARE of the way to the nearest other
+    point, with the last round's looser segments' test), each radius a point has not been judged
+    at (late: the last round's largest), cuts made as in _late_round. The rounds before tried few radii,
     and Endrass's orbit of 16 nodes 0.007 R inside the ball, their outer nappes' needles
     thinner than a cell, holds at some radii and not at those: at N = 80 at 2.25 cells, at 112
     at 4.5 and at 48 and 176 at 5 cells (joined 128 of 144 at N = 80, 112 and 176 before, 88 of
     136 found at 48; the Labs septic at N = 80 two more; no other preset's joins changed at N =
-    48 to 160). A point whose radius is held below a rung by its neighbour is judged once there."""
+    48 to 160). A point whose radius is held below a rung by its neighbour is judged once there.
+    mesh: (q, triangles, cap, border) as join has them."""
+    q, triangles, cap, border = mesh
     m = _around(q, triangles, cap, points[left], LADDER_CELLS * cell, border)
     judged = np.full(len(points), np.inf)  # each point's last radius
     for cells in np.arange(LADDER_CELLS, MIN_RIM_CELLS - 1e-9, -LADDER_STEP):
@@ -178,6 +181,7 @@ def _ladder(mono, points, left, apart, late, q, triangles, cap, border, taken, c
         )
         if not left:
             break
+    return left
 
 
 def _tries(mono, points, limits, m, cell, one_rim):

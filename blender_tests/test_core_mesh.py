@@ -225,13 +225,22 @@ def test_every_node_of_a_record_surface_is_a_double_cone_at_n_128(name, solid):
 
 
 @pytest.mark.parametrize(
-    "name, n", [("labs_septic", 144), ("endrass_octic", 112), ("barth_decic", 100), ("sarti_dodecic", 160)]
+    "name, n",
+    [
+        ("labs_septic", 144),
+        ("endrass_octic", 112),
+        ("endrass_octic", 152),
+        ("barth_decic", 100),
+        ("sarti_dodecic", 160),
+    ],
 )
 def test_every_node_inside_is_a_double_cone_at_lattice_sizes_that_are_not_powers_of_two(name, n):
     """The nodes Newton reaches from the preset's random starts (singular.singular_points, the
     presets' own check), those more than three cells inside the ball, are each a mesh vertex where
     a double cone meets, at N a user may type. Before the last round's wider, looser cuts, 67 of
-    the Labs septic's 71 were at N = 144 and 112 of Endrass's 128 inside at N = 112. Left out:
+    the Labs septic's 71 were at N = 144 and 112 of Endrass's 128 inside at N = 112; at N = 152
+    the search missed an orbit of 8 of Endrass's flattest cones before its starts along their
+    axes went 4 and 6 cells out (node_search._axis_starts). Left out:
     Endrass's 16 nodes 0.007 R inside the ball, whose needle nappes (Hessian eigenvalues -2.3e7,
     -6.3e5, 4.9e4) are thinner than a cell, so the lattice sees no sheet there."""
     p = presets.get(name)

@@ -28,7 +28,7 @@ SEED_CELL = 1 / 48  # one seed per box of this side (in R), whatever the resolut
 NEAR_SINGULAR = 1e-6
 CRITICAL_CELLS, NECK_CELLS = 0.01, 0.25  # _on_the_surface
 AXIS_SEED_CELLS = 0.4  # _axis_starts: seeds whose |grad f| / |H| is below this many cells
-AXIS_STEP_CELLS = 2.0  # and their starts this many cells along the axis, either way
+AXIS_STEP_CELLS = (2.0, 4.0, 6.0)  # and their starts these many cells along the axis, either way
 AXIS_ITERATIONS = 12
 SAME_POINT_CELLS = 0.01  # an axis start's point this near a found one is that one
 # Newton's starts this near each other (in cells), stepping less, go on as one: points nearer
@@ -195,9 +195,12 @@ def _axis_starts(seeds, g, h, found, side, cell):
     Newton from the nearest vertices lands on a neighbouring node; those vertices lie on the cone
     near its axis, the eigenvector of the Hessian's eigenvalue of the odd sign, and two cells
     along it is about a cell from the node, where Newton reaches it (three starts in four from
-    two cells off, one in four from three). A seed is taken when |grad f| is within
-    AXIS_SEED_CELLS cells of the Hessian's largest eigenvalue (near a node grad f ~ H (p - s));
-    g and h: grad f and the Hessian at the seeds."""
+    two cells off, one in four from three). The lattice loses the tips over a length of the
+    cone, not of cells: Endrass's orbit of 8 flattest ones (eigenvalues in the ratios -1, -0.06,
+    0.03) at 0.18 R had its nearest vertex 3.2 cells off at N = 104, and was found only from 4
+    cells along the axis, at N = 152 from 6 (136 of 144 found at both with 2 cells alone). A
+    seed is taken when |grad f| is within AXIS_SEED_CELLS cells of the Hessian's largest
+    eigenvalue (near a node grad f ~ H (p - s)); g and h: grad f and the Hessian at the seeds."""
     w, v = eigh(h)
     minority = np.where(np.sum(np.sign(w), axis=1, keepdims=True) > 0, w < 0, w > 0)
     pick = (np.sum(minority, axis=1) == 1) & (
@@ -207,5 +210,5 @@ def _axis_starts(seeds, g, h, found, side, cell):
     if len(found) and len(pick):  # explained: a found point within a box's side
         pick = pick[~any_within(seeds[pick], found, side)]
     axis = v[pick, :, np.argmax(minority[pick], axis=1)]
-    step = AXIS_STEP_CELLS * cell * axis
-    return np.concatenate([seeds[pick] + step, seeds[pick] - step])
+    steps = [k * cell * axis for k in AXIS_STEP_CELLS]
+    return np.concatenate([seeds[pick] + step for step in steps] + [seeds[pick] - step for step in steps])

@@ -228,6 +228,7 @@ def test_every_node_of_a_record_surface_is_a_double_cone_at_n_128(name, solid):
     "name, n",
     [
         ("labs_septic", 144),
+        ("endrass_octic", 104),
         ("endrass_octic", 112),
         ("endrass_octic", 152),
         ("barth_decic", 100),
@@ -240,7 +241,8 @@ def test_every_node_inside_is_a_double_cone_at_lattice_sizes_that_are_not_powers
     a double cone meets, at N a user may type. Before the last round's wider, looser cuts, 67 of
     the Labs septic's 71 were at N = 144 and 112 of Endrass's 128 inside at N = 112; at N = 152
     the search missed an orbit of 8 of Endrass's flattest cones before its starts along their
-    axes went 4 and 6 cells out (node_search._axis_starts). Left out:
+    axes went 4 and 6 cells out (node_search._axis_starts), and at N = 104 4 of them, found, were
+    left until the joins' last ladder reached 0.85 of the way to their neighbours. Left out:
     Endrass's 16 nodes 0.007 R inside the ball, whose needle nappes (Hessian eigenvalues -2.3e7,
     -6.3e5, 4.9e4) are thinner than a cell, so the lattice sees no sheet there."""
     p = presets.get(name)

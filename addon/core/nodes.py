@@ -41,6 +41,10 @@ MIDPOINT_SHARE = 0.2  # _cones_hold: a segment's midpoint within this share of r
 # of that, and the midpoints' test at this share
 LATE_APART_SHARE, LATE_SHARES, LATE_MIDPOINT_SHARE = 0.7, (1.0, 0.9, 0.8, 0.7, 0.6, 0.5), 0.3
 LADDER_CELLS, LADDER_STEP = 5.0, 0.25  # _ladder: the radii the points left at last try, in cells
+FAR_APART_SHARE = 0.85
+# _ladder's two runs: (the share of the way to the nearest other point a radius stays under, the
+# segments' test's share, the share of the way a radius must be above)
+LADDERS = ((LATE_APART_SHARE, LATE_MIDPOINT_SHARE, 0.0), (FAR_APART_SHARE, MIDPOINT_SHARE, LATE_APART_SHARE))
 
 
 def _sorted_unique(values):
@@ -95,7 +99,7 @@ def join(mono, q, triangles, cap, points, cusps, cell, clip):
     taken = np.zeros(len(triangles), bool)  # cut out for a node already: balls' triangles may touch
     reaches = (
         RIM_CELLS / APART_SHARE, WIDE_RIM_CELLS / WIDE_SHARE, RIM_CELLS / LATE_APART_SHARE,
-        LADDER_CELLS / LATE_APART_SHARE,
+        LADDER_CELLS / LATE_APART_SHARE, LADDER_CELLS / FAR_APART_SHARE,
     )  # fmt: skip
     reach = max(reaches) * cell  # a farther point bounds no radius
     apart = nearest_within(points, points, reach, same=True)  # each point's nearest other (_rim_radius)
@@ -138,10 +142,13 @@ def join(mono, q, triangles, cap, points, cusps, cell, clip):
         r = late * share
         radii = np.where(r >= CLOSE_RIM_CELLS * cell, r, 0.0)
         left = _late_round(mono, points, left, radii, m, taken, cuts, one_rim, LATE_MIDPOINT_SHARE)
-    if left:
-        left = _ladder(
-            mono, points, left, apart, late, (q, triangles, cap, border), taken, cuts, one_rim, cell
-        )
+    mesh = (q, triangles, cap, border)
+    for way, share, above in LADDERS:
+        if left:
+            floor = above * apart if above else np.zeros(len(points))  # no 0 * inf where none is near
+            left = _ladder(
+                mono, points, left, (way * apart, share, floor, late), mesh, taken, cuts, one_rim, cell
+            )
     for n, (tris, rim) in sorted(cuts.items()):
         node = len(q) + len(node_ids)
         drop.append(tris)
@@ -158,27 +165,30 @@ def join(mono, q, triangles, cap, points, cusps, cell, clip):
     return vertices, out_tris, out_cap, np.array(node_ids, int), np.array(left, int)
 
 
-def _ladder(mono, points, left, apart, late, mesh, taken, cuts, one_rim, cell):
-    """The points still left once those left try, last, radii from LADDER_CELLS down to
-    MIN_RIM_CELLS a LADDER_STEP at a time (up to LATE_APART_SHARE of the way to the nearest other
-    point, with the last round's looser segments' test), each radius a point has not been judged
-    at (late: the last round's largest), cuts made as in _late_round. The rounds before tried few radii,
-    and Endrass's orbit of 16 nodes 0.007 R inside the ball, their outer nappes' needles
-    thinner than a cell, holds at some radii and not at those: at N = 80 at 2.25 cells, at 112
-    at 4.5 and at 48 and 176 at 5 cells (joined 128 of 144 at N = 80, 112 and 176 before, 88 of
-    136 found at 48; the Labs septic at N = 80 two more; no other preset's joins changed at N =
-    48 to 160). A point whose radius is held below a rung by its neighbour is judged once there.
-    mesh: (q, triangles, cap, border) as join has them."""
+def _ladder(mono, points, left, rungs, mesh, taken, cuts, one_rim, cell):
+    """The points still left once those left try radii from LADDER_CELLS down to MIN_RIM_CELLS a
+    LADDER_STEP at a time, cuts made as in _late_round. rungs: (each point's largest radius, the
+    segments' test's share, the radius a point's must be above, the last round's largest: not
+    judged again). LADDERS runs it twice, last of all: up to LATE_APART_SHARE of the way to the
+    nearest other point with the last round's looser test, then from there to FAR_APART_SHARE of
+    the way with the first rounds' strict one. The rounds before tried few radii, and Endrass's
+    orbit of 16 nodes 0.007 R inside the ball, their outer nappes' needles thinner than a cell,
+    holds at some radii and not at those: at N = 80 at 2.25 cells, at 112 at 4.5 and at 48 and
+    176 at 5 cells (joined 128 of 144 at N = 80, 112 and 176 before, 88 of 136 found at 48). The
+    second reaches its flattest cones at N = 104 (4.7 cells from their neighbours, their tips
+    lost for 3.2 cells: 140 of 144 before) and 5 more of the Labs septic's at N = 64 (43 of 71
+    before); allowed the first's looser test so far out, Endrass's fans at N = 48 stood 1.7 cells
+    off f = 0 (the rest of that mesh 1.4). Each point is judged once at each radius. mesh: (q,
+    triangles, cap, border) as join has them."""
+    limit, share, floor, late = rungs
     q, triangles, cap, border = mesh
     m = _around(q, triangles, cap, points[left], LADDER_CELLS * cell, border)
     judged = np.full(len(points), np.inf)  # each point's last radius
     for cells in np.arange(LADDER_CELLS, MIN_RIM_CELLS - 1e-9, -LADDER_STEP):
-        r = np.minimum(cells * cell, LATE_APART_SHARE * apart)
-        fresh = (r < judged) & (r != late) & (r >= CLOSE_RIM_CELLS * cell)
+        r = np.minimum(cells * cell, limit)
+        fresh = (r < judged) & (r > floor) & (r != late) & (r >= CLOSE_RIM_CELLS * cell)
         judged = np.where(fresh, r, judged)
-        left = _late_round(
-            mono, points, left, np.where(fresh, r, 0.0), m, taken, cuts, one_rim, LATE_MIDPOINT_SHARE
-        )
+        left = _late_round(mono, points, left, np.where(fresh, r, 0.0), m, taken, cuts, one_rim, share)
         if not left:
             break
     return left

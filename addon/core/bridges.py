@@ -38,22 +38,30 @@ def flip_bridges(mono, q, grad, triangles, cap, ends, fold):
     length = row_norm(grad)
     unit = grad / np.where(length > 0, length, 1.0)[:, None]
 
-    def share(a, b):
-        """Each edge's midpoint's distance to f = 0 over its length."""
-        return distance(mono, 0.5 * (q[a] + q[b])) / row_norm(q[b] - q[a])
+    def off(a, b):
+        """Each edge's midpoint's distance to f = 0, and BRIDGE of its length: NaN for the
+        first where grad f vanishes there (on the curve itself)."""
+        return distance(mono, 0.5 * (q[a] + q[b])), BRIDGE * row_norm(q[b] - q[a])
 
     def bridging(a, b):
         """(E,) bool: which of the edges a - b bridge two sheets."""
         maybe = np.flatnonzero(tried[a] & tried[b])
         maybe = maybe[np.einsum("ij,ij->i", unit[a[maybe]], unit[b[maybe]]) < fold]
+        far, limit = off(a[maybe], b[maybe])
         out = np.zeros(len(a), bool)
-        out[maybe] = share(a[maybe], b[maybe]) > BRIDGE
+        out[maybe] = far > limit
         return out
+
+    def along(c1, c2):
+        """(E,) bool: which of the edges c1 - c2 lie along the surface: a length, and the
+        midpoint within BRIDGE of it of f = 0, or on the curve."""
+        far, limit = off(c1, c2)
+        return (limit > 0) & ~(far > limit)
 
     surface = np.flatnonzero(~cap)
     tris = triangles[surface]
     bad = np.flatnonzero(np.any([bridging(tris[:, k], tris[:, (k + 1) % 3]) for k in range(3)], axis=0))
     if not len(bad):
         return triangles, 0
-    worth = lambda a, b, c1, c2: bridging(a, b) & ~(share(c1, c2) > BRIDGE)  # noqa: E731
+    worth = lambda a, b, c1, c2: bridging(a, b) & along(c1, c2)  # noqa: E731
     return unfold_by_flips(q.T.copy(), grad.T.copy(), triangles, cap, bad, worth)

@@ -11,6 +11,7 @@ as the blocks' are, so merging shares them.
 import numpy as np
 
 from .marching_cubes import ambiguous, negatives_joined
+from .project import face_normals
 from .raw_mesh import unique_vertices
 
 
@@ -81,8 +82,7 @@ class _Builder:
 
 
 def _orient_by_points(slots, p, reference):
-    normal = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
-    flip = np.einsum("ij,ij->i", normal, reference) < 0
+    flip = np.einsum("ij,ij->i", face_normals(p), reference) < 0
     slots = slots.copy()
     slots[flip] = slots[flip][:, [0, 2, 1]]
     return slots

@@ -34,7 +34,7 @@ from .boxes import any_within
 from .bridges import BESIDE_CELLS, flip_bridges
 from .incidence import any_corner
 from .polynomial import value_and_gradient
-from .project import row_norm
+from .project import face_normals, row_norm
 from .singular import reach_crossings, step_across, value_gradient_hessian
 from .symmetric3 import eigh
 from .volume_map import inside
@@ -209,7 +209,7 @@ def _moves(q, triangles, cap, rows, target, resting):
         after = position[t]
         after[rows_k, c] = target[k]
         before = position[t]
-        turned = np.einsum("ij,ij->i", _cross(before), _cross(after)) <= 0
+        turned = np.einsum("ij,ij->i", face_normals(before), face_normals(after)) <= 0
         fails = (on_curve[one] & on_curve[two]) | turned
         go = ready & (np.bincount(k[fails], minlength=count) == 0)
         moved |= go
@@ -218,8 +218,3 @@ def _moves(q, triangles, cap, rows, target, resting):
         pending &= ~ready
         alive = alive[pending[a_owner]]
     return moved
-
-
-def _cross(p):
-    """The normals (K, 3) of triangles given by their corners (K, 3, 3), scaled by twice their areas."""
-    return np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])

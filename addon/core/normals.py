@@ -16,7 +16,7 @@ its own face takes its sheet's faces too (the quartic's double lines drew dark s
 import numpy as np
 
 from .incidence import any_corner, incidence, ranges
-from .project import row_norm
+from .project import face_normals, row_norm
 
 # |grad f| under this share of its median over the surface's vertices: no tangent plane. Such a
 # vertex is within about that share of R of a singular curve, where float64 reads f = 0 over a
@@ -92,8 +92,7 @@ def _turned(normals, unit, near):
 def _faces(q, triangles):
     """The triangles' normals scaled by twice their areas, and their unit normals (zero where they
     have no area)."""
-    p = q[triangles]
-    face = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+    face = face_normals(q[triangles])
     return face, face / np.maximum(row_norm(face), 1e-300)[:, None]
 
 

@@ -23,7 +23,7 @@ import numpy as np
 from .incidence import components
 from .parser import EquationError
 from .polynomial import translated, value_and_gradient
-from .project import distance
+from .project import distance, face_normals
 from .rims import group_loops
 from .singular import ROUNDING, term_size
 from .volume_map import extent
@@ -263,8 +263,7 @@ def _walk(a, b, steps):
 def _facing(mono, p, tris):
     """(T,) bool: the triangles counter-clockwise seen from f > 0, as the mesh's are."""
     c = p[tris]
-    face = np.cross(c[:, 1] - c[:, 0], c[:, 2] - c[:, 0])
-    return np.einsum("ij,ij->i", face, value_and_gradient(mono, c.mean(axis=1))[1]) > 0
+    return np.einsum("ij,ij->i", face_normals(c), value_and_gradient(mono, c.mean(axis=1))[1]) > 0
 
 
 def _shares(loop):

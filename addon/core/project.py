@@ -24,6 +24,12 @@ def distance(mono, q):
         return np.abs(f) / np.linalg.norm(g, axis=1)
 
 
+def face_normals(corners):
+    """The normals (K, 3) of triangles given by their corners (K, 3, 3), scaled by twice their
+    areas (counter-clockwise corners: the normal they turn about)."""
+    return np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
+
+
 def row_norm(v):
     """|v| per row of (n, 3): einsum, several times faster than a reduction over an axis of 3."""
     return np.sqrt(np.einsum("ij,ij->i", v, v))

@@ -35,8 +35,8 @@ def flip_bridges(mono, q, grad, triangles, cap, ends, fold):
     cosine between its ends' gradients, at most (curves.FOLD)."""
     tried = np.zeros(len(q), bool)
     tried[ends] = True
-    length = row_norm(grad)
-    unit = grad / np.where(length > 0, length, 1.0)[:, None]
+    unit = np.zeros_like(grad)  # read at the ends alone, whose grad f is small but not 0
+    unit[ends] = grad[ends] / row_norm(grad[ends])[:, None]
 
     def off(a, b):
         """Each edge's midpoint's distance to f = 0, and BRIDGE of its length: NaN for the

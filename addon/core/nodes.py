@@ -142,12 +142,13 @@ def join(mono, q, triangles, cap, points, cusps, cell, clip):
         r = late * share
         radii = np.where(r >= CLOSE_RIM_CELLS * cell, r, 0.0)
         left = _late_round(mono, points, left, radii, m, taken, cuts, one_rim, LATE_MIDPOINT_SHARE)
-    mesh = (q, triangles, cap, border)
+    if left:  # both ladders read one _Around: their points are these or fewer
+        m = _around(q, triangles, cap, points[left], LADDER_CELLS * cell, border)
     for way, share, above in LADDERS:
         if left:
             floor = above * apart if above else np.zeros(len(points))  # no 0 * inf where none is near
             left = _ladder(
-                mono, points, left, (way * apart, share, floor, late), mesh, taken, cuts, one_rim, cell
+                mono, points, left, (way * apart, share, floor, late), m, taken, cuts, one_rim, cell
             )
     for n, (tris, rim) in sorted(cuts.items()):
         node = len(q) + len(node_ids)
@@ -165,7 +166,7 @@ def join(mono, q, triangles, cap, points, cusps, cell, clip):
     return vertices, out_tris, out_cap, np.array(node_ids, int), np.array(left, int)
 
 
-def _ladder(mono, points, left, rungs, mesh, taken, cuts, one_rim, cell):
+def _ladder(mono, points, left, rungs, m, taken, cuts, one_rim, cell):
     """The points still left once those left try radii from LADDER_CELLS down to MIN_RIM_CELLS a
     LADDER_STEP at a time, cuts made as in _late_round. rungs: (each point's largest radius, the
     segments' test's share, the radius a point's must be above, the last round's largest: not
@@ -178,11 +179,9 @@ def _ladder(mono, points, left, rungs, mesh, taken, cuts, one_rim, cell):
     second reaches its flattest cones at N = 104 (4.7 cells from their neighbours, their tips
     lost for 3.2 cells: 140 of 144 before) and 5 more of the Labs septic's at N = 64 (43 of 71
     before); allowed the first's looser test so far out, Endrass's fans at N = 48 stood 1.7 cells
-    off f = 0 (the rest of that mesh 1.4). Each point is judged once at each radius. mesh: (q,
-    triangles, cap, border) as join has them."""
+    off f = 0 (the rest of that mesh 1.4). Each point is judged once at each radius. m: the
+    _Around of the points within LADDER_CELLS."""
     limit, share, floor, late = rungs
-    q, triangles, cap, border = mesh
-    m = _around(q, triangles, cap, points[left], LADDER_CELLS * cell, border)
     judged = np.full(len(points), np.inf)  # each point's last radius
     for cells in np.arange(LADDER_CELLS, MIN_RIM_CELLS - 1e-9, -LADDER_STEP):
         r = np.minimum(cells * cell, limit)
